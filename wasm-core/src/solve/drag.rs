@@ -1,2 +1,215 @@
 //! Direct manipulation (Lewis & Anjyo 2010, survey Eq 4.1): the smallest weight change that moves
 //! pinned surface points where the user put them.
+//!
+//! E(w) = Σ_pins ‖P_i (x_i(w) − m_i)‖² + α‖w − w0‖² + γ‖w‖²,  lo ≤ w ≤ hi,
+//! where x_i(w) is the pinned surface point (barycentric in a triangle) in the rig's model space,
+//! m_i where the user wants it, and P_i projects onto the view plane for the dragged pin (depth is
+//! left free) or is the identity for the pins that hold their places. In-betweens make x(w)
+//! piecewise linear, so a few Gauss–Newton steps on the shared solver finish the job (one step is
+//! exact when no target has in-betweens).
+
+use super::{SolveInfo, Solver};
+use crate::eval::{evaluate_vertex, shape_vertex_delta};
+use crate::rig::{shape_coefficient_slopes, Rig};
+
+/// A point on the surface and where it should go.
+#[derive(Clone, Copy, Debug)]
+pub struct Pin {
+    pub vertices: [u32; 3],
+    pub bary: [f32; 3],
+    pub target: [f32; 3],
+    /// `Some((u, v))`: only the miss along these two (view-plane) axes counts; `None`: all of it.
+    pub plane: Option<([f32; 3], [f32; 3])>,
+}
+
+/// Terms of the drag problem with their defaults. Distances are measured in units of the rig's
+/// size (its largest half-extent), so the defaults behave the same on a rig in metres or centimetres.
+#[derive(Clone, Copy, Debug)]
+pub struct DragOptions {
+    /// α: pull towards the weights before the drag (default 1e-5: a tie-breaker, the pins win).
+    pub anchor: f64,
+    /// γ: pull towards zero (default 1e-7).
+    pub l2: f64,
+    /// Gauss–Newton steps (default 3; stops early once the weights stop changing).
+    pub steps: u32,
+}
+
+impl Default for DragOptions {
+    fn default() -> Self {
+        DragOptions { anchor: 1e-5, l2: 1e-7, steps: 3 }
+    }
+}
+
+/// Solves drag problems for one rig; holds all scratch so a pointer move allocates nothing
+/// (after the first move with the largest pin count).
+pub struct DragSolver {
+    solver: Solver,
+    a: Vec<f64>,
+    b: Vec<f64>,
+    coeffs: Vec<f32>,
+    slopes: Vec<f32>,
+    jac: Vec<f64>,
+    w_old: Vec<f32>,
+    w_new: Vec<f32>,
+    /// 1 / the rig's size: residuals and Jacobians are scaled by it.
+    inv_scale: f64,
+}
+
+impl DragSolver {
+    pub fn new(rig: &Rig) -> DragSolver {
+        let n = rig.targets.len();
+        let mut solver = Solver::new(n);
+        for (k, t) in rig.targets.iter().enumerate() {
+            solver.lo[k] = t.lo as f64;
+            solver.hi[k] = t.hi as f64;
+        }
+        let mut lo = [f32::INFINITY; 3];
+        let mut hi = [f32::NEG_INFINITY; 3];
+        for p in rig.neutral.chunks_exact(3) {
+            for a in 0..3 {
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
+            }
+        }
+        let size = (0..3).map(|a| 0.5 * (hi[a] - lo[a]) as f64).fold(0.0, f64::max);
+        let inv_scale = if size > 0.0 && size.is_finite() { 1.0 / size } else { 1.0 };
+        DragSolver { inv_scale, solver, a: Vec::new(), b: Vec::new(), coeffs: vec![0.0; rig.shape_count()], slopes: vec![0.0; 16], jac: vec![0.0; 3 * n], w_old: Vec::with_capacity(n), w_new: Vec::with_capacity(n) }
+    }
+
+    /// Position of a pinned point at shape coefficients `coeffs`.
+    fn point(rig: &Rig, coeffs: &[f32], pin: &Pin) -> [f64; 3] {
+        let mut p = [0.0f64; 3];
+        for c in 0..3 {
+            let mut v = [0.0f32; 3];
+            evaluate_vertex(rig, coeffs, pin.vertices[c] as usize, &mut v);
+            for a in 0..3 {
+                p[a] += pin.bary[c] as f64 * v[a] as f64;
+            }
+        }
+        p
+    }
+
+    /// The drag energy at `w` (what each Gauss–Newton step must lower).
+    fn energy(&mut self, rig: &Rig, pins: &[Pin], w0: &[f32], w: &[f32], opt: &DragOptions) -> f64 {
+        rig.coefficients(w, &mut self.coeffs);
+        let mut e = 0.0;
+        for pin in pins {
+            let p = Self::point(rig, &self.coeffs, pin);
+            let r = [p[0] - pin.target[0] as f64, p[1] - pin.target[1] as f64, p[2] - pin.target[2] as f64];
+            e += match pin.plane {
+                Some((u, v)) => {
+                    let a = r[0] * u[0] as f64 + r[1] * u[1] as f64 + r[2] * u[2] as f64;
+                    let b = r[0] * v[0] as f64 + r[1] * v[1] as f64 + r[2] * v[2] as f64;
+                    a * a + b * b
+                }
+                None => r[0] * r[0] + r[1] * r[1] + r[2] * r[2],
+            } * self.inv_scale * self.inv_scale;
+        }
+        for k in 0..w.len() {
+            e += opt.anchor * ((w[k] - w0[k]) as f64).powi(2) + opt.l2 * (w[k] as f64).powi(2);
+        }
+        e
+    }
+
+    /// Moves `w` (warm start in, solution out) to bring every pin to its target with the smallest
+    /// change from `w0`.
+    ///
+    /// ```
+    /// use blendface_core::{rig::Rig, solve::drag::*};
+    /// let mut rig = Rig::new(vec![0.0; 9]).unwrap();
+    /// rig.add_dense_target("up", &[0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0]).unwrap();
+    /// let mut d = DragSolver::new(&rig);
+    /// let pin = Pin { vertices: [0, 1, 2], bary: [1.0, 0.0, 0.0], target: [0.0, 0.5, 0.0], plane: None };
+    /// let mut w = [0.0f32];
+    /// d.solve(&rig, &[pin], &[0.0], &mut w, &DragOptions::default());
+    /// assert!((w[0] - 0.5).abs() < 1e-3);
+    /// ```
+    pub fn solve(&mut self, rig: &Rig, pins: &[Pin], w0: &[f32], w: &mut [f32], opt: &DragOptions) -> SolveInfo {
+        let n = rig.targets.len();
+        let rows: usize = pins.iter().map(|p| if p.plane.is_some() { 2 } else { 3 }).sum();
+        self.solver.anchor = opt.anchor;
+        for k in 0..n {
+            self.solver.l2[k] = opt.l2;
+            self.solver.w0[k] = w0[k] as f64;
+        }
+        let mut info = SolveInfo::default();
+        for _step in 0..opt.steps.max(1) {
+            rig.coefficients(w, &mut self.coeffs);
+            self.a.clear();
+            self.a.resize(rows * n, 0.0);
+            self.b.clear();
+            self.b.resize(rows, 0.0);
+            let mut row = 0;
+            for pin in pins {
+                // Jacobian of the pinned point: 3 × n
+                for v in self.jac.iter_mut() {
+                    *v = 0.0;
+                }
+                for (k, t) in rig.targets.iter().enumerate() {
+                    let ns = t.shapes.len();
+                    if self.slopes.len() < ns {
+                        self.slopes.resize(ns, 0.0);
+                    }
+                    shape_coefficient_slopes(&t.shapes, w[k], &mut self.slopes[..ns]);
+                    for (j, shape) in t.shapes.iter().enumerate() {
+                        let sl = self.slopes[j];
+                        if sl != 0.0 {
+                            for c in 0..3 {
+                                let d = shape_vertex_delta(&shape.delta, pin.vertices[c] as usize);
+                                let f = (sl * pin.bary[c]) as f64;
+                                for a in 0..3 {
+                                    self.jac[a * n + k] += f * d[a] as f64;
+                                }
+                            }
+                        }
+                    }
+                }
+                let p = Self::point(rig, &self.coeffs, pin);
+                let r = [pin.target[0] as f64 - p[0], pin.target[1] as f64 - p[1], pin.target[2] as f64 - p[2]];
+                let axes: [[f64; 3]; 3];
+                let na = match pin.plane {
+                    Some((u, v)) => {
+                        axes = [[u[0] as f64, u[1] as f64, u[2] as f64], [v[0] as f64, v[1] as f64, v[2] as f64], [0.0; 3]];
+                        2
+                    }
+                    None => {
+                        axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+                        3
+                    }
+                };
+                for ax in axes.iter().take(na) {
+                    let arow = &mut self.a[row * n..(row + 1) * n];
+                    let mut jw = 0.0;
+                    for k in 0..n {
+                        let j = ax[0] * self.jac[k] + ax[1] * self.jac[n + k] + ax[2] * self.jac[2 * n + k];
+                        arow[k] = j;
+                        jw += j * w[k] as f64;
+                    }
+                    self.b[row] = ax[0] * r[0] + ax[1] * r[1] + ax[2] * r[2] + jw;
+                    row += 1;
+                }
+            }
+            self.solver.set_matrix(rows, &self.a);
+            self.solver.set_rhs(&self.b);
+            self.w_old.clear();
+            self.w_old.extend_from_slice(w);
+            let e_old = self.energy(rig, pins, w0, w, opt);
+            info = self.solver.solve_f32(w);
+            // in-betweens make the model piecewise linear: backtrack until the true energy drops
+            self.w_new.clear();
+            self.w_new.extend_from_slice(w);
+            let mut t = 1.0f32;
+            while self.energy(rig, pins, w0, w, opt) > e_old && t > 1e-3 {
+                t *= 0.5;
+                for k in 0..n {
+                    w[k] = self.w_old[k] + t * (self.w_new[k] - self.w_old[k]);
+                }
+            }
+            let moved = (0..n).map(|k| (w[k] - self.w_old[k]).abs()).fold(0.0f32, f32::max);
+            if moved < 1e-6 || !rig.targets.iter().any(|t| t.shapes.len() > 1) {
+                break;
+            }
+        }
+        info
+    }
+}

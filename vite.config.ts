@@ -1,0 +1,21 @@
+/// <reference types="vitest/config" />
+import { defineConfig } from 'vite';
+
+// Cross-origin isolation (COOP/COEP) so SharedArrayBuffer and Wasm threads are available.
+const isolation = {
+  'Cross-Origin-Opener-Policy': 'same-origin',
+  'Cross-Origin-Embedder-Policy': 'require-corp',
+};
+
+export default defineConfig({
+  root: 'web',
+  publicDir: '../public',
+  server: { headers: isolation, port: 5173, strictPort: false, fs: { allow: ['..'] } },
+  preview: { headers: isolation, port: 4173 },
+  build: { outDir: '../dist', emptyOutDir: true, target: 'es2022', chunkSizeWarningLimit: 2000 },
+  test: {
+    root: '.',
+    include: ['tests/unit/**/*.test.ts'],
+    environment: 'node',
+  },
+});

@@ -1,0 +1,192 @@
+//! The thin wasm-bindgen layer. No math here: each method forwards to a plain Rust module.
+//! Buffers the hot path touches live on the Wasm heap and are exposed as pointers, which the
+//! TypeScript wrapper (`web/core/`) turns into typed-array views, so a frame crosses the boundary
+//! once with no copies.
+
+use wasm_bindgen::prelude::*;
+
+use crate::eval::{self, Rigid};
+use crate::rig::Rig;
+use crate::solve::drag::{DragOptions, DragSolver, Pin};
+use crate::solve::Solver;
+
+#[wasm_bindgen]
+pub struct RigCore {
+    rig: Rig,
+    weights: Vec<f32>,
+    coeffs: Vec<f32>,
+    out: Vec<f32>,
+    pose: Rigid,
+    drag: Option<DragSolver>,
+    pins: Vec<Pin>,
+    anchor: Vec<f32>,
+    info: [f64; 3],
+}
+
+#[wasm_bindgen]
+impl RigCore {
+    /// A rig from neutral positions (x y z per vertex).
+    #[wasm_bindgen(constructor)]
+    pub fn new(neutral: &[f32]) -> Result<RigCore, JsError> {
+        let rig = Rig::new(neutral.to_vec()).map_err(|e| JsError::new(&e.to_string()))?;
+        let nv = neutral.len();
+        Ok(RigCore { rig, weights: Vec::new(), coeffs: Vec::new(), out: vec![0.0; nv], pose: Rigid::IDENTITY, drag: None, pins: Vec::new(), anchor: Vec::new(), info: [0.0; 3] })
+    }
+
+    /// Adds a target: `knots[j]` is shape j's weight; shape j has `counts[j]` vertices, whose
+    /// indices and x y z deltas follow each other in `idx` and `xyz`.
+    pub fn add_target(&mut self, name: &str, lo: f32, hi: f32, knots: &[f32], counts: &[u32], idx: &[u32], xyz: &[f32]) -> Result<usize, JsError> {
+        if knots.len() != counts.len() {
+            return Err(JsError::new("knots and counts differ in length"));
+        }
+        let mut shapes = Vec::with_capacity(knots.len());
+        let (mut o, mut total) = (0usize, 0usize);
+        for (j, &c) in counts.iter().enumerate() {
+            let c = c as usize;
+            total += c;
+            if total > idx.len() || total * 3 > xyz.len() {
+                return Err(JsError::new("counts exceed the index or delta data"));
+            }
+            shapes.push((knots[j], idx[o..o + c].to_vec(), xyz[o * 3..(o + c) * 3].to_vec()));
+            o += c;
+        }
+        let k = self.rig.add_target(name, lo, hi, shapes).map_err(|e| JsError::new(&e.to_string()))?;
+        self.weights.push(0.0);
+        self.coeffs.resize(self.rig.shape_count(), 0.0);
+        self.drag = None;
+        Ok(k)
+    }
+
+    pub fn vertex_count(&self) -> usize {
+        self.rig.vertex_count()
+    }
+    pub fn target_count(&self) -> usize {
+        self.rig.targets.len()
+    }
+    pub fn shape_count(&self) -> usize {
+        self.rig.shape_count()
+    }
+    /// Pointer to the weights (one f32 per target), read by `evaluate` and written by `drag`.
+    pub fn weights_ptr(&self) -> *const f32 {
+        self.weights.as_ptr()
+    }
+    /// Pointer to the shape coefficients (one f32 per shape: three.js morphTargetInfluences).
+    pub fn coeffs_ptr(&self) -> *const f32 {
+        self.coeffs.as_ptr()
+    }
+    /// Pointer to the evaluated positions (x y z per vertex).
+    pub fn out_ptr(&self) -> *const f32 {
+        self.out.as_ptr()
+    }
+    /// Pointer to the last solve's [objective, iterations, status].
+    pub fn info_ptr(&self) -> *const f64 {
+        self.info.as_ptr()
+    }
+
+    /// Head pose: row-major 3×3 `r` and translation `t`.
+    pub fn set_pose(&mut self, r: &[f32], t: &[f32]) {
+        self.pose.r.copy_from_slice(&r[..9]);
+        self.pose.t.copy_from_slice(&t[..3]);
+    }
+
+    /// Weights → shape coefficients (in the coefficient buffer).
+    pub fn update_coefficients(&mut self) {
+        self.rig.coefficients(&self.weights, &mut self.coeffs);
+    }
+
+    /// Evaluates Eq 2.4 at the current weights and pose into the output buffer.
+    pub fn evaluate(&mut self) {
+        eval::evaluate(&self.rig, &self.weights, &self.pose, &mut self.coeffs, &mut self.out);
+    }
+
+    /// Starts a drag: remembers the current weights as the anchor w0.
+    pub fn begin_drag(&mut self) {
+        self.anchor.clear();
+        self.anchor.extend_from_slice(&self.weights);
+        if self.drag.is_none() {
+            self.drag = Some(DragSolver::new(&self.rig));
+        }
+    }
+
+    /// Clears the pins of the current drag problem.
+    pub fn clear_pins(&mut self) {
+        self.pins.clear();
+    }
+
+    /// Adds a pin: triangle vertices, barycentric weights, target (model space) and, for a
+    /// dragged pin, the view-plane axes u, v (pass `plane = false` for a pin that holds in 3D).
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_pin(&mut self, v: &[u32], bary: &[f32], target: &[f32], plane: bool, u: &[f32], w: &[f32]) {
+        self.pins.push(Pin {
+            vertices: [v[0], v[1], v[2]],
+            bary: [bary[0], bary[1], bary[2]],
+            target: [target[0], target[1], target[2]],
+            plane: if plane { Some(([u[0], u[1], u[2]], [w[0], w[1], w[2]])) } else { None },
+        });
+    }
+
+    /// Solves the drag problem for the current pins, updating the weights in place.
+    pub fn drag(&mut self, anchor: f64, l2: f64) -> u32 {
+        if self.drag.is_none() {
+            self.begin_drag();
+        }
+        let d = self.drag.as_mut().unwrap();
+        let opt = DragOptions { anchor, l2, ..Default::default() };
+        let info = d.solve(&self.rig, &self.pins, &self.anchor, &mut self.weights, &opt);
+        self.info = [info.objective, info.iterations as f64, info.status as f64];
+        info.status
+    }
+}
+
+/// The shared solver, for problems built in TypeScript (benchmarks, tracking).
+#[wasm_bindgen]
+pub struct SolverCore {
+    solver: Solver,
+    w: Vec<f32>,
+    info: [f64; 3],
+}
+
+#[wasm_bindgen]
+impl SolverCore {
+    #[wasm_bindgen(constructor)]
+    pub fn new(n: usize) -> SolverCore {
+        SolverCore { solver: Solver::new(n), w: vec![0.0; n], info: [0.0; 3] }
+    }
+    pub fn set_matrix(&mut self, rows: usize, a: &[f64]) {
+        self.solver.set_matrix(rows, a);
+    }
+    pub fn set_rhs(&mut self, b: &[f64]) {
+        self.solver.set_rhs(b);
+    }
+    pub fn set_bounds(&mut self, lo: &[f64], hi: &[f64]) {
+        self.solver.lo.copy_from_slice(lo);
+        self.solver.hi.copy_from_slice(hi);
+    }
+    pub fn set_regularization(&mut self, l2: &[f64], l1: &[f64]) {
+        self.solver.l2.copy_from_slice(l2);
+        self.solver.l1.copy_from_slice(l1);
+    }
+    /// Temporal term λt‖w − w_prev‖²; w_prev is the current solution buffer when `follow` is set.
+    pub fn set_temporal(&mut self, lambda: f64) {
+        self.solver.temporal = lambda;
+    }
+    pub fn set_anchor(&mut self, alpha: f64, w0: &[f64]) {
+        self.solver.anchor = alpha;
+        self.solver.w0.copy_from_slice(w0);
+    }
+    pub fn w_ptr(&self) -> *const f32 {
+        self.w.as_ptr()
+    }
+    pub fn info_ptr(&self) -> *const f64 {
+        self.info.as_ptr()
+    }
+    /// Solves warm-started from the weight buffer; the previous solution becomes w_prev.
+    pub fn solve(&mut self) -> u32 {
+        for (p, &w) in self.solver.w_prev.iter_mut().zip(self.w.iter()) {
+            *p = w as f64;
+        }
+        let info = self.solver.solve_f32(&mut self.w);
+        self.info = [info.objective, info.iterations as f64, info.status as f64];
+        info.status
+    }
+}

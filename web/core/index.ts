@@ -1,0 +1,12 @@
+/**
+ * The TypeScript face of the Wasm core (as rapier.js wraps its raw bindings): classes that mirror
+ * the Rust modules, own their Wasm memory and hide pointers. Call `initCore()` once first.
+ *
+ * @example
+ * await initCore();
+ * const rig = CoreRig.create(neutral, [{ name: 'jawOpen', shapes: [{ knot: 1, delta }] }]);
+ * rig.weights[0] = 0.5; rig.evaluate(); rig.positions; // Eq 2.4 result, a view on the Wasm heap
+ */
+export { initCore, coreMemory } from './memory';
+export { CoreRig, type CoreTarget, type CoreShape, type CorePin } from './rig';
+export { CoreSolver, SolveStatus } from './solver';

@@ -1,0 +1,33 @@
+import init from './pkg/blendface_core.js';
+
+let memory: WebAssembly.Memory | null = null;
+let loading: Promise<void> | null = null;
+
+/** Loads and instantiates the Wasm core (once; later calls share the first). */
+export function initCore(wasmUrl?: string | URL): Promise<void> {
+  loading ??= init(wasmUrl ? { module_or_path: wasmUrl } : undefined).then((exports) => {
+    memory = exports.memory;
+  });
+  return loading;
+}
+
+/** The core's linear memory (throws before `initCore` resolves). */
+export function coreMemory(): WebAssembly.Memory {
+  if (!memory) throw new Error('Blendface core not initialised: await initCore() first');
+  return memory;
+}
+
+/** A typed-array view on the Wasm heap that re-creates itself when the memory grows. */
+export class HeapView<T extends Float32Array | Float64Array> {
+  private buffer: ArrayBuffer | null = null;
+  private view: T | null = null;
+  constructor(private readonly ctor: { new (b: ArrayBuffer, o: number, l: number): T }, private readonly ptr: () => number, private readonly length: () => number) {}
+  get(): T {
+    const buf = coreMemory().buffer as ArrayBuffer;
+    if (this.buffer !== buf || !this.view) {
+      this.buffer = buf;
+      this.view = new this.ctor(buf, this.ptr(), this.length());
+    }
+    return this.view;
+  }
+}

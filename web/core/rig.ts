@@ -1,0 +1,121 @@
+import { RigCore } from './pkg/blendface_core.js';
+import { HeapView } from './memory';
+
+/** One shape of a target: the delta reached at `knot`, dense (xyz per vertex) or sparse. */
+export interface CoreShape {
+  knot: number;
+  /** x y z per vertex (dense), or per listed vertex when `indices` is given. */
+  delta: Float32Array;
+  indices?: Uint32Array;
+}
+export interface CoreTarget {
+  name: string;
+  shapes: CoreShape[];
+  /** Weight range (default [0, 1]). */
+  lo?: number;
+  hi?: number;
+}
+/** A pinned surface point for direct manipulation. */
+export interface CorePin {
+  vertices: [number, number, number];
+  bary: [number, number, number];
+  target: [number, number, number];
+  /** View-plane axes for the dragged pin (only the in-plane miss counts); omit to hold in 3D. */
+  plane?: { u: [number, number, number]; v: [number, number, number] };
+}
+
+const EMPTY = new Float32Array(3);
+
+/**
+ * A rig in the Wasm core: neutral + sparse delta targets with in-betweens (survey Eq 2.3), evaluated
+ * by Eq 2.4 into a heap view; direct manipulation solves on the same weights.
+ *
+ * @example
+ * const rig = CoreRig.create(neutral, targets);
+ * rig.weights.set(w); rig.updateCoefficients(); mesh.morphTargetInfluences = [...rig.coefficients];
+ */
+export class CoreRig {
+  private raw: RigCore;
+  private w: HeapView<Float32Array>;
+  private c: HeapView<Float32Array>;
+  private out: HeapView<Float32Array>;
+  private info: HeapView<Float64Array>;
+  readonly names: string[];
+
+  private constructor(raw: RigCore, names: string[]) {
+    this.raw = raw;
+    this.names = names;
+    this.w = new HeapView(Float32Array, () => raw.weights_ptr(), () => raw.target_count());
+    this.c = new HeapView(Float32Array, () => raw.coeffs_ptr(), () => raw.shape_count());
+    this.out = new HeapView(Float32Array, () => raw.out_ptr(), () => raw.vertex_count() * 3);
+    this.info = new HeapView(Float64Array, () => raw.info_ptr(), () => 3);
+  }
+
+  /** Builds a rig; throws with the core's message on bad input (non-finite data, bad knots...). */
+  static create(neutral: Float32Array, targets: CoreTarget[]): CoreRig {
+    const raw = new RigCore(neutral);
+    try {
+      const nv = neutral.length / 3;
+      for (const t of targets) {
+        const counts: number[] = [];
+        const idx: number[] = [];
+        const xyz: number[] = [];
+        for (const s of t.shapes) {
+          if (s.indices) {
+            counts.push(s.indices.length);
+            for (let j = 0; j < s.indices.length; j++) {
+              idx.push(s.indices[j]);
+              xyz.push(s.delta[j * 3], s.delta[j * 3 + 1], s.delta[j * 3 + 2]);
+            }
+          } else {
+            let c = 0;
+            for (let i = 0; i < nv; i++) {
+              const x = s.delta[i * 3], y = s.delta[i * 3 + 1], z = s.delta[i * 3 + 2];
+              if (x !== 0 || y !== 0 || z !== 0) { idx.push(i); xyz.push(x, y, z); c++; }
+            }
+            counts.push(c);
+          }
+        }
+        raw.add_target(t.name, t.lo ?? 0, t.hi ?? 1, Float32Array.from(t.shapes.map((s) => s.knot)), Uint32Array.from(counts), Uint32Array.from(idx), Float32Array.from(xyz));
+      }
+    } catch (e) {
+      raw.free();
+      throw e;
+    }
+    return new CoreRig(raw, targets.map((t) => t.name));
+  }
+
+  get vertexCount() { return this.raw.vertex_count(); }
+  get targetCount() { return this.raw.target_count(); }
+  get shapeCount() { return this.raw.shape_count(); }
+  /** The weights, one per target: write them, then `evaluate()` or `updateCoefficients()`. */
+  get weights(): Float32Array { return this.w.get(); }
+  /** One coefficient per shape: exactly what three.js wants in `morphTargetInfluences`. */
+  get coefficients(): Float32Array { return this.c.get(); }
+  /** The evaluated positions (x y z per vertex) after `evaluate()`. */
+  get positions(): Float32Array { return this.out.get(); }
+
+  /** Head pose R (row-major 3×3) and t for evaluation. */
+  setPose(r: ArrayLike<number>, t: ArrayLike<number>) { this.raw.set_pose(Float32Array.from(r as number[]), Float32Array.from(t as number[])); }
+  updateCoefficients() { this.raw.update_coefficients(); }
+  evaluate() { this.raw.evaluate(); }
+
+  /** Remembers the current weights as the drag's anchor w0 (call on pointer down). */
+  beginDrag() { this.raw.begin_drag(); }
+  /**
+   * Solves Eq 4.1 for the pins: the weights (updated in place) that bring them to their targets
+   * with the smallest change from the anchor. Returns the solver status bits.
+   */
+  drag(pins: CorePin[], options: { anchor?: number; l2?: number } = {}): number {
+    this.raw.clear_pins();
+    for (const p of pins) {
+      this.raw.add_pin(Uint32Array.from(p.vertices), Float32Array.from(p.bary), Float32Array.from(p.target), !!p.plane,
+        p.plane ? Float32Array.from(p.plane.u) : EMPTY, p.plane ? Float32Array.from(p.plane.v) : EMPTY);
+    }
+    return this.raw.drag(options.anchor ?? 1e-5, options.l2 ?? 1e-7);
+  }
+  /** [objective, iterations, status] of the last drag solve. */
+  get lastSolve(): Float64Array { return this.info.get(); }
+
+  dispose() { this.raw.free(); }
+}

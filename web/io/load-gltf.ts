@@ -1,0 +1,115 @@
+/**
+ * Opens glTF rigs the way users hand them over: a `.glb`, or a `.gltf` with its `.bin` and
+ * textures (picked together or dropped together), or a URL. Compressed forms real rigs use are
+ * decoded with decoders served from our own origin: EXT_meshopt_compression (meshoptimizer),
+ * KHR_draco_mesh_compression, KHR_texture_basisu (Basis transcoder), EXT_texture_webp and
+ * KHR_mesh_quantization (native in GLTFLoader). Problems come back as `RigFileError` with a
+ * message meant for the user.
+ *
+ * @example
+ * const gltf = await loadGltfFiles([...input.files], renderer);
+ */
+import type * as THREE from 'three';
+import { GLTFLoader, type GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { DRACOLoader } from 'three/examples/jsm/loaders/DRACOLoader.js';
+import { KTX2Loader } from 'three/examples/jsm/loaders/KTX2Loader.js';
+import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
+import { LoadingManager } from 'three';
+
+export class RigFileError extends Error {}
+
+const LIBS = `${import.meta.env?.BASE_URL ?? '/'}generated/libs/`;
+let draco: DRACOLoader | null = null;
+let ktx2: KTX2Loader | null = null;
+
+function makeLoader(manager: LoadingManager, renderer?: THREE.WebGLRenderer): GLTFLoader {
+  const loader = new GLTFLoader(manager);
+  draco ??= new DRACOLoader().setDecoderPath(`${LIBS}draco/`);
+  loader.setDRACOLoader(draco);
+  if (renderer) {
+    ktx2 ??= new KTX2Loader().setTranscoderPath(`${LIBS}basis/`).detectSupport(renderer);
+    loader.setKTX2Loader(ktx2);
+  }
+  loader.setMeshoptDecoder(MeshoptDecoder);
+  return loader;
+}
+
+/** Checks a GLB's header against its size so a truncated download gets a precise message. */
+export function checkGlbHeader(name: string, bytes: ArrayBuffer) {
+  if (bytes.byteLength < 12) throw new RigFileError(`"${name}" is ${bytes.byteLength} bytes long: too short to be a GLB file`);
+  const v = new DataView(bytes);
+  if (v.getUint32(0, true) !== 0x46546c67) throw new RigFileError(`"${name}" is not a GLB file (it does not start with "glTF")`);
+  const declared = v.getUint32(8, true);
+  if (declared > bytes.byteLength) {
+    throw new RigFileError(`"${name}" is truncated: its header says ${declared} bytes but the file has ${bytes.byteLength}. Download or export it again.`);
+  }
+}
+
+const baseName = (p: string) => decodeURIComponent(p.split(/[\\/]/).pop() ?? p);
+
+/** Loads a rig from user-picked files (one .glb, or one .gltf plus the files it references). */
+export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRenderer): Promise<{ gltf: GLTF; label: string }> {
+  const main = files.find((f) => /\.glb$/i.test(f.name)) ?? files.find((f) => /\.gltf$/i.test(f.name));
+  if (!main) {
+    const names = files.map((f) => f.name).join(', ') || 'nothing';
+    throw new RigFileError(`No .glb or .gltf among the files (${names}). Open a glTF rig: a .glb, or a .gltf with its .bin and textures.`);
+  }
+  const byName = new Map(files.map((f) => [f.name, f]));
+  const bytes = await main.arrayBuffer();
+  if (/\.glb$/i.test(main.name)) checkGlbHeader(main.name, bytes);
+  else {
+    let json: { buffers?: { uri?: string }[]; images?: { uri?: string }[] };
+    try {
+      json = JSON.parse(new TextDecoder().decode(bytes));
+    } catch (e) {
+      throw new RigFileError(`"${main.name}" is not valid glTF JSON (${(e as Error).message})`);
+    }
+    const needed = [...(json.buffers ?? []), ...(json.images ?? [])].map((b) => b.uri).filter((u): u is string => !!u && !u.startsWith('data:'));
+    const missing = needed.map(baseName).filter((n) => !byName.has(n));
+    if (missing.length) {
+      throw new RigFileError(`"${main.name}" needs ${missing.map((m) => `"${m}"`).join(', ')}: open or drop ${missing.length > 1 ? 'them' : 'it'} together with the .gltf.`);
+    }
+  }
+  const urls = new Map<string, string>();
+  const manager = new LoadingManager();
+  manager.setURLModifier((url) => {
+    const f = byName.get(baseName(url));
+    if (!f) return url;
+    if (!urls.has(f.name)) urls.set(f.name, URL.createObjectURL(f));
+    return urls.get(f.name)!;
+  });
+  try {
+    const gltf = await parse(makeLoader(manager, renderer), bytes, main.name);
+    return { gltf, label: main.name };
+  } finally {
+    for (const u of urls.values()) URL.revokeObjectURL(u);
+  }
+}
+
+/** Loads a rig from a URL on our own origin. */
+export async function loadGltfUrl(url: string, renderer?: THREE.WebGLRenderer): Promise<{ gltf: GLTF; label: string }> {
+  const res = await fetch(url);
+  if (!res.ok) throw new RigFileError(`Could not fetch ${url}: HTTP ${res.status}`);
+  const bytes = await res.arrayBuffer();
+  const label = baseName(url);
+  if (/\.glb$/i.test(url)) checkGlbHeader(label, bytes);
+  const base = url.slice(0, url.lastIndexOf('/') + 1);
+  const loader = makeLoader(new LoadingManager(), renderer);
+  loader.setPath(base);
+  return { gltf: await parse(loader, bytes, label, base), label };
+}
+
+function parse(loader: GLTFLoader, bytes: ArrayBuffer, name: string, base = ''): Promise<GLTF> {
+  return new Promise((resolve, reject) => {
+    try {
+      loader.parse(bytes, base, resolve, (err) => reject(new RigFileError(`Could not open "${name}": ${describe(err)}`)));
+    } catch (err) {
+      reject(new RigFileError(`Could not open "${name}": ${describe(err)}`));
+    }
+  });
+}
+
+function describe(err: unknown): string {
+  const msg = err instanceof Error ? err.message : String(err);
+  return msg.replace(/^THREE\.GLTFLoader:\s*/, '') || 'the file is damaged';
+}

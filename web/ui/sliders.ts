@@ -1,0 +1,106 @@
+/**
+ * The sliders panel (lil-gui): one slider with numeric entry per target, grouped by region
+ * (brows, eyes, cheeks, nose, jaw, mouth, tongue, other), a search box, reset-all and per-group
+ * reset, each target's range honoured. Slider gestures are undoable.
+ *
+ * @example
+ * const panel = new SlidersPanel(container, pose, history);
+ * panel.rebuild();   // after a rig loads
+ */
+import GUI, { type Controller } from 'lil-gui';
+import { REGIONS, regionOf } from '../rig/arkit';
+import type { Pose } from '../state/pose';
+import type { History } from '../state/history';
+
+export class SlidersPanel {
+  private gui: GUI;
+  private values: Record<string, number> = {};
+  private controllers = new Map<string, Controller>();
+  private folders: GUI[] = [];
+  private search: HTMLInputElement;
+  private syncing = false;
+
+  constructor(private container: HTMLElement, private pose: Pose, private history: History) {
+    const head = document.createElement('div');
+    head.className = 'sliders-head';
+    this.search = document.createElement('input');
+    this.search.type = 'search';
+    this.search.placeholder = 'Search targets…';
+    this.search.setAttribute('aria-label', 'Search targets');
+    this.search.addEventListener('input', () => this.filter());
+    const resetAll = document.createElement('button');
+    resetAll.textContent = 'Reset all';
+    resetAll.className = 'reset-all';
+    resetAll.addEventListener('click', () => this.reset(this.pose.names));
+    head.append(this.search, resetAll);
+    container.append(head);
+    this.gui = new GUI({ container, title: 'Targets', width: 320 });
+    pose.on((source) => { if (source !== 'slider') this.sync(); });
+  }
+
+  /** Rebuilds the panel for the pose's current targets. */
+  rebuild() {
+    for (const f of this.folders) f.destroy();
+    this.folders = [];
+    this.controllers.clear();
+    this.values = {};
+    const groups = new Map<string, string[]>();
+    for (const name of this.pose.names) {
+      const r = regionOf(name);
+      if (!groups.has(r)) groups.set(r, []);
+      groups.get(r)!.push(name);
+    }
+    for (const region of REGIONS) {
+      const names = groups.get(region);
+      if (!names) continue;
+      const folder = this.gui.addFolder(`${region} (${names.length})`);
+      folder.domElement.dataset.region = region;
+      this.folders.push(folder);
+      folder.add({ reset: () => this.reset(names) }, 'reset').name(`Reset ${region}`);
+      for (const name of names) {
+        const i = this.pose.indexOf(name);
+        this.values[name] = this.pose.weights[i];
+        const c = folder.add(this.values, name, this.pose.lo[i], this.pose.hi[i], 0.001).name(name);
+        c.domElement.dataset.target = name;
+        c.onChange((v: number) => {
+          if (!this.gesture) { this.history.record(this.pose.weights); this.gesture = true; }
+          this.pose.set(name, v, 'slider');
+        });
+        c.onFinishChange(() => { this.gesture = false; });
+        this.controllers.set(name, c);
+      }
+    }
+    this.filter();
+  }
+  private gesture = false;
+
+  private reset(names: string[]) {
+    this.history.record(this.pose.weights);
+    const w = this.pose.weights.slice();
+    for (const n of names) {
+      const i = this.pose.indexOf(n);
+      w[i] = Math.min(this.pose.hi[i], Math.max(this.pose.lo[i], 0));
+    }
+    this.pose.setAll(w, 'reset');
+  }
+
+  private sync() {
+    if (this.syncing) return;
+    this.syncing = true;
+    for (const [name, c] of this.controllers) {
+      const v = this.pose.get(name);
+      if (this.values[name] !== v) { this.values[name] = v; c.updateDisplay(); }
+    }
+    this.syncing = false;
+  }
+
+  private filter() {
+    const q = this.search.value.trim().toLowerCase();
+    for (const [name, c] of this.controllers) c.show(!q || name.toLowerCase().includes(q));
+    for (const f of this.folders) {
+      const any = f.controllers.some((c) => c.domElement.dataset.target && !c._hidden);
+      f.show(any);
+      if (q && any) f.open();
+    }
+  }
+}

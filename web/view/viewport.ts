@@ -1,0 +1,106 @@
+/**
+ * The three.js view: renderer, camera with orbit controls, an environment plus key/fill/rim
+ * lights, and framing that fits any rig. Renders on demand (when something changed).
+ *
+ * @example
+ * const view = new Viewport(canvas);
+ * view.setRig(gltf.scene); view.requestRender();
+ */
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { RoomEnvironment } from 'three/examples/jsm/environments/RoomEnvironment.js';
+
+export class Viewport {
+  readonly renderer: THREE.WebGLRenderer;
+  readonly scene = new THREE.Scene();
+  readonly camera = new THREE.PerspectiveCamera(30, 1, 0.001, 100);
+  readonly controls: OrbitControls;
+  /** Holds the rig and applies the head pose on top of it. */
+  readonly head = new THREE.Group();
+  /** Overlay objects (pins) drawn on top of the rig. */
+  readonly overlay = new THREE.Group();
+  private rig: THREE.Object3D | null = null;
+  private pending = false;
+  private onFrame: (() => void)[] = [];
+  /** Size of the current rig's bounding sphere, for sizing manipulators. */
+  rigRadius = 1;
+
+  constructor(readonly canvas: HTMLCanvasElement) {
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(Math.min(2, window.devicePixelRatio));
+    this.renderer.toneMapping = THREE.ACESFilmicToneMapping;
+    this.renderer.outputColorSpace = THREE.SRGBColorSpace;
+    this.scene.background = new THREE.Color(0x24272e);
+    const pmrem = new THREE.PMREMGenerator(this.renderer);
+    this.scene.environment = pmrem.fromScene(new RoomEnvironment(), 0.04).texture;
+    this.scene.environmentIntensity = 0.55;
+    const key = new THREE.DirectionalLight(0xfff1e0, 2.2);
+    key.position.set(2, 3, 4);
+    const fill = new THREE.DirectionalLight(0xdde8ff, 0.7);
+    fill.position.set(-4, 1, 2);
+    const rim = new THREE.DirectionalLight(0xffffff, 1.4);
+    rim.position.set(0, 3, -4);
+    this.scene.add(key, fill, rim, this.head, this.overlay);
+    this.controls = new OrbitControls(this.camera, canvas);
+    this.controls.enableDamping = false;
+    this.controls.addEventListener('change', () => this.requestRender());
+    new ResizeObserver(() => this.resize()).observe(canvas.parentElement ?? canvas);
+    this.resize();
+  }
+
+  resize() {
+    const el = this.canvas.parentElement ?? this.canvas;
+    const w = Math.max(1, el.clientWidth), h = Math.max(1, el.clientHeight);
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+    this.requestRender();
+  }
+
+  /** Shows a rig (replacing the previous one) and frames it. */
+  setRig(root: THREE.Object3D) {
+    if (this.rig) this.head.remove(this.rig);
+    this.rig = root;
+    this.head.add(root);
+    this.frame();
+  }
+
+  /** Points the camera at the rig from the front, fitting its bounds. */
+  frame() {
+    if (!this.rig) return;
+    this.head.updateMatrixWorld(true);
+    const box = new THREE.Box3().setFromObject(this.rig, true);
+    const sphere = box.getBoundingSphere(new THREE.Sphere());
+    const r = sphere.radius || 1;
+    this.rigRadius = r;
+    const dist = r / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2)) * 1.05;
+    this.camera.near = dist / 100;
+    this.camera.far = dist * 100;
+    this.camera.position.copy(sphere.center).add(new THREE.Vector3(0, r * 0.05, dist));
+    this.camera.updateProjectionMatrix();
+    this.controls.target.copy(sphere.center);
+    this.controls.update();
+    this.requestRender();
+  }
+
+  /** Calls `fn` before every rendered frame. */
+  beforeRender(fn: () => void) {
+    this.onFrame.push(fn);
+  }
+
+  requestRender() {
+    if (this.pending) return;
+    this.pending = true;
+    requestAnimationFrame(() => {
+      this.pending = false;
+      for (const fn of this.onFrame) fn();
+      this.renderer.render(this.scene, this.camera);
+    });
+  }
+
+  /** Renders now (for tests and screenshots). */
+  renderNow() {
+    for (const fn of this.onFrame) fn();
+    this.renderer.render(this.scene, this.camera);
+  }
+}
