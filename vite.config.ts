@@ -1,5 +1,6 @@
 /// <reference types="vitest/config" />
 import { defineConfig } from 'vite';
+import { resolve } from 'node:path';
 
 // Cross-origin isolation (COOP/COEP) so SharedArrayBuffer and Wasm threads are available.
 const isolation = {
@@ -12,7 +13,13 @@ export default defineConfig({
   publicDir: '../public',
   server: { headers: isolation, port: 5173, strictPort: false, fs: { allow: ['..'] } },
   preview: { headers: isolation, port: 4173 },
-  build: { outDir: '../dist', emptyOutDir: true, target: 'es2022', chunkSizeWarningLimit: 2000 },
+  build: {
+    outDir: '../dist',
+    emptyOutDir: true,
+    target: 'es2022',
+    chunkSizeWarningLimit: 2000,
+    rollupOptions: { input: { studio: resolve(import.meta.dirname, 'web/index.html'), bench: resolve(import.meta.dirname, 'web/bench.html') } },
+  },
   test: {
     root: '.',
     include: ['tests/unit/**/*.test.ts'],

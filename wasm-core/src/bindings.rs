@@ -108,21 +108,29 @@ impl RigCore {
         }
     }
 
-    /// Clears the pins of the current drag problem.
-    pub fn clear_pins(&mut self) {
+    /// Sets the pins of the drag problem in one call: per pin, 3 vertex indices in `vertices` and
+    /// 13 floats in `data`: barycentric (3), target in rig space (3), plane flag (1: only the
+    /// miss along u, v counts; 0: hold in 3D), u (3), v (3).
+    pub fn set_pins(&mut self, vertices: &[u32], data: &[f32]) -> Result<(), JsError> {
+        let n = vertices.len() / 3;
+        if data.len() != n * 13 || vertices.len() != n * 3 {
+            return Err(JsError::new("set_pins: 3 vertex indices and 13 floats per pin"));
+        }
+        let nv = self.rig.vertex_count() as u32;
+        if vertices.iter().any(|&v| v >= nv) {
+            return Err(JsError::new("set_pins: vertex index out of range"));
+        }
         self.pins.clear();
-    }
-
-    /// Adds a pin: triangle vertices, barycentric weights, target (model space) and, for a
-    /// dragged pin, the view-plane axes u, v (pass `plane = false` for a pin that holds in 3D).
-    #[allow(clippy::too_many_arguments)]
-    pub fn add_pin(&mut self, v: &[u32], bary: &[f32], target: &[f32], plane: bool, u: &[f32], w: &[f32]) {
-        self.pins.push(Pin {
-            vertices: [v[0], v[1], v[2]],
-            bary: [bary[0], bary[1], bary[2]],
-            target: [target[0], target[1], target[2]],
-            plane: if plane { Some(([u[0], u[1], u[2]], [w[0], w[1], w[2]])) } else { None },
-        });
+        for k in 0..n {
+            let d = &data[k * 13..(k + 1) * 13];
+            self.pins.push(Pin {
+                vertices: [vertices[k * 3], vertices[k * 3 + 1], vertices[k * 3 + 2]],
+                bary: [d[0], d[1], d[2]],
+                target: [d[3], d[4], d[5]],
+                plane: if d[6] != 0.0 { Some(([d[7], d[8], d[9]], [d[10], d[11], d[12]])) } else { None },
+            });
+        }
+        Ok(())
     }
 
     /// Solves the drag problem for the current pins, updating the weights in place.

@@ -112,13 +112,7 @@ pub fn shape_vertex_delta(delta: &Delta, vertex: usize) -> [f32; 3] {
         Delta::Dense(d) => [d[vertex * 3], d[vertex * 3 + 1], d[vertex * 3 + 2]],
         Delta::Sparse { idx, xyz } => match idx.binary_search(&(vertex as u32)) {
             Ok(j) => [xyz[j * 3], xyz[j * 3 + 1], xyz[j * 3 + 2]],
-            Err(_) => {
-                // sparse indices from outside may be unsorted: fall back to a scan
-                match idx.iter().position(|&i| i as usize == vertex) {
-                    Some(j) => [xyz[j * 3], xyz[j * 3 + 1], xyz[j * 3 + 2]],
-                    None => [0.0; 3],
-                }
-            }
+            Err(_) => [0.0; 3],
         },
     }
 }

@@ -7,7 +7,7 @@
 //! hat-function coefficients c_j — the same coefficients three.js gets as `morphTargetInfluences`
 //! when each shape is one morph target.
 
-/// Delta storage of one shape: sparse (vertex indices + xyz) or dense (xyz for every vertex).
+/// Delta storage of one shape: sparse (ascending vertex indices + xyz) or dense (xyz for every vertex).
 #[derive(Clone, Debug)]
 pub enum Delta {
     Sparse { idx: Vec<u32>, xyz: Vec<f32> },
@@ -124,7 +124,23 @@ impl Rig {
                 }
                 Delta::Dense(d)
             } else {
-                Delta::Sparse { idx, xyz }
+                // sorted by vertex, duplicates summed: lookups can binary-search
+                let mut order: Vec<usize> = (0..idx.len()).collect();
+                order.sort_by_key(|&j| idx[j]);
+                let mut sidx: Vec<u32> = Vec::with_capacity(idx.len());
+                let mut sxyz: Vec<f32> = Vec::with_capacity(xyz.len());
+                for j in order {
+                    if sidx.last() == Some(&idx[j]) {
+                        let b = sxyz.len() - 3;
+                        for a in 0..3 {
+                            sxyz[b + a] += xyz[j * 3 + a];
+                        }
+                    } else {
+                        sidx.push(idx[j]);
+                        sxyz.extend_from_slice(&xyz[j * 3..j * 3 + 3]);
+                    }
+                }
+                Delta::Sparse { idx: sidx, xyz: sxyz }
             };
             out.push(Shape { knot, delta });
         }

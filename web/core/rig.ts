@@ -24,8 +24,6 @@ export interface CorePin {
   plane?: { u: [number, number, number]; v: [number, number, number] };
 }
 
-const EMPTY = new Float32Array(3);
-
 /**
  * A rig in the Wasm core: neutral + sparse delta targets with in-betweens (survey Eq 2.3), evaluated
  * by Eq 2.4 into a heap view; direct manipulation solves on the same weights.
@@ -107,13 +105,24 @@ export class CoreRig {
    * with the smallest change from the anchor. Returns the solver status bits.
    */
   drag(pins: CorePin[], options: { anchor?: number; l2?: number } = {}): number {
-    this.raw.clear_pins();
-    for (const p of pins) {
-      this.raw.add_pin(Uint32Array.from(p.vertices), Float32Array.from(p.bary), Float32Array.from(p.target), !!p.plane,
-        p.plane ? Float32Array.from(p.plane.u) : EMPTY, p.plane ? Float32Array.from(p.plane.v) : EMPTY);
+    if (this.pinVerts.length !== pins.length * 3) {
+      this.pinVerts = new Uint32Array(pins.length * 3);
+      this.pinData = new Float32Array(pins.length * 13);
     }
+    pins.forEach((p, k) => {
+      this.pinVerts.set(p.vertices, k * 3);
+      const d = this.pinData;
+      const o = k * 13;
+      d.set(p.bary, o);
+      d.set(p.target, o + 3);
+      d[o + 6] = p.plane ? 1 : 0;
+      if (p.plane) { d.set(p.plane.u, o + 7); d.set(p.plane.v, o + 10); }
+    });
+    this.raw.set_pins(this.pinVerts, this.pinData);
     return this.raw.drag(options.anchor ?? 1e-5, options.l2 ?? 1e-7);
   }
+  private pinVerts = new Uint32Array(0);
+  private pinData = new Float32Array(0);
   /** [objective, iterations, status] of the last drag solve. */
   get lastSolve(): Float64Array { return this.info.get(); }
 

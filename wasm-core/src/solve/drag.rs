@@ -9,7 +9,7 @@
 //! exact when no target has in-betweens).
 
 use super::{SolveInfo, Solver};
-use crate::eval::{evaluate_vertex, shape_vertex_delta};
+use crate::eval::shape_vertex_delta;
 use crate::rig::{shape_coefficient_slopes, Rig};
 
 /// A point on the surface and where it should go.
@@ -53,6 +53,11 @@ pub struct DragSolver {
     w_new: Vec<f32>,
     /// 1 / the rig's size: residuals and Jacobians are scaled by it.
     inv_scale: f64,
+    /// Per pin: its neutral point, then its delta for every shape (3 + 3·S values), cached while
+    /// the pins stay the same surface points (only their targets move during a drag).
+    basis: Vec<f64>,
+    basis_key: Vec<([u32; 3], [u32; 3])>,
+    first_shape: Vec<usize>,
 }
 
 impl DragSolver {
@@ -73,17 +78,63 @@ impl DragSolver {
         }
         let size = (0..3).map(|a| 0.5 * (hi[a] - lo[a]) as f64).fold(0.0, f64::max);
         let inv_scale = if size > 0.0 && size.is_finite() { 1.0 / size } else { 1.0 };
-        DragSolver { inv_scale, solver, a: Vec::new(), b: Vec::new(), coeffs: vec![0.0; rig.shape_count()], slopes: vec![0.0; 16], jac: vec![0.0; 3 * n], w_old: Vec::with_capacity(n), w_new: Vec::with_capacity(n) }
+        let mut first_shape = Vec::with_capacity(n + 1);
+        let mut acc = 0;
+        for t in &rig.targets {
+            first_shape.push(acc);
+            acc += t.shapes.len();
+        }
+        first_shape.push(acc);
+        DragSolver { inv_scale, solver, a: Vec::new(), b: Vec::new(), coeffs: vec![0.0; rig.shape_count()], slopes: vec![0.0; 16], jac: vec![0.0; 3 * n], w_old: Vec::with_capacity(n), w_new: Vec::with_capacity(n), basis: Vec::new(), basis_key: Vec::new(), first_shape }
     }
 
-    /// Position of a pinned point at shape coefficients `coeffs`.
-    fn point(rig: &Rig, coeffs: &[f32], pin: &Pin) -> [f64; 3] {
-        let mut p = [0.0f64; 3];
-        for c in 0..3 {
-            let mut v = [0.0f32; 3];
-            evaluate_vertex(rig, coeffs, pin.vertices[c] as usize, &mut v);
-            for a in 0..3 {
-                p[a] += pin.bary[c] as f64 * v[a] as f64;
+    /// Caches each pin's neutral point and per-shape deltas (unless the pins are the cached ones).
+    fn prepare(&mut self, rig: &Rig, pins: &[Pin]) {
+        let same = self.basis_key.len() == pins.len()
+            && pins.iter().zip(&self.basis_key).all(|(p, k)| p.vertices == k.0 && p.bary.map(f32::to_bits) == k.1);
+        if same {
+            return;
+        }
+        let ns = rig.shape_count();
+        let stride = 3 + 3 * ns;
+        self.basis.clear();
+        self.basis.resize(pins.len() * stride, 0.0);
+        self.basis_key.clear();
+        for (pi, pin) in pins.iter().enumerate() {
+            self.basis_key.push((pin.vertices, pin.bary.map(f32::to_bits)));
+            let b = &mut self.basis[pi * stride..(pi + 1) * stride];
+            for c in 0..3 {
+                let v = pin.vertices[c] as usize;
+                let f = pin.bary[c] as f64;
+                for a in 0..3 {
+                    b[a] += f * rig.neutral[v * 3 + a] as f64;
+                }
+                let mut s = 0;
+                for t in &rig.targets {
+                    for shape in &t.shapes {
+                        let d = shape_vertex_delta(&shape.delta, v);
+                        for a in 0..3 {
+                            b[3 + s * 3 + a] += f * d[a] as f64;
+                        }
+                        s += 1;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Position of pin `pi` at the current shape coefficients.
+    #[inline]
+    fn point(&self, pi: usize) -> [f64; 3] {
+        let stride = 3 + 3 * self.coeffs.len();
+        let b = &self.basis[pi * stride..(pi + 1) * stride];
+        let mut p = [b[0], b[1], b[2]];
+        for (s, &c) in self.coeffs.iter().enumerate() {
+            if c != 0.0 {
+                let c = c as f64;
+                p[0] += c * b[3 + s * 3];
+                p[1] += c * b[4 + s * 3];
+                p[2] += c * b[5 + s * 3];
             }
         }
         p
@@ -93,8 +144,8 @@ impl DragSolver {
     fn energy(&mut self, rig: &Rig, pins: &[Pin], w0: &[f32], w: &[f32], opt: &DragOptions) -> f64 {
         rig.coefficients(w, &mut self.coeffs);
         let mut e = 0.0;
-        for pin in pins {
-            let p = Self::point(rig, &self.coeffs, pin);
+        for (pi, pin) in pins.iter().enumerate() {
+            let p = self.point(pi);
             let r = [p[0] - pin.target[0] as f64, p[1] - pin.target[1] as f64, p[2] - pin.target[2] as f64];
             e += match pin.plane {
                 Some((u, v)) => {
@@ -132,6 +183,7 @@ impl DragSolver {
             self.solver.l2[k] = opt.l2;
             self.solver.w0[k] = w0[k] as f64;
         }
+        self.prepare(rig, pins);
         let mut info = SolveInfo::default();
         for _step in 0..opt.steps.max(1) {
             rig.coefficients(w, &mut self.coeffs);
@@ -140,31 +192,31 @@ impl DragSolver {
             self.b.clear();
             self.b.resize(rows, 0.0);
             let mut row = 0;
-            for pin in pins {
-                // Jacobian of the pinned point: 3 × n
-                for v in self.jac.iter_mut() {
-                    *v = 0.0;
-                }
+            let stride = 3 + 3 * self.coeffs.len();
+            for (pi, pin) in pins.iter().enumerate() {
+                // Jacobian of the pinned point: 3 × n, from the cached per-shape deltas
                 for (k, t) in rig.targets.iter().enumerate() {
                     let ns = t.shapes.len();
                     if self.slopes.len() < ns {
                         self.slopes.resize(ns, 0.0);
                     }
                     shape_coefficient_slopes(&t.shapes, w[k], &mut self.slopes[..ns]);
-                    for (j, shape) in t.shapes.iter().enumerate() {
-                        let sl = self.slopes[j];
+                    let (mut jx, mut jy, mut jz) = (0.0, 0.0, 0.0);
+                    let b = &self.basis[pi * stride..(pi + 1) * stride];
+                    for j in 0..ns {
+                        let sl = self.slopes[j] as f64;
                         if sl != 0.0 {
-                            for c in 0..3 {
-                                let d = shape_vertex_delta(&shape.delta, pin.vertices[c] as usize);
-                                let f = (sl * pin.bary[c]) as f64;
-                                for a in 0..3 {
-                                    self.jac[a * n + k] += f * d[a] as f64;
-                                }
-                            }
+                            let s = self.first_shape[k] + j;
+                            jx += sl * b[3 + s * 3];
+                            jy += sl * b[4 + s * 3];
+                            jz += sl * b[5 + s * 3];
                         }
                     }
+                    self.jac[k] = jx;
+                    self.jac[n + k] = jy;
+                    self.jac[2 * n + k] = jz;
                 }
-                let p = Self::point(rig, &self.coeffs, pin);
+                let p = self.point(pi);
                 let r = [pin.target[0] as f64 - p[0], pin.target[1] as f64 - p[1], pin.target[2] as f64 - p[2]];
                 let axes: [[f64; 3]; 3];
                 let na = match pin.plane {

@@ -1,0 +1,38 @@
+// npm run bench: every benchmark, one line per figure: `BENCH <id> <value> <unit>`.
+// Browser figures run in headless Debian Chromium against `vite preview` of a fresh build; native
+// figures come from `cargo bench`. Baselines are measured in the same run; quote medians and ratios.
+import { execFileSync, spawnSync } from 'node:child_process';
+import { join, dirname } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { chromium } from 'playwright-core';
+import { startPreview } from '../e2e/server.mjs';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+const only = process.argv[2] ?? 'all';
+execFileSync('bash', ['tools/setup.sh'], { cwd: root, stdio: ['ignore', 'ignore', 'inherit'] });
+execFileSync(process.execPath, ['tools/build.mjs'], { cwd: root, stdio: ['ignore', 'ignore', 'inherit'] });
+execFileSync(process.execPath, [join(root, 'node_modules/vite/bin/vite.js'), 'build', '--config', 'vite.config.ts', '--logLevel', 'warn'], { cwd: root, stdio: 'inherit' });
+
+if (only === 'all' || only === 'native') {
+  const r = spawnSync('cargo', ['bench', '--quiet', '--manifest-path', 'wasm-core/Cargo.toml', '--bench', 'solve'], { cwd: root, encoding: 'utf8' });
+  process.stdout.write(r.stdout.split('\n').filter((l) => l.startsWith('BENCH')).join('\n') + '\n');
+  if (r.status !== 0) { process.stderr.write(r.stderr); process.exitCode = 1; }
+}
+
+if (only === 'all' || only === 'browser') {
+  const server = await startPreview(root);
+  const ctx = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'blendface-bench-')), { executablePath: '/usr/bin/chromium', headless: true, args: ['--no-sandbox'] });
+  try {
+    const page = ctx.pages()[0] ?? (await ctx.newPage());
+    await page.goto(`${server.url}bench.html?suite=all`);
+    await page.waitForFunction(() => window.benchResults || window.benchError, null, { timeout: 300_000 });
+    const err = await page.evaluate(() => window.benchError);
+    if (err) throw new Error(err);
+    for (const [id, v, unit] of await page.evaluate(() => window.benchResults)) console.log(`BENCH ${id} ${Number(v.toPrecision(4))} ${unit}`);
+  } finally {
+    await ctx.close();
+    server.stop();
+  }
+}
