@@ -29,7 +29,8 @@ function showStatus(extra = '') {
   if (!model) return;
   status.textContent = `${model.label}: ${model.targets.length} targets, ${model.core.shapeCount} shapes, ${model.core.vertexCount} vertices${extra ? ' · ' + extra : ''}`;
 }
-pins.onSolve = (st, miss) => showStatus(`drag solve: miss ${(miss * 1000).toFixed(2)} mm (rig units ×1000)${st ? `, status ${st}` : ''}`);
+// glTF rigs are in metres: report the dragged pin's in-plane miss in millimetres
+pins.onSolve = (st, miss) => showStatus(`dragged pin is ${(miss * 1000).toFixed(2)} mm from the pointer${st ? ` (solver status ${st})` : ''}`);
 
 pose.on(() => {
   if (model) model.apply(pose.weights);

@@ -29,8 +29,12 @@ const canonical = new Map<string, ArkitName>(ARKIT_NAMES.map((n) => [n.toLowerCa
 export function matchArkitName(name: string): ArkitName | null {
   // drop namespaces / prefixes such as "blendShape1." or "Face_Geo:" and surrounding spaces
   let s = name.trim().replace(/^.*[.:|]/, '');
-  s = s.replace(/[_\s-]?(L|Left)$/i, (m) => (/^[_\s-]?l(eft)?$/i.test(m) ? 'Left' : m));
-  s = s.replace(/[_\s-]?(R|Right)$/i, (m) => (/^[_\s-]?r(ight)?$/i.test(m) ? 'Right' : m));
+  // side suffixes: "_L", "-R", " left", or a bare capital after a lowercase letter ("eyeBlinkL")
+  s = s.replace(/(?:[_\s-]([LR])|(?<=[a-z])([LR])|[_\s-]?(left|right))$/i, (m, sep: string, bare: string, word: string) => {
+    if (bare && !/^[LR]$/.test(bare)) return m; // a lowercase l/r ending a word is just a letter
+    const side = (sep ?? bare ?? word)[0].toUpperCase();
+    return side === 'L' ? 'Left' : 'Right';
+  });
   s = s.replace(/[_\s-]/g, '');
   return canonical.get(s.toLowerCase()) ?? null;
 }

@@ -18,6 +18,7 @@ export class SlidersPanel {
   private controllers = new Map<string, Controller>();
   private folders: GUI[] = [];
   private search: HTMLInputElement;
+  private activeOnly: HTMLInputElement;
   private syncing = false;
 
   constructor(private container: HTMLElement, private pose: Pose, private history: History) {
@@ -32,7 +33,14 @@ export class SlidersPanel {
     resetAll.textContent = 'Reset all';
     resetAll.className = 'reset-all';
     resetAll.addEventListener('click', () => this.reset(this.pose.names));
-    head.append(this.search, resetAll);
+    const activeLabel = document.createElement('label');
+    activeLabel.className = 'active-only';
+    activeLabel.title = 'Show only targets whose weight is not zero';
+    this.activeOnly = document.createElement('input');
+    this.activeOnly.type = 'checkbox';
+    this.activeOnly.addEventListener('change', () => this.filter());
+    activeLabel.append(this.activeOnly, ' active');
+    head.append(this.search, activeLabel, resetAll);
     container.append(head);
     this.gui = new GUI({ container, title: 'Targets', width: 320 });
     pose.on((source) => { if (source !== 'slider') this.sync(); });
@@ -91,16 +99,18 @@ export class SlidersPanel {
       const v = this.pose.get(name);
       if (this.values[name] !== v) { this.values[name] = v; c.updateDisplay(); }
     }
+    if (this.activeOnly.checked) this.filter();
     this.syncing = false;
   }
 
   private filter() {
     const q = this.search.value.trim().toLowerCase();
-    for (const [name, c] of this.controllers) c.show(!q || name.toLowerCase().includes(q));
+    const active = this.activeOnly.checked;
+    for (const [name, c] of this.controllers) c.show((!q || name.toLowerCase().includes(q)) && (!active || this.pose.get(name) !== 0));
     for (const f of this.folders) {
       const any = f.controllers.some((c) => c.domElement.dataset.target && !c._hidden);
       f.show(any);
-      if (q && any) f.open();
+      if ((q || active) && any) f.open();
     }
   }
 }
