@@ -18,6 +18,11 @@ import { LoadingManager } from 'three';
 
 export class RigFileError extends Error {}
 
+/** The bytes a rig came from, kept so exports can rewrite the same file with animations added. */
+export type RigSource =
+  | { kind: 'glb'; bytes: Uint8Array }
+  | { kind: 'gltf'; json: string; resources: Record<string, Uint8Array> };
+
 const LIBS = `${import.meta.env?.BASE_URL ?? '/'}generated/libs/`;
 let draco: DRACOLoader | null = null;
 let ktx2: KTX2Loader | null = null;
@@ -48,7 +53,7 @@ export function checkGlbHeader(name: string, bytes: ArrayBuffer) {
 const baseName = (p: string) => decodeURIComponent(p.split(/[\\/]/).pop() ?? p);
 
 /** Loads a rig from user-picked files (one .glb, or one .gltf plus the files it references). */
-export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRenderer): Promise<{ gltf: GLTF; label: string }> {
+export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRenderer): Promise<{ gltf: GLTF; label: string; source: RigSource }> {
   const main = files.find((f) => /\.glb$/i.test(f.name)) ?? files.find((f) => /\.gltf$/i.test(f.name));
   if (!main) {
     const names = files.map((f) => f.name).join(', ') || 'nothing';
@@ -80,14 +85,21 @@ export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRendere
   });
   try {
     const gltf = await parse(makeLoader(manager, renderer), bytes, main.name);
-    return { gltf, label: main.name };
+    let source: RigSource;
+    if (/\.glb$/i.test(main.name)) source = { kind: 'glb', bytes: new Uint8Array(bytes) };
+    else {
+      const resources: Record<string, Uint8Array> = {};
+      for (const f of files) if (f !== main) resources[f.name] = new Uint8Array(await f.arrayBuffer());
+      source = { kind: 'gltf', json: new TextDecoder().decode(bytes), resources };
+    }
+    return { gltf, label: main.name, source };
   } finally {
     for (const u of urls.values()) URL.revokeObjectURL(u);
   }
 }
 
 /** Loads a rig from a URL on our own origin. */
-export async function loadGltfUrl(url: string, renderer?: THREE.WebGLRenderer): Promise<{ gltf: GLTF; label: string }> {
+export async function loadGltfUrl(url: string, renderer?: THREE.WebGLRenderer): Promise<{ gltf: GLTF; label: string; source: RigSource }> {
   const res = await fetch(url);
   if (!res.ok) throw new RigFileError(`Could not fetch ${url}: HTTP ${res.status}`);
   const bytes = await res.arrayBuffer();
@@ -96,7 +108,8 @@ export async function loadGltfUrl(url: string, renderer?: THREE.WebGLRenderer): 
   const base = url.slice(0, url.lastIndexOf('/') + 1);
   const loader = makeLoader(new LoadingManager(), renderer);
   loader.setPath(base);
-  return { gltf: await parse(loader, bytes, label, base), label };
+  if (!/\.glb$/i.test(url)) throw new RigFileError('loadGltfUrl takes .glb files');
+  return { gltf: await parse(loader, bytes, label, base), label, source: { kind: 'glb', bytes: new Uint8Array(bytes) } };
 }
 
 function parse(loader: GLTFLoader, bytes: ArrayBuffer, name: string, base = ''): Promise<GLTF> {

@@ -184,7 +184,7 @@ function solveSmall(A: Float64Array, B: Float64Array, m: number, n: number): boo
 function tryRemoveKey(times: Float64Array, w: Float32Array, n: number, keys: KeySet, i: number, tol: number): boolean {
   const K = keys.times.length;
   const a = Math.max(0, i - 2), b = Math.min(K - 1, i + 2);
-  const order = [];
+  const order: number[] = [];
   for (let j = a; j <= b; j++) if (j !== i) order.push(j);
   const free = order.filter((j) => j !== a && j !== b);
   const m = free.length * 2;

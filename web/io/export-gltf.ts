@@ -1,0 +1,194 @@
+/**
+ * Exports takes as glTF morph-target animations, written with glTF-Transform onto the rig's own
+ * file: each take becomes an animation with a `weights` channel on every node that uses a morph
+ * mesh (one sampler holds all of a mesh's weights), LINEAR or CUBICSPLINE, input times from 0 and
+ * strictly increasing, and — when the take moved the head — rotation/translation channels on the
+ * rig's head node. Targets are matched by name (ARKit spellings too), so a take exports onto any
+ * rig; in-betweens (`name@knot`) get their hat-function coefficients. Existing animations and
+ * `mesh.extras.targetNames` are kept.
+ *
+ * @example
+ * const bytes = await exportTakes(model.source, [take], { format: 'glb', interpolation: 'LINEAR' });
+ */
+import { Document, Format, WebIO, type Animation, type Mesh, type Node, type PlatformIO } from '@gltf-transform/core';
+import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
+import { unpartition } from '@gltf-transform/functions';
+import { MeshoptDecoder, MeshoptEncoder } from 'meshoptimizer';
+import { parseShapeName } from '../rig/rig-model';
+import { shapeCoefficients } from '../rig/inbetweens';
+import { evalKeys } from '../record/reduce-keys';
+import { mapColumns, type Take } from '../record/take';
+import type { RigSource } from './load-gltf';
+
+export interface ExportOptions {
+  /** 'glb' (default) or 'gltf' (one self-contained .gltf with embedded buffers). */
+  format?: 'glb' | 'gltf';
+  /** 'LINEAR' (default): one key per recorded frame. 'CUBICSPLINE': the take's reduced keys if it has them, else every frame with Catmull-Rom tangents. */
+  interpolation?: 'LINEAR' | 'CUBICSPLINE';
+  /** The IO to use (default: a WebIO with every extension; pass a NodeIO in Node). */
+  io?: PlatformIO;
+}
+
+export class ExportError extends Error {}
+
+async function makeIO(io?: PlatformIO): Promise<PlatformIO> {
+  if (io) return io;
+  await Promise.all([MeshoptDecoder.ready, MeshoptEncoder.ready]);
+  return new WebIO().registerExtensions(ALL_EXTENSIONS).registerDependencies({ 'meshopt.decoder': MeshoptDecoder, 'meshopt.encoder': MeshoptEncoder });
+}
+
+/** Reads the rig's own file into a glTF-Transform document. */
+export async function readRigDocument(source: RigSource, io?: PlatformIO): Promise<Document> {
+  const pio = await makeIO(io);
+  if (source.kind === 'glb') return pio.readBinary(source.bytes);
+  const json = JSON.parse(source.json);
+  const resources: Record<string, Uint8Array<ArrayBuffer>> = {};
+  const base = (u: string) => decodeURIComponent(u.split(/[\\/]/).pop() ?? u);
+  for (const item of [...(json.buffers ?? []), ...(json.images ?? [])]) {
+    if (!item.uri || item.uri.startsWith('data:')) continue;
+    const data = source.resources[base(item.uri)];
+    if (!data) throw new ExportError(`the rig's file "${base(item.uri)}" is missing`);
+    resources[item.uri] = data as Uint8Array<ArrayBuffer>;
+  }
+  return pio.readJSON({ json, resources });
+}
+
+const meshTargetNames = (mesh: Mesh): string[] => {
+  const count = Math.max(0, ...mesh.listPrimitives().map((p) => p.listTargets().length));
+  const names = (mesh.getExtras() as { targetNames?: string[] }).targetNames;
+  return Array.from({ length: count }, (_, i) => names?.[i] ?? `target ${i}`);
+};
+
+/** The node that carries the head pose: the top-most node above every morph-mesh node. */
+function headNode(doc: Document, meshNodes: Node[]): Node | null {
+  if (!meshNodes.length) return null;
+  const chain = (n: Node) => { const c: Node[] = []; let p: Node | null = n; while (p) { c.unshift(p); p = p.getParentNode(); } return c; };
+  const chains = meshNodes.map(chain);
+  let common: Node | null = null;
+  for (let d = 0; chains.every((c) => c[d] && c[d] === chains[0][d]); d++) common = chains[0][d];
+  return common ?? chains[0][0];
+}
+
+function quatMul(a: ArrayLike<number>, b: ArrayLike<number>, out: Float32Array, o: number) {
+  const [ax, ay, az, aw] = [a[0], a[1], a[2], a[3]], [bx, by, bz, bw] = [b[0], b[1], b[2], b[3]];
+  out[o] = aw * bx + ax * bw + ay * bz - az * by;
+  out[o + 1] = aw * by - ax * bz + ay * bw + az * bx;
+  out[o + 2] = aw * bz + ax * by - ay * bx + az * bw;
+  out[o + 3] = aw * bw - ax * bx - ay * by - az * bz;
+}
+
+/** Adds one animation per take to `doc`. */
+export function addTakeAnimations(doc: Document, takes: Take[], interpolation: 'LINEAR' | 'CUBICSPLINE' = 'LINEAR'): Animation[] {
+  const root = doc.getRoot();
+  const buffer = root.listBuffers().at(-1) ?? doc.createBuffer();
+  const morphMeshes = root.listMeshes().filter((m) => m.listPrimitives().some((p) => p.listTargets().length));
+  if (!morphMeshes.length) throw new ExportError('the rig has no morph targets to animate');
+  const nodesOf = (m: Mesh) => root.listNodes().filter((n) => n.getMesh() === m);
+  const meshNodes = morphMeshes.flatMap(nodesOf);
+  const head = headNode(doc, meshNodes);
+  const out: Animation[] = [];
+  for (const take of takes) {
+    const F = take.times.length;
+    if (F < 1) throw new ExportError(`take "${take.name}" has no frames`);
+    for (let i = 1; i < F; i++) if (!(take.times[i] > take.times[i - 1])) throw new ExportError(`take "${take.name}": times must increase (frame ${i})`);
+    const anim = doc.createAnimation(take.name);
+    const nT = take.names.length;
+    const keyed = interpolation === 'CUBICSPLINE' && take.keys && take.keys.times.length >= 2 ? take.keys : null;
+    const times = keyed ? keyed.times : take.times;
+    const K = times.length;
+    const input = doc.createAccessor(`${take.name} time`).setType('SCALAR').setArray(Float32Array.from(times, (t) => t - times[0])).setBuffer(buffer);
+    for (const mesh of morphMeshes) {
+      const shapes = meshTargetNames(mesh).map(parseShapeName);
+      // rig targets of this mesh (name → knots) and the take column for each
+      const targets: { name: string; knots: number[]; shapeIdx: number[] }[] = [];
+      shapes.forEach(([name, knot], i) => {
+        let t = targets.find((x) => x.name === name);
+        if (!t) targets.push((t = { name, knots: [], shapeIdx: [] }));
+        t.knots.push(knot);
+        t.shapeIdx.push(i);
+      });
+      for (const t of targets) {
+        const order = t.knots.map((_, i) => i).sort((a, b) => t.knots[a] - t.knots[b]);
+        t.knots = order.map((i) => t.knots[i]);
+        t.shapeIdx = order.map((i) => t.shapeIdx[i]);
+      }
+      const cols = mapColumns(take.names, targets.map((t) => t.name));
+      const S = shapes.length;
+      const weightAt = (f: number, c: number) => (keyed ? keyed.values[f * nT + c] : take.weights[f * nT + c]);
+      const slopeAt = (f: number, c: number) => {
+        if (keyed) return [keyed.inTangents[f * nT + c], keyed.outTangents[f * nT + c]];
+        const a = Math.max(0, f - 1), b = Math.min(K - 1, f + 1);
+        const s = b > a ? (take.weights[b * nT + c] - take.weights[a * nT + c]) / (take.times[b] - take.times[a]) : 0;
+        return [s, s];
+      };
+      const cubic = interpolation === 'CUBICSPLINE';
+      const values = new Float32Array(K * S * (cubic ? 3 : 1));
+      const coeff = new Float32Array(8), coeffUp = new Float32Array(8);
+      for (let f = 0; f < K; f++) {
+        const base = f * S * (cubic ? 3 : 1);
+        targets.forEach((t, ti) => {
+          const c = cols[ti];
+          if (c < 0) return;
+          const w = weightAt(f, c);
+          if (t.knots.length === 1 && t.knots[0] === 1) {
+            const j = t.shapeIdx[0];
+            if (cubic) { const [tin, tout] = slopeAt(f, c); values[base + j] = tin; values[base + S + j] = w; values[base + 2 * S + j] = tout; }
+            else values[base + j] = w;
+            return;
+          }
+          shapeCoefficients(t.knots, w, coeff);
+          if (cubic) shapeCoefficients(t.knots, w + 1e-4, coeffUp);
+          t.shapeIdx.forEach((j, q) => {
+            if (!cubic) { values[base + j] = coeff[q]; return; }
+            const d = (coeffUp[q] - coeff[q]) / 1e-4; // chain rule through the hat function
+            const [tin, tout] = slopeAt(f, c);
+            values[base + j] = tin * d; values[base + S + j] = coeff[q]; values[base + 2 * S + j] = tout * d;
+          });
+        });
+      }
+      const output = doc.createAccessor(`${take.name} ${mesh.getName()} weights`).setType('SCALAR').setArray(values).setBuffer(buffer);
+      const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation(interpolation);
+      anim.addSampler(sampler);
+      for (const node of nodesOf(mesh)) anim.addChannel(doc.createAnimationChannel().setTargetNode(node).setTargetPath('weights').setSampler(sampler));
+    }
+    // head pose, when the take has any: rotation and translation channels on the head node
+    const rotates = take.rotation.some((v, i) => (i % 4 === 3 ? Math.abs(v - 1) > 1e-6 : Math.abs(v) > 1e-6));
+    const translates = take.translation.some((v) => Math.abs(v) > 1e-9);
+    if (head && (rotates || translates)) {
+      const rest = head.getRotation(), t0 = head.getTranslation();
+      const frames = take.times.length;
+      const hin = keyed ? doc.createAccessor(`${take.name} head time`).setType('SCALAR').setArray(Float32Array.from(take.times)).setBuffer(buffer) : input;
+      const rot = new Float32Array(frames * 4), pos = new Float32Array(frames * 3);
+      for (let f = 0; f < frames; f++) {
+        quatMul(take.rotation.subarray(f * 4, f * 4 + 4), rest, rot, f * 4);
+        for (let a = 0; a < 3; a++) pos[f * 3 + a] = t0[a] + take.translation[f * 3 + a];
+      }
+      const channels = [...(rotates ? [['rotation', rot, 'VEC4'] as const] : []), ...(translates ? [['translation', pos, 'VEC3'] as const] : [])];
+      for (const [path, arr, type] of channels) {
+        const acc = doc.createAccessor(`${take.name} head ${path}`).setType(type).setArray(arr).setBuffer(buffer);
+        const sampler = doc.createAnimationSampler().setInput(hin).setOutput(acc).setInterpolation('LINEAR');
+        anim.addSampler(sampler);
+        anim.addChannel(doc.createAnimationChannel().setTargetNode(head).setTargetPath(path).setSampler(sampler));
+      }
+    }
+    out.push(anim);
+  }
+  return out;
+}
+
+/** The whole export path: the rig's file + the takes → GLB bytes or .gltf text. */
+export async function exportTakes(source: RigSource, takes: Take[], options: ExportOptions = {}): Promise<Uint8Array | string> {
+  const io = await makeIO(options.io);
+  const doc = await readRigDocument(source, io);
+  addTakeAnimations(doc, takes, options.interpolation ?? 'LINEAR');
+  doc.getRoot().getAsset().generator = 'Blendface';
+  if ((options.format ?? 'glb') === 'glb') {
+    await doc.transform(unpartition()); // a GLB holds one buffer (SimpleMorph, for one, has two)
+    return io.writeBinary(doc);
+  }
+  const { json, resources } = await io.writeJSON(doc, { format: Format.GLTF });
+  const toBase64 = (u: Uint8Array) => { let s = ''; for (let i = 0; i < u.length; i += 0x8000) s += String.fromCharCode(...u.subarray(i, i + 0x8000)); return btoa(s); };
+  for (const b of json.buffers ?? []) if (b.uri && resources[b.uri]) b.uri = `data:application/octet-stream;base64,${toBase64(resources[b.uri])}`;
+  for (const img of json.images ?? []) if (img.uri && resources[img.uri]) img.uri = `data:${img.mimeType ?? 'image/png'};base64,${toBase64(resources[img.uri])}`;
+  return JSON.stringify(json);
+}
