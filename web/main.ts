@@ -2,7 +2,17 @@
  * Wires the studio together and nothing else: core, pose, view, panels, file loading.
  */
 import { initCore } from './core';
-import { loadGltfFiles, loadGltfUrl, RigFileError } from './io/load-gltf';
+import { loadGltfFiles, loadGltfUrl, RigFileError, type RigSource } from './io/load-gltf';
+import { TakeStore } from './io/take-store';
+import { CsvError, parseLiveLinkCsv, writeLiveLinkCsv } from './io/llf-csv';
+import { exportTakes } from './io/export-gltf';
+import { Recorder } from './record/recorder';
+import { Player } from './record/player';
+import { reduceKeys, maxKeyError, bakeKeys } from './record/reduce-keys';
+import { duration, type Take } from './record/take';
+import { TakeLibrary } from './state/takes';
+import { TakesPanel } from './ui/takes-panel';
+import { Timeline } from './ui/timeline';
 import { RigModel } from './rig/rig-model';
 import { Pose } from './state/pose';
 import { History } from './state/history';
@@ -22,6 +32,7 @@ const history = new History();
 const view = new Viewport($<HTMLCanvasElement>('canvas'));
 const sliders = new SlidersPanel($('panel'), pose, history);
 let model: RigModel | null = null;
+let source: RigSource | null = null;
 const pins = new PinTool(view, () => model, pose, history);
 const status = $('status');
 
@@ -39,7 +50,7 @@ pose.on(() => {
 });
 
 /** Makes a loaded glTF the current rig; on failure the previous rig stays and the user is told why. */
-function useRig(gltf: GLTF, label: string): boolean {
+function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
   let next: RigModel;
   try {
     next = RigModel.fromObject(gltf.scene, label);
@@ -50,6 +61,7 @@ function useRig(gltf: GLTF, label: string): boolean {
   pins.clear();
   model?.dispose();
   model = next;
+  source = from;
   view.setRig(gltf.scene);
   const initial = model.initialWeights();
   pose.reset(model.targets);
@@ -57,14 +69,15 @@ function useRig(gltf: GLTF, label: string): boolean {
   history.clear();
   sliders.rebuild();
   $('rig-label').textContent = label;
+  player.remap();
   showStatus();
   return true;
 }
 
 async function openFiles(files: File[]) {
   try {
-    const { gltf, label } = await loadGltfFiles(files, view.renderer);
-    if (useRig(gltf, label)) messages.clear();
+    const { gltf, label, source: from } = await loadGltfFiles(files, view.renderer);
+    if (useRig(gltf, label, from)) messages.clear();
   } catch (e) {
     const why = e instanceof RigFileError ? e.message : `Could not open the files: ${(e as Error).message}`;
     messages.error(`${why}${model ? ` "${model.label}" is still loaded.` : ''}`);
@@ -106,20 +119,157 @@ window.addEventListener('drop', (e) => {
   e.preventDefault();
   drop.hidden = true;
   const files = [...(e.dataTransfer?.files ?? [])];
-  if (files.length) openFiles(files);
+  const csv = files.filter((f) => /\.csv$/i.test(f.name));
+  if (csv.length) importCsv(csv);
+  const rest = files.filter((f) => !/\.csv$/i.test(f.name));
+  if (rest.length) openFiles(rest);
+});
+
+// --- takes: record, play, list, timeline, CSV and glTF in/out
+const recorder = new Recorder(pose);
+const player = new Player(pose);
+const library = new TakeLibrary();
+library.onError = (m) => messages.error(m);
+let store: TakeStore | null = null;
+
+function download(name: string, data: Uint8Array | string, type: string) {
+  const url = URL.createObjectURL(new Blob([data as BlobPart], { type }));
+  const a = Object.assign(document.createElement('a'), { href: url, download: name });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+}
+const safeName = (s: string) => s.replace(/[^\w.-]+/g, '_') || 'take';
+
+function toggleRecord() {
+  if (recorder.recording) {
+    const take = recorder.stop(library.nextName());
+    if (!take) { messages.info('Nothing recorded: the take was shorter than two frames.'); return; }
+    library.add(take, false);
+    store?.finishRecording(take).catch((e) => messages.error(`The take is kept in this session but could not be saved: ${(e as Error).message}`));
+    messages.info(`Recorded "${take.name}": ${duration(take).toFixed(2)} s, ${take.times.length} frames.`);
+  } else {
+    recorder.start();
+    const tick = () => { panel.setState(recorder.recording, player.playing, recorder.elapsed); if (recorder.recording) requestAnimationFrame(tick); };
+    tick();
+  }
+  panel.setState(recorder.recording, player.playing);
+}
+recorder.onChunk = (c) => { store?.putChunk(c).catch(() => {}); };
+
+function togglePlay() {
+  const t = library.selected;
+  if (!t) { messages.info('Select a take to play (record one with R, or import a CSV).'); return; }
+  if (player.take !== t) player.load(t);
+  if (player.playing) player.pause(); else player.play();
+  panel.setState(recorder.recording, player.playing);
+}
+
+async function importCsv(files: File[]) {
+  const reports: string[] = [];
+  for (const f of files) {
+    try {
+      const { take, report } = parseLiveLinkCsv(await f.text(), f.name);
+      library.add(take);
+      reports.push(`${f.name}: ${report.summary}`);
+    } catch (e) {
+      const why = e instanceof CsvError ? e.message : `could not read "${f.name}": ${(e as Error).message}`;
+      messages.error(`${why}. Your takes are unchanged.`);
+    }
+  }
+  if (reports.length) { panel.report.textContent = reports.join(' · '); messages.info(`Imported ${reports.length} take${reports.length > 1 ? 's' : ''}: ${reports.join(' · ')}`); }
+}
+
+async function exportGltf(format: 'glb' | 'gltf', interpolation: 'LINEAR' | 'CUBICSPLINE', all: boolean) {
+  const takes = all ? library.takes : library.selected ? [library.selected] : [];
+  if (!takes.length || !source || !model) { messages.info('Nothing to export: record or import a take first.'); return; }
+  try {
+    const t0 = performance.now();
+    const data = await exportTakes(source, takes, { format, interpolation });
+    const name = `${safeName(model.label.replace(/\.(glb|gltf)$/i, ''))}-${safeName(all ? 'takes' : takes[0].name)}.${format}`;
+    download(name, data, format === 'glb' ? 'model/gltf-binary' : 'model/gltf+json');
+    lastExport = data;
+    messages.info(`Exported ${name} (${takes.length} animation${takes.length > 1 ? 's' : ''}, ${interpolation}) in ${(performance.now() - t0).toFixed(0)} ms.`);
+  } catch (e) {
+    messages.error(`Export failed: ${(e as Error).message}. Your takes are unchanged.`);
+  }
+}
+let lastExport: Uint8Array | string | null = null;
+
+const panel = new TakesPanel($('takes'), {
+  toggleRecord, togglePlay,
+  seek: (t) => { const s = library.selected; if (s && player.take !== s) player.load(s); player.seek(t); },
+  setLoop: (on) => { player.loop = on; },
+  setSpeed: (v) => { player.speed = v; },
+  select: (id) => library.select(id),
+  rename: (id, name) => library.rename(id, name),
+  duplicate: (id) => library.duplicate(id),
+  remove: (id) => { if (player.take?.id === id) player.load(null); library.remove(id); },
+  importCsv,
+  exportCsv: () => {
+    const t = library.selected;
+    if (!t) { messages.info('Select a take to export.'); return; }
+    download(`${safeName(t.name)}.csv`, writeLiveLinkCsv(t), 'text/csv');
+  },
+  exportGltf,
+  reduceKeys: (tol) => {
+    const t = library.selected;
+    if (!t) { messages.info('Select a take to reduce.'); return; }
+    const frames = t.times.length;
+    const t0 = performance.now();
+    t.keys = reduceKeys(t, { tolerance: tol });
+    const err = maxKeyError(t, t.keys);
+    bakeKeys(t);
+    library.changed(t);
+    timeline.setTake(t);
+    messages.info(`"${t.name}": ${t.keys.times.length} keys for ${frames} frames (${((100 * t.keys.times.length) / frames).toFixed(1)}%), max error ${err.toFixed(4)}, in ${(performance.now() - t0).toFixed(0)} ms. Drag keys on the timeline to edit.`);
+  },
+});
+const timeline = new Timeline($<HTMLCanvasElement>('timeline'), $('timeline-controls'), {
+  seek: (t) => panel.actions.seek(t),
+  edited: (t) => { library.changed(t); if (player.take === t) player.seek(player.time); },
+});
+player.onTime = (t) => { panel.setTime(t, player.take ? duration(player.take) : 0); timeline.setTime(t); if (!player.playing) panel.setState(recorder.recording, false); };
+let shownTake: Take | null = null;
+library.on(() => {
+  panel.setTakes(library.takes, library.selectedId);
+  const sel = library.selected;
+  if (sel !== shownTake) {
+    shownTake = sel;
+    timeline.setTake(sel);
+    player.load(sel);
+    if (sel) player.seek(0);
+    const missing = sel ? player.unmatched() : [];
+    panel.report.textContent = sel ? `${sel.source}${missing.length ? ` · rig targets without a column (held at 0): ${missing.slice(0, 8).join(', ')}${missing.length > 8 ? ` and ${missing.length - 8} more` : ''}` : ''}` : '';
+  }
+});
+window.addEventListener('keydown', (e) => {
+  const tag = (e.target as HTMLElement).tagName;
+  if (tag === 'INPUT' || tag === 'SELECT' || tag === 'TEXTAREA' || e.ctrlKey || e.metaKey || e.altKey) return;
+  if (e.key === 'r' || e.key === 'R') { e.preventDefault(); toggleRecord(); }
+  else if (e.key === ' ') { e.preventDefault(); togglePlay(); }
 });
 
 // --- start on the built-in rig
 const ready = (async () => {
   await initCore();
   try {
-    const { gltf, label } = await loadGltfUrl(DEFAULT_RIG_URL, view.renderer);
-    useRig(gltf, 'Canonical face (built-in)');
-    void label;
+    store = await TakeStore.open();
+    library.attach(store);
+    const { takes, recovered } = await store.loadAll();
+    library.restore(takes);
+    if (recovered.length) messages.info(`Recovered ${recovered.length} take${recovered.length > 1 ? 's' : ''} from a recording that was interrupted.`);
+  } catch (e) {
+    messages.error(`Takes cannot be saved in this browser (${(e as Error).message}); they will last until the page closes.`);
+  }
+  try {
+    const { gltf, source: from } = await loadGltfUrl(DEFAULT_RIG_URL, view.renderer);
+    useRig(gltf, 'Canonical face (built-in)', from);
   } catch (e) {
     messages.error(`The built-in rig did not load (${(e as Error).message}). Run "npm run build" to generate it, or open a rig.`);
   }
   updateButtons();
 })();
 
-exposeTestApi({ ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message') });
+exposeTestApi({ ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, lastExport: () => lastExport });

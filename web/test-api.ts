@@ -4,11 +4,18 @@
  */
 import * as THREE from 'three';
 import { computeMorphedAttributes } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
+import { mapColumns } from './record/take';
 import type { RigModel } from './rig/rig-model';
 import type { Pose } from './state/pose';
 import type { History } from './state/history';
 import type { Viewport } from './view/viewport';
 import type { PinTool } from './view/pins';
+import type { TakeLibrary } from './state/takes';
+import type { Recorder } from './record/recorder';
+import type { Player } from './record/player';
+import type { Timeline } from './ui/timeline';
 
 export interface Studio {
   ready: Promise<void>;
@@ -21,6 +28,11 @@ export interface Studio {
   undo(): void;
   redo(): void;
   messages: HTMLElement;
+  library: TakeLibrary;
+  recorder: Recorder;
+  player: Player;
+  timeline: Timeline;
+  lastExport: () => Uint8Array | string | null;
 }
 
 export function exposeTestApi(s: Studio) {
@@ -94,6 +106,60 @@ export function exposeTestApi(s: Studio) {
       return worst;
     },
     renderNow: () => s.view.renderNow(),
+    takes: () => s.library.takes.map((t) => ({ id: t.id, name: t.name, frames: t.times.length, duration: t.times[t.times.length - 1] ?? 0, names: [...t.names], keys: t.keys?.times.length ?? 0, source: t.source })),
+    selectedTake: () => s.library.selectedId,
+    /** A take's frames: times and the weight column of `name`. */
+    takeCurve: (id: string, name: string) => {
+      const t = s.library.takes.find((x) => x.id === id)!;
+      const k = t.names.indexOf(name);
+      return { times: Array.from(t.times), values: Array.from(t.times, (_, f) => t.weights[f * t.names.length + k]) };
+    },
+    recording: () => s.recorder.recording,
+    playerTime: () => s.player.time,
+    seek: (t: number) => s.player.seek(t),
+    /** The last exported file, as bytes (GLB) or text (.gltf). */
+    lastExport: () => { const e = s.lastExport(); return e == null ? null : typeof e === 'string' ? e : Array.from(e); },
+    /**
+     * Loads exported bytes with three.js's GLTFLoader, plays the take's animation with an
+     * AnimationMixer and returns the largest |influence − expected| over every recorded frame
+     * (expected: the current rig's own coefficients for the take's weights at that frame).
+     */
+    reimportCheck: async (bytes: number[] | string, takeId: string) => {
+      const m = s.model!;
+      const take = s.library.takes.find((t) => t.id === takeId)!;
+      const buf = typeof bytes === 'string' ? new TextEncoder().encode(bytes).buffer : new Uint8Array(bytes).buffer;
+      const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
+      const gltf = await new Promise<import('three/examples/jsm/loaders/GLTFLoader.js').GLTF>((res, rej) => loader.parse(buf as ArrayBuffer, '', res, rej));
+      const clip = gltf.animations.find((a) => a.name === take.name);
+      if (!clip) return { error: `no animation named ${take.name}`, animations: gltf.animations.map((a) => a.name) };
+      const mixer = new THREE.AnimationMixer(gltf.scene);
+      mixer.clipAction(clip).play();
+      const meshes: THREE.Mesh[] = [];
+      gltf.scene.traverse((o) => { const x = o as THREE.Mesh; if (x.isMesh && x.morphTargetInfluences?.length) meshes.push(x); });
+      const cols = mapColumns(take.names, m.names);
+      const n = take.names.length;
+      let worst = 0;
+      const w = new Float32Array(m.names.length);
+      for (let f = 0; f < take.times.length; f++) {
+        mixer.setTime(take.times[f]);
+        for (let i = 0; i < w.length; i++) w[i] = cols[i] >= 0 ? take.weights[f * n + cols[i]] : 0;
+        m.core.weights.set(w);
+        m.core.updateCoefficients();
+        const c = m.core.coefficients;
+        meshes.forEach((mesh, mi) => {
+          const b = m.bindings[mi];
+          for (let sIdx = 0; sIdx < c.length; sIdx++) {
+            const j = b.influence[sIdx];
+            if (j >= 0) worst = Math.max(worst, Math.abs(mesh.morphTargetInfluences![j] - c[sIdx]));
+          }
+        });
+      }
+      m.apply(s.pose.weights);
+      return { worst, animations: gltf.animations.map((a) => a.name), frames: take.times.length, meshes: meshes.length };
+    },
+    timelineInsert: (t: number) => s.timeline.insertAt(t),
+    timelineDelete: () => s.timeline.deleteSelected(),
+    timelineSelectKey: (i: number) => { s.timeline.selectedKey = i; },
     openFiles: s.openFiles,
     undo: s.undo,
     redo: s.redo,

@@ -73,22 +73,52 @@ describe('glTF export', () => {
     const ch = d3.getRoot().listAnimations()[0].listChannels();
     expect(ch.map((c) => `${c.getTargetNode()!.getName()}.${c.getTargetPath()}`).sort()).toEqual(['Head.rotation', 'Head.weights']);
     const rot = ch.find((c) => c.getTargetPath() === 'rotation')!.getSampler()!.getOutput()!.getArray()!;
-    expect(Array.from(rot.subarray(40, 44)).map((v) => v.toFixed(5))).toEqual(Array.from(turning.rotation.subarray(40, 44)).map((v) => v.toFixed(5)));
+    expect(Array.from(rot.subarray(40, 44)).map((v) => (v as number).toFixed(5))).toEqual(Array.from(turning.rotation.subarray(40, 44)).map((v) => v.toFixed(5)));
   });
 
   it('exports CUBICSPLINE from reduced keys and as .gltf, both validator-clean', async () => {
     const { take } = parseLiveLinkCsv(readFileSync(join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv'), 'utf8'), 'slate.csv');
     take.keys = reduceKeys(take, { tolerance: 0.01 });
+    // the built-in face has in-betweens: CUBICSPLINE keeps a key per frame so the coefficients stay exact
     const glb = (await exportTakes(face, [take], { io, interpolation: 'CUBICSPLINE' })) as Uint8Array;
     expect(await validate(glb, 'c.glb')).toMatchObject({ errors: 0, warnings: 0 });
-    // the CUBICSPLINE curve of a plain target equals the key curve
     const doc = await io.readBinary(glb);
     const s = doc.getRoot().listAnimations()[0].listChannels().find((c) => c.getTargetPath() === 'weights')!.getSampler()!;
     expect(s.getInterpolation()).toBe('CUBICSPLINE');
-    expect(s.getInput()!.getCount()).toBe(take.keys.times.length);
+    expect(s.getInput()!.getCount()).toBe(take.times.length);
     const gltf = (await exportTakes(face, [take], { io, format: 'gltf' })) as string;
     expect(await validate(gltf, 'c.gltf')).toMatchObject({ errors: 0, warnings: 0 });
     expect(JSON.parse(gltf).buffers[0].uri).toMatch(/^data:/);
+  });
+
+  it('exports the reduced key set itself onto a rig without in-betweens, matching the key curves', async () => {
+    const dir = join(DATA, 'rigs/khronos/AnimatedMorphSphere');
+    const json = readFileSync(join(dir, 'AnimatedMorphSphere.gltf'), 'utf8');
+    const resources = { 'AnimatedMorphSphere.bin': new Uint8Array(readFileSync(join(dir, 'AnimatedMorphSphere.bin'))) };
+    const take = syntheticTake(['target 0', 'target 1'], 300, 60);
+    take.keys = reduceKeys(take, { tolerance: 0.005 });
+    const glb = (await exportTakes({ kind: 'gltf', json, resources }, [take], { io, interpolation: 'CUBICSPLINE' })) as Uint8Array;
+    expect(await validate(glb, 's.glb')).toMatchObject({ errors: 0, warnings: 0 });
+    const doc = await io.readBinary(glb);
+    const anim = doc.getRoot().listAnimations().find((a) => a.getName() === take.name)!;
+    const s = anim.listChannels().find((c) => c.getTargetPath() === 'weights')!.getSampler()!;
+    expect(s.getInput()!.getCount()).toBe(take.keys.times.length);
+    expect(take.keys.times.length).toBeLessThan(60);
+    // evaluate the exported CUBICSPLINE (glTF formula) at every frame against the take
+    const T = s.getInput()!.getArray()!, V = s.getOutput()!.getArray()!;
+    let worst = 0;
+    for (let f = 0; f < take.times.length; f++) {
+      const t = take.times[f];
+      let k = 0;
+      while (k + 2 < T.length && T[k + 1] <= t) k++;
+      const h = T[k + 1] - T[k], u = Math.min(1, Math.max(0, (t - T[k]) / h));
+      for (let j = 0; j < 2; j++) {
+        const v0 = V[(k * 3 + 1) * 2 + j], b0 = V[(k * 3 + 2) * 2 + j], v1 = V[((k + 1) * 3 + 1) * 2 + j], a1 = V[((k + 1) * 3) * 2 + j];
+        const p = (2 * u ** 3 - 3 * u ** 2 + 1) * v0 + h * (u ** 3 - 2 * u ** 2 + u) * b0 + (-2 * u ** 3 + 3 * u ** 2) * v1 + h * (u ** 3 - u ** 2) * a1;
+        worst = Math.max(worst, Math.abs(p - take.weights[f * 2 + j]));
+      }
+    }
+    expect(worst).toBeLessThanOrEqual(0.005 + 1e-5);
     void evalKeys;
   });
 

@@ -23,7 +23,7 @@ import type { RigSource } from './load-gltf';
 export interface ExportOptions {
   /** 'glb' (default) or 'gltf' (one self-contained .gltf with embedded buffers). */
   format?: 'glb' | 'gltf';
-  /** 'LINEAR' (default): one key per recorded frame. 'CUBICSPLINE': the take's reduced keys if it has them, else every frame with Catmull-Rom tangents. */
+  /** 'LINEAR' (default): one key per recorded frame. 'CUBICSPLINE': the take's reduced keys if it has them (and the rig has no in-betweens), else every frame with Catmull-Rom tangents. */
   interpolation?: 'LINEAR' | 'CUBICSPLINE';
   /** The IO to use (default: a WebIO with every extension; pass a NodeIO in Node). */
   io?: PlatformIO;
@@ -93,7 +93,10 @@ export function addTakeAnimations(doc: Document, takes: Take[], interpolation: '
     for (let i = 1; i < F; i++) if (!(take.times[i] > take.times[i - 1])) throw new ExportError(`take "${take.name}": times must increase (frame ${i})`);
     const anim = doc.createAnimation(take.name);
     const nT = take.names.length;
-    const keyed = interpolation === 'CUBICSPLINE' && take.keys && take.keys.times.length >= 2 ? take.keys : null;
+    // reduced keys are used for CUBICSPLINE unless a driven target has in-betweens: its hat-function
+    // coefficients bend at the knots, which a cubic between sparse keys cannot follow
+    const inbetweens = morphMeshes.some((m) => meshTargetNames(m).some((n) => parseShapeName(n)[1] !== 1));
+    const keyed = interpolation === 'CUBICSPLINE' && !inbetweens && take.keys && take.keys.times.length >= 2 ? take.keys : null;
     const times = keyed ? keyed.times : take.times;
     const K = times.length;
     const input = doc.createAccessor(`${take.name} time`).setType('SCALAR').setArray(Float32Array.from(times, (t) => t - times[0])).setBuffer(buffer);
@@ -114,37 +117,45 @@ export function addTakeAnimations(doc: Document, takes: Take[], interpolation: '
       }
       const cols = mapColumns(take.names, targets.map((t) => t.name));
       const S = shapes.length;
-      const weightAt = (f: number, c: number) => (keyed ? keyed.values[f * nT + c] : take.weights[f * nT + c]);
-      const slopeAt = (f: number, c: number) => {
-        if (keyed) return [keyed.inTangents[f * nT + c], keyed.outTangents[f * nT + c]];
-        const a = Math.max(0, f - 1), b = Math.min(K - 1, f + 1);
-        const s = b > a ? (take.weights[b * nT + c] - take.weights[a * nT + c]) / (take.times[b] - take.times[a]) : 0;
-        return [s, s];
-      };
       const cubic = interpolation === 'CUBICSPLINE';
-      const values = new Float32Array(K * S * (cubic ? 3 : 1));
-      const coeff = new Float32Array(8), coeffUp = new Float32Array(8);
+      // coefficient of every shape at every key (hat functions for in-betweens)
+      const coeffs = new Float32Array(K * S);
+      const tmp = new Float32Array(16);
       for (let f = 0; f < K; f++) {
-        const base = f * S * (cubic ? 3 : 1);
         targets.forEach((t, ti) => {
           const c = cols[ti];
           if (c < 0) return;
-          const w = weightAt(f, c);
-          if (t.knots.length === 1 && t.knots[0] === 1) {
-            const j = t.shapeIdx[0];
-            if (cubic) { const [tin, tout] = slopeAt(f, c); values[base + j] = tin; values[base + S + j] = w; values[base + 2 * S + j] = tout; }
-            else values[base + j] = w;
-            return;
-          }
-          shapeCoefficients(t.knots, w, coeff);
-          if (cubic) shapeCoefficients(t.knots, w + 1e-4, coeffUp);
-          t.shapeIdx.forEach((j, q) => {
-            if (!cubic) { values[base + j] = coeff[q]; return; }
-            const d = (coeffUp[q] - coeff[q]) / 1e-4; // chain rule through the hat function
-            const [tin, tout] = slopeAt(f, c);
-            values[base + j] = tin * d; values[base + S + j] = coeff[q]; values[base + 2 * S + j] = tout * d;
-          });
+          const w = keyed ? keyed.values[f * nT + c] : take.weights[f * nT + c];
+          if (t.knots.length === 1 && t.knots[0] === 1) { coeffs[f * S + t.shapeIdx[0]] = w; return; }
+          shapeCoefficients(t.knots, w, tmp);
+          t.shapeIdx.forEach((j, q) => { coeffs[f * S + j] = tmp[q]; });
         });
+      }
+      let values = coeffs;
+      if (cubic) {
+        values = new Float32Array(K * S * 3);
+        for (let f = 0; f < K; f++) {
+          const a = Math.max(0, f - 1), b = Math.min(K - 1, f + 1);
+          for (let j = 0; j < S; j++) {
+            const v = coeffs[f * S + j];
+            // Catmull-Rom tangents from the coefficient curve itself; fitted key tangents for plain targets
+            const fd = b > a ? (coeffs[b * S + j] - coeffs[a * S + j]) / (times[b] - times[a]) : 0;
+            values[f * S * 3 + j] = fd;
+            values[f * S * 3 + S + j] = v;
+            values[f * S * 3 + 2 * S + j] = fd;
+          }
+        }
+        if (keyed) {
+          targets.forEach((t, ti) => {
+            const c = cols[ti];
+            if (c < 0 || !(t.knots.length === 1 && t.knots[0] === 1)) return;
+            const j = t.shapeIdx[0];
+            for (let f = 0; f < K; f++) {
+              values[f * S * 3 + j] = keyed.inTangents[f * nT + c];
+              values[f * S * 3 + 2 * S + j] = keyed.outTangents[f * nT + c];
+            }
+          });
+        }
       }
       const output = doc.createAccessor(`${take.name} ${mesh.getName()} weights`).setType('SCALAR').setArray(values).setBuffer(buffer);
       const sampler = doc.createAnimationSampler().setInput(input).setOutput(output).setInterpolation(interpolation);

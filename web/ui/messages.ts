@@ -9,11 +9,17 @@ export class Messages {
   constructor(private el: HTMLElement) {
     el.setAttribute('role', 'status');
     el.setAttribute('aria-live', 'polite');
+    el.title = 'Click to dismiss';
+    el.addEventListener('click', () => this.clear());
   }
+  private timer = 0;
   private show(text: string, kind: 'error' | 'info') {
     this.el.textContent = text;
     this.el.dataset.kind = kind;
     this.el.hidden = false;
+    clearTimeout(this.timer);
+    // notices fade after a while; errors stay until the next message or a click
+    if (kind === 'info') this.timer = window.setTimeout(() => this.clear(), 8000);
   }
   error(text: string) { this.show(text, 'error'); }
   info(text: string) { this.show(text, 'info'); }

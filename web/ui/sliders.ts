@@ -68,7 +68,7 @@ export class SlidersPanel {
       for (const name of names) {
         const i = this.pose.indexOf(name);
         this.values[name] = this.pose.weights[i];
-        const c = folder.add(this.values, name, this.pose.lo[i], this.pose.hi[i], 0.001).name(name);
+        const c = folder.add(this.values, name, this.pose.lo[i], this.pose.hi[i], 0.001).name(name).decimals(3);
         c.domElement.dataset.target = name;
         c.onChange((v: number) => {
           if (!this.gesture) { this.history.record(this.pose.weights); this.gesture = true; }
