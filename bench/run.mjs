@@ -21,6 +21,12 @@ if (only === 'all' || only === 'native') {
   if (r.status !== 0) { process.stderr.write(r.stderr); process.exitCode = 1; }
 }
 
+if (only === 'all' || only === 'node') {
+  const r = spawnSync(process.execPath, [join(root, 'node_modules/vite-node/vite-node.mjs'), 'bench/node/takes.ts'], { cwd: root, encoding: 'utf8' });
+  process.stdout.write(r.stdout.split('\n').filter((l) => l.startsWith('BENCH')).join('\n') + '\n');
+  if (r.status !== 0) { process.stderr.write(r.stderr); process.exitCode = 1; }
+}
+
 if (only === 'all' || only === 'browser') {
   const server = await startPreview(root);
   const ctx = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'blendface-bench-')), { executablePath: '/usr/bin/chromium', headless: true, args: ['--no-sandbox'] });

@@ -2,6 +2,7 @@
 import { initCore } from '../core';
 import { evalBench } from './eval-bench';
 import { solveBench } from './solve-bench';
+import { exportBench } from './export-bench';
 import type { Line } from './timing';
 
 const out = document.getElementById('out')!;
@@ -12,6 +13,7 @@ const results: Line[] = [];
   try {
     if (want === 'all' || want === 'eval') results.push(...evalBench());
     if (want === 'all' || want === 'solve') results.push(...(await solveBench()));
+    if (want === 'all' || want === 'export') results.push(...(await exportBench()));
     out.textContent = results.map(([id, v, u]) => `BENCH ${id} ${v.toPrecision(4)} ${u}`).join('\n');
     (window as unknown as { benchResults: Line[] }).benchResults = results;
   } catch (e) {
