@@ -2,7 +2,8 @@
 //   1. the Rust core → wasm32 (SIMD) → wasm-bindgen (web target) → wasm-opt, into web/core/pkg/
 //   2. the built-in rig (canonical face + 52 ARKit targets) → public/generated/canonical-face.glb
 //   3. decoders (meshopt, basis, draco) copied from npm packages → public/generated/libs/
-// Usage: node tools/build.mjs [--skip-wasm] [--skip-rig]
+//   4. face models (TFLite → ONNX) and onnxruntime-web's wasm → public/generated/models, ort/
+// Usage: node tools/build.mjs [--skip-wasm] [--skip-rig] [--skip-models] [--force-models]
 import { execFileSync } from 'node:child_process';
 import { cpSync, mkdirSync, existsSync } from 'node:fs';
 import { dirname, join } from 'node:path';
@@ -31,6 +32,25 @@ mkdirSync(join(gen, 'libs'), { recursive: true });
 const three = join(root, 'node_modules/three/examples/jsm/libs');
 cpSync(join(three, 'basis'), join(gen, 'libs/basis'), { recursive: true });
 cpSync(join(three, 'draco/gltf'), join(gen, 'libs/draco'), { recursive: true });
+
+// face models: cut out of @mediapipe/face_mesh, converted TFLite → ONNX by tools/models (Apache-2.0 models)
+if (!args.has('--skip-models')) {
+  const py = join(root, '.cache/venv/bin/python');
+  const cache = join(root, '.cache/models');
+  const out = join(gen, 'models');
+  mkdirSync(cache, { recursive: true });
+  mkdirSync(out, { recursive: true });
+  for (const name of ['face_landmark', 'face_detection_short_range']) {
+    if (existsSync(join(out, `${name}.onnx`)) && existsSync(join(cache, `${name}.tflite`)) && !args.has('--force-models')) continue;
+    console.log(`[build] ${name}.tflite → ONNX`);
+    run(py, ['tools/models/extract.py', 'node_modules/@mediapipe/face_mesh', `${name}.tflite`, join(cache, `${name}.tflite`)]);
+    run(py, ['tools/models/tflite_to_onnx.py', join(cache, `${name}.tflite`), join(out, `${name}.onnx`)]);
+  }
+  // onnxruntime-web's wasm, served from our origin
+  const ort = join(root, 'node_modules/onnxruntime-web/dist');
+  mkdirSync(join(gen, 'ort'), { recursive: true });
+  for (const f of ['ort-wasm-simd-threaded.wasm', 'ort-wasm-simd-threaded.mjs']) cpSync(join(ort, f), join(gen, 'ort', f));
+}
 
 if (!args.has('--skip-rig')) {
   console.log('[build] built-in rig → public/generated/canonical-face.glb');

@@ -22,6 +22,14 @@ if ! command -v wasm-bindgen >/dev/null || [ "$(wasm-bindgen --version | awk '{p
   cargo install wasm-bindgen-cli --version 0.2.129 --locked
 fi
 
+# Python venv for the model converter (tools/models) and its tests
+if [ ! -x .cache/venv/bin/python ] || ! cmp -s tools/models/requirements.txt .cache/venv/requirements.txt; then
+  log "python venv for tools/models"
+  python3 -m venv .cache/venv
+  .cache/venv/bin/pip install -q --disable-pip-version-check -r tools/models/requirements.txt
+  cp tools/models/requirements.txt .cache/venv/requirements.txt
+fi
+
 # Debian's Chromium for the headless tests and benchmarks, ffmpeg for the fake-camera video
 need=()
 [ -x /usr/bin/chromium ] || need+=(chromium)

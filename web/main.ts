@@ -13,6 +13,9 @@ import { duration, type Take } from './record/take';
 import { TakeLibrary } from './state/takes';
 import { TakesPanel } from './ui/takes-panel';
 import { Timeline } from './ui/timeline';
+import { CameraPanel } from './ui/camera-panel';
+import { CameraError, Tracker } from './track/tracker';
+import { faceBasisFromGltf } from './track/face-basis';
 import { RigModel } from './rig/rig-model';
 import { Pose } from './state/pose';
 import { History } from './state/history';
@@ -45,6 +48,7 @@ pins.onSolve = (st, miss) => showStatus(`dragged pin is ${(miss * 1000).toFixed(
 
 pose.on(() => {
   if (model) model.apply(pose.weights);
+  view.head.quaternion.fromArray(pose.rotation);
   view.requestRender();
   updateButtons();
 });
@@ -70,6 +74,8 @@ function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
   sliders.rebuild();
   $('rig-label').textContent = label;
   player.remap();
+  tracker?.remap();
+  camera?.setUnmatched(tracker?.unmatched() ?? []);
   showStatus();
   return true;
 }
@@ -251,6 +257,36 @@ window.addEventListener('keydown', (e) => {
   else if (e.key === ' ') { e.preventDefault(); togglePlay(); }
 });
 
+// --- webcam puppeteering
+let tracker: Tracker | null = null;
+let camera: CameraPanel | null = null;
+async function setUpTracker(gltf: GLTF) {
+  const procrustes = await (await fetch(`${import.meta.env.BASE_URL}generated/procrustes-basis.json`)).json();
+  tracker = new Tracker(pose, faceBasisFromGltf(gltf), procrustes);
+  camera = new CameraPanel($('view'), tracker.video, {
+    start: async () => {
+      try {
+        await tracker!.start();
+        messages.clear();
+      } catch (e) {
+        messages.error(e instanceof CameraError ? e.message : `Tracking could not start: ${(e as Error).message}`);
+        throw e;
+      }
+    },
+    stop: () => tracker!.stop(),
+    setPaused: (p) => { tracker!.paused = p; },
+    calibrate: async () => {
+      messages.info('Calibrating: relax your face and look at the camera…');
+      const n = await tracker!.calibrate(60);
+      messages.info(`Neutral calibrated from ${n} frames.`);
+    },
+  });
+  tracker.onFrame = (f) => camera!.draw(f);
+  camera.setUnmatched(tracker.unmatched());
+  // the models load while the studio is idle, so the first face is found quickly
+  tracker.warmUp().catch((e) => messages.error(`The face models did not load (${(e as Error).message}). Run "npm run build".`));
+}
+
 // --- start on the built-in rig
 const ready = (async () => {
   await initCore();
@@ -266,10 +302,12 @@ const ready = (async () => {
   try {
     const { gltf, source: from } = await loadGltfUrl(DEFAULT_RIG_URL, view.renderer);
     useRig(gltf, 'Canonical face (built-in)', from);
+    // the tracking model is the built-in face itself (its 468 vertices are the network's landmarks)
+    await setUpTracker((await loadGltfUrl(DEFAULT_RIG_URL)).gltf);
   } catch (e) {
     messages.error(`The built-in rig did not load (${(e as Error).message}). Run "npm run build" to generate it, or open a rig.`);
   }
   updateButtons();
 })();
 
-exposeTestApi({ ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, lastExport: () => lastExport });
+exposeTestApi({ ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, lastExport: () => lastExport, get tracker() { return tracker; } });

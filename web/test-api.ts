@@ -33,6 +33,7 @@ export interface Studio {
   player: Player;
   timeline: Timeline;
   lastExport: () => Uint8Array | string | null;
+  readonly tracker: import('./track/tracker').Tracker | null;
 }
 
 export function exposeTestApi(s: Studio) {
@@ -157,6 +158,16 @@ export function exposeTestApi(s: Studio) {
       m.apply(s.pose.weights);
       return { worst, animations: gltf.animations.map((a) => a.name), frames: take.times.length, meshes: meshes.length };
     },
+    /** Tracks one image (an <img>, canvas or bitmap) and returns the fit. */
+    trackImage: async (src: string) => {
+      const img = new Image();
+      img.src = src;
+      await img.decode();
+      const f = await s.tracker!.trackImage(img);
+      return { found: f.found, presence: f.presence, stepMs: f.stepMs, fitMs: f.fitMs, weights: s.tracker!.weightsByName(), landmarks: f.landmarks ? Array.from(f.landmarks) : null };
+    },
+    trackerActive: () => !!s.tracker?.active,
+    trackerWeights: () => s.tracker?.weightsByName() ?? null,
     timelineInsert: (t: number) => s.timeline.insertAt(t),
     timelineDelete: () => s.timeline.deleteSelected(),
     timelineSelectKey: (i: number) => { s.timeline.selectedKey = i; },

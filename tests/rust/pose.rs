@@ -1,1 +1,72 @@
+//! Rigid fits and landmark fitting.
 
+#[path = "common.rs"]
+mod common;
+use blendface_core::pose::weighted_similarity;
+use blendface_core::solve::landmarks::{FitOptions, LandmarkFitter};
+use common::Rng;
+
+fn rot(r: &mut Rng) -> [f64; 9] {
+    // random rotation from a unit quaternion
+    let q = [r.normal(), r.normal(), r.normal(), r.normal()];
+    let n = (q.iter().map(|x| x * x).sum::<f64>()).sqrt();
+    let [x, y, z, w] = q.map(|v| v / n);
+    [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w), 2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w), 2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)]
+}
+
+#[test]
+fn similarity_procrustes_recovers_random_transforms() {
+    let mut r = Rng::new(21);
+    for _ in 0..500 {
+        let n = 4 + r.below(40);
+        let a: Vec<[f64; 3]> = (0..n).map(|_| [r.normal(), r.normal(), r.normal()]).collect();
+        let (rr, s, t) = (rot(&mut r), r.range(0.1, 10.0), [r.normal(), r.normal(), r.normal()]);
+        let b: Vec<[f64; 3]> = a.iter().map(|p| {
+            let q = [rr[0] * p[0] + rr[1] * p[1] + rr[2] * p[2], rr[3] * p[0] + rr[4] * p[1] + rr[5] * p[2], rr[6] * p[0] + rr[7] * p[1] + rr[8] * p[2]];
+            [s * q[0] + t[0], s * q[1] + t[1], s * q[2] + t[2]]
+        }).collect();
+        let w: Vec<f64> = (0..n).map(|_| r.range(0.1, 1.0)).collect();
+        let f = weighted_similarity(&a, &b, &w);
+        assert!((f.s - s).abs() < 1e-8 * s);
+        for k in 0..9 {
+            assert!((f.r[k] - rr[k]).abs() < 1e-8);
+        }
+        for i in 0..n {
+            let p = f.apply(a[i]);
+            for k in 0..3 {
+                assert!((p[k] - b[i][k]).abs() < 1e-7);
+            }
+        }
+    }
+}
+
+#[test]
+fn landmark_fit_recovers_weights_and_pose_of_a_synthetic_face() {
+    let mut r = Rng::new(22);
+    let (n_lm, n_t) = (120, 10);
+    let neutral: Vec<f32> = (0..n_lm * 3).map(|_| r.normal() as f32 * 5.0).collect();
+    let basis: Vec<f32> = (0..n_t * n_lm * 3).map(|_| if r.chance(0.3) { r.normal() as f32 } else { 0.0 }).collect();
+    let ids: Vec<u32> = (0..30).collect();
+    let opt = FitOptions { l2: 1e-6, l1: 0.0, temporal: 0.0, alternations: 6, depth_weight: 1.0 };
+    let mut fit = LandmarkFitter::new(&neutral, &basis, n_t, &vec![1.0; n_lm], &ids, &vec![1.0; 30], &vec![0.0; n_t], &vec![1.0; n_t], opt);
+    let w_true: Vec<f64> = (0..n_t).map(|k| if k % 3 == 0 { 0.0 } else { r.range(0.1, 0.9) }).collect();
+    let (rr, s, t) = (rot(&mut r), 30.0, [100.0, 50.0, 10.0]);
+    let obs: Vec<f32> = (0..n_lm).flat_map(|i| {
+        let p: Vec<f64> = (0..3).map(|a| neutral[i * 3 + a] as f64 + (0..n_t).map(|k| basis[k * n_lm * 3 + i * 3 + a] as f64 * w_true[k]).sum::<f64>()).collect();
+        let q = [rr[0] * p[0] + rr[1] * p[1] + rr[2] * p[2], rr[3] * p[0] + rr[4] * p[1] + rr[5] * p[2], rr[6] * p[0] + rr[7] * p[1] + rr[8] * p[2]];
+        [(s * q[0] + t[0]) as f32, (s * q[1] + t[1]) as f32, (s * q[2] + t[2]) as f32]
+    }).collect();
+    for _ in 0..5 {
+        fit.fit(&obs);
+    }
+    for k in 0..n_t {
+        assert!((fit.w[k] - w_true[k]).abs() < 0.02, "w[{k}] = {} vs {}", fit.w[k], w_true[k]);
+    }
+    assert!((fit.pose.s - s).abs() < 0.5);
+    // NaNs from a network: flagged, weights untouched
+    let before = fit.w.clone();
+    let mut bad = obs.clone();
+    bad[7] = f32::NAN;
+    assert_ne!(fit.fit(&bad).status, 0);
+    assert_eq!(fit.w, before);
+}

@@ -198,3 +198,64 @@ impl SolverCore {
         info.status
     }
 }
+
+/// Landmark fitting for webcam tracking (see `solve::landmarks`).
+#[wasm_bindgen]
+pub struct FaceFitCore {
+    fit: crate::solve::landmarks::LandmarkFitter,
+    /// [weights (n) | s, r (9), t (3) | objective, iterations, status]
+    out: Vec<f32>,
+}
+
+#[wasm_bindgen]
+impl FaceFitCore {
+    #[wasm_bindgen(constructor)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(neutral: &[f32], basis: &[f32], n_targets: usize, landmark_w: &[f32], pose_ids: &[u32], pose_w: &[f32], lo: &[f32], hi: &[f32], l2: f64, l1: f64, temporal: f64) -> Result<FaceFitCore, JsError> {
+        let n_lm = neutral.len() / 3;
+        if basis.len() != n_targets * n_lm * 3 || landmark_w.len() != n_lm || pose_ids.len() != pose_w.len() || lo.len() != n_targets || hi.len() != n_targets {
+            return Err(JsError::new("FaceFitCore: array sizes do not match"));
+        }
+        if pose_ids.iter().any(|&i| i as usize >= n_lm) {
+            return Err(JsError::new("FaceFitCore: pose landmark index out of range"));
+        }
+        let opt = crate::solve::landmarks::FitOptions { l2, l1, temporal, ..Default::default() };
+        let fit = crate::solve::landmarks::LandmarkFitter::new(neutral, basis, n_targets, landmark_w, pose_ids, pose_w, lo, hi, opt);
+        Ok(FaceFitCore { fit, out: vec![0.0; n_targets + 13 + 3] })
+    }
+    /// Fits one frame (3 floats per landmark); results in the output buffer. Returns the status.
+    pub fn fit(&mut self, obs: &[f32]) -> u32 {
+        let info = self.fit.fit(obs);
+        let n = self.fit.w.len();
+        for k in 0..n {
+            self.out[k] = self.fit.w[k] as f32;
+        }
+        let p = self.fit.pose;
+        self.out[n] = p.s as f32;
+        for k in 0..9 {
+            self.out[n + 1 + k] = p.r[k] as f32;
+        }
+        for k in 0..3 {
+            self.out[n + 10 + k] = p.t[k] as f32;
+        }
+        self.out[n + 13] = info.objective as f32;
+        self.out[n + 14] = info.iterations as f32;
+        self.out[n + 15] = info.status as f32;
+        info.status
+    }
+    pub fn out_ptr(&self) -> *const f32 {
+        self.out.as_ptr()
+    }
+    pub fn out_len(&self) -> usize {
+        self.out.len()
+    }
+    pub fn calibrate(&mut self, obs: &[f32]) {
+        self.fit.calibrate(obs);
+    }
+    pub fn finish_calibration(&mut self) -> usize {
+        self.fit.finish_calibration()
+    }
+    pub fn reset_calibration(&mut self) {
+        self.fit.reset_calibration();
+    }
+}

@@ -10,5 +10,6 @@
 pub mod active_set;
 pub mod cholesky;
 pub mod drag;
+pub mod landmarks;
 
 pub use active_set::{SolveInfo, Solver, Status};

@@ -1,0 +1,229 @@
+"""
+Converts MediaPipe's face models (.tflite) to ONNX for onnxruntime-web.
+
+Handles exactly the ops those models use: DEQUANTIZE (fp16 weights, folded into float32
+constants), CONV_2D, DEPTHWISE_CONV_2D, PRELU, ADD, RELU, MAX_POOL_2D, PAD, RESHAPE and
+CONCATENATION. The ONNX graph keeps the TFLite input layout (NHWC) and output shapes; inside, 4-D
+tensors are NCHW. TF "SAME" padding is asymmetric (the extra pixel goes at the end), so every
+padding is written out explicitly.
+
+Usage: python tools/models/tflite_to_onnx.py IN.tflite OUT.onnx
+"""
+import sys
+import numpy as np
+import onnx
+from onnx import helper, numpy_helper, TensorProto
+import tflite
+
+OPS = {v: k for k, v in tflite.BuiltinOperator.__dict__.items() if not k.startswith("_")}
+DTYPES = {tflite.TensorType.FLOAT32: np.float32, tflite.TensorType.FLOAT16: np.float16, tflite.TensorType.INT32: np.int32, tflite.TensorType.INT64: np.int64}
+
+
+def options(op, cls):
+    o = cls()
+    t = op.BuiltinOptions()
+    o.Init(t.Bytes, t.Pos)
+    return o
+
+
+def same_pads(size, k, s, d=1):
+    out = -(-size // s)
+    total = max((out - 1) * s + (k - 1) * d + 1 - size, 0)
+    return total // 2, total - total // 2
+
+
+class Converter:
+    def __init__(self, buf: bytes):
+        self.m = tflite.Model.GetRootAsModel(buf, 0)
+        self.g = self.m.Subgraphs(0)
+        self.nodes, self.inits, self.consts = [], [], {}
+        self.layout = {}  # tensor index -> 'nchw' | 'plain'
+        self.counter = 0
+
+    def tensor(self, i):
+        return self.g.Tensors(i)
+
+    def name(self, i):
+        return f"t{i}_" + self.tensor(i).Name().decode().replace("/", "_").replace(":", "_")
+
+    def shape(self, i):
+        return [int(x) for x in self.tensor(i).ShapeAsNumpy()]
+
+    def const(self, i):
+        if i in self.consts:
+            return self.consts[i]
+        t = self.tensor(i)
+        data = self.m.Buffers(t.Buffer()).DataAsNumpy()
+        if isinstance(data, int) or data is None or len(data) == 0:
+            return None
+        arr = np.frombuffer(data.tobytes(), dtype=DTYPES[t.Type()]).reshape(self.shape(i))
+        self.consts[i] = arr
+        return arr
+
+    def fresh(self, base):
+        self.counter += 1
+        return f"{base}_{self.counter}"
+
+    def init(self, base, arr):
+        n = self.fresh(base)
+        self.inits.append(numpy_helper.from_array(np.ascontiguousarray(arr), n))
+        return n
+
+    def node(self, op, inputs, outputs, **attrs):
+        self.nodes.append(helper.make_node(op, inputs, outputs, name=self.fresh(op), **attrs))
+
+    def activation(self, out_name, fused):
+        A = tflite.ActivationFunctionType
+        if fused == A.NONE:
+            return out_name, None
+        tmp = self.fresh(out_name + "_pre")
+        if fused == A.RELU:
+            return tmp, ("Relu", [tmp], [out_name], {})
+        if fused == A.RELU6:
+            return tmp, ("Clip", [tmp, self.init("zero", np.array(0, np.float32)), self.init("six", np.array(6, np.float32))], [out_name], {})
+        raise NotImplementedError(f"fused activation {fused}")
+
+    def nhwc(self, i):
+        """Name of tensor i in NHWC (transposing an NCHW tensor on the way)."""
+        if self.layout.get(i) == "nchw":
+            out = self.fresh(self.name(i) + "_nhwc")
+            self.node("Transpose", [self.name(i)], [out], perm=[0, 2, 3, 1])
+            return out
+        return self.name(i)
+
+    def convert(self):
+        g = self.g
+        inp = g.Inputs(0)
+        shape = self.shape(inp)
+        graph_in = helper.make_tensor_value_info("input", TensorProto.FLOAT, shape)
+        self.node("Transpose", ["input"], [self.name(inp)], perm=[0, 3, 1, 2])
+        self.layout[inp] = "nchw"
+        for k in range(g.OperatorsLength()):
+            op = g.Operators(k)
+            code = self.m.OperatorCodes(op.OpcodeIndex())
+            kind = OPS[max(code.BuiltinCode(), code.DeprecatedBuiltinCode())]
+            ins = [op.Inputs(j) for j in range(op.InputsLength())]
+            outs = [op.Outputs(j) for j in range(op.OutputsLength())]
+            getattr(self, "op_" + kind)(op, ins, outs)
+        outputs = []
+        for j in range(g.OutputsLength()):
+            o = g.Outputs(j)
+            name = self.tensor(o).Name().decode()
+            self.node("Identity", [self.nhwc(o)], [name])
+            outputs.append(helper.make_tensor_value_info(name, TensorProto.FLOAT, self.shape(o)))
+        graph = helper.make_graph(self.nodes, "mediapipe", [graph_in], outputs, self.inits)
+        model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 13)], producer_name="blendface tflite_to_onnx")
+        model.ir_version = 8
+        onnx.checker.check_model(model)
+        return model
+
+    # --- ops
+    def op_DEQUANTIZE(self, op, ins, outs):
+        self.consts[outs[0]] = self.const(ins[0]).astype(np.float32)
+
+    def op_CONV_2D(self, op, ins, outs):
+        o = options(op, tflite.Conv2DOptions)
+        w = self.const(ins[1])  # O KH KW I
+        b = self.const(ins[2]) if len(ins) > 2 and ins[2] >= 0 else np.zeros(w.shape[0], np.float32)
+        _, h, wd, _ = self.shape(ins[0])
+        kh, kw = w.shape[1], w.shape[2]
+        pads = [0, 0, 0, 0]
+        if o.Padding() == tflite.Padding.SAME:
+            t, bo = same_pads(h, kh, o.StrideH(), o.DilationHFactor())
+            l, r = same_pads(wd, kw, o.StrideW(), o.DilationWFactor())
+            pads = [t, l, bo, r]
+        out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction())
+        self.node("Conv", [self.name(ins[0]), self.init("w", w.transpose(0, 3, 1, 2).astype(np.float32)), self.init("b", b.astype(np.float32))], [out],
+                  kernel_shape=[kh, kw], strides=[o.StrideH(), o.StrideW()], dilations=[o.DilationHFactor(), o.DilationWFactor()], pads=pads)
+        if act:
+            self.node(act[0], act[1], act[2], **act[3])
+        self.layout[outs[0]] = "nchw"
+
+    def op_DEPTHWISE_CONV_2D(self, op, ins, outs):
+        o = options(op, tflite.DepthwiseConv2DOptions)
+        w = self.const(ins[1])  # 1 KH KW C*M
+        b = self.const(ins[2]) if len(ins) > 2 and ins[2] >= 0 else np.zeros(w.shape[3], np.float32)
+        _, h, wd, c = self.shape(ins[0])
+        kh, kw = w.shape[1], w.shape[2]
+        pads = [0, 0, 0, 0]
+        if o.Padding() == tflite.Padding.SAME:
+            t, bo = same_pads(h, kh, o.StrideH(), o.DilationHFactor())
+            l, r = same_pads(wd, kw, o.StrideW(), o.DilationWFactor())
+            pads = [t, l, bo, r]
+        out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction())
+        self.node("Conv", [self.name(ins[0]), self.init("dw", w.transpose(3, 0, 1, 2).astype(np.float32)), self.init("b", b.astype(np.float32))], [out],
+                  kernel_shape=[kh, kw], strides=[o.StrideH(), o.StrideW()], dilations=[o.DilationHFactor(), o.DilationWFactor()], pads=pads, group=c)
+        if act:
+            self.node(act[0], act[1], act[2], **act[3])
+        self.layout[outs[0]] = "nchw"
+
+    def op_PRELU(self, op, ins, outs):
+        alpha = self.const(ins[1]).astype(np.float32)
+        c = alpha.shape[-1]
+        self.node("PRelu", [self.name(ins[0]), self.init("alpha", alpha.reshape(-1)[-c:].reshape(c, 1, 1) if alpha.size == c else alpha.transpose(2, 0, 1))], [self.name(outs[0])])
+        self.layout[outs[0]] = "nchw"
+
+    def op_RELU(self, op, ins, outs):
+        self.node("Relu", [self.name(ins[0])], [self.name(outs[0])])
+        self.layout[outs[0]] = self.layout.get(ins[0], "nchw")
+
+    def op_ADD(self, op, ins, outs):
+        o = options(op, tflite.AddOptions)
+        names = []
+        for i in ins:
+            c = self.const(i) if i not in self.layout else None
+            if c is not None:
+                c = c.astype(np.float32)
+                names.append(self.init("addc", c.transpose(0, 3, 1, 2) if c.ndim == 4 else c))
+            else:
+                names.append(self.name(i))
+        out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction())
+        self.node("Add", names, [out])
+        if act:
+            self.node(act[0], act[1], act[2], **act[3])
+        self.layout[outs[0]] = self.layout.get(ins[0], "nchw")
+
+    def op_MAX_POOL_2D(self, op, ins, outs):
+        o = options(op, tflite.Pool2DOptions)
+        _, h, wd, _ = self.shape(ins[0])
+        kh, kw = o.FilterHeight(), o.FilterWidth()
+        pads = [0, 0, 0, 0]
+        if o.Padding() == tflite.Padding.SAME:
+            t, b = same_pads(h, kh, o.StrideH())
+            l, r = same_pads(wd, kw, o.StrideW())
+            pads = [t, l, b, r]
+        self.node("MaxPool", [self.name(ins[0])], [self.name(outs[0])], kernel_shape=[kh, kw], strides=[o.StrideH(), o.StrideW()], pads=pads)
+        self.layout[outs[0]] = "nchw"
+
+    def op_PAD(self, op, ins, outs):
+        p = self.const(ins[1]).astype(np.int64)  # NHWC [[n0,n1],[h0,h1],[w0,w1],[c0,c1]]
+        order = [0, 3, 1, 2]
+        pads = [int(p[a][0]) for a in order] + [int(p[a][1]) for a in order]
+        self.node("Pad", [self.name(ins[0]), self.init("pads", np.array(pads, np.int64))], [self.name(outs[0])], mode="constant")
+        self.layout[outs[0]] = "nchw"
+
+    def op_RESHAPE(self, op, ins, outs):
+        shape = np.array(self.shape(outs[0]), np.int64)
+        self.node("Reshape", [self.nhwc(ins[0]), self.init("shape", shape)], [self.name(outs[0])])
+        self.layout[outs[0]] = "plain"
+
+    def op_CONCATENATION(self, op, ins, outs):
+        o = options(op, tflite.ConcatenationOptions)
+        axis = o.Axis()
+        if any(self.layout.get(i) == "nchw" for i in ins):
+            names = [self.nhwc(i) for i in ins]
+        else:
+            names = [self.name(i) for i in ins]
+        self.node("Concat", names, [self.name(outs[0])], axis=axis)
+        self.layout[outs[0]] = "plain"
+
+
+def convert(tflite_bytes: bytes) -> onnx.ModelProto:
+    return Converter(tflite_bytes).convert()
+
+
+if __name__ == "__main__":
+    src, dst = sys.argv[1], sys.argv[2]
+    model = convert(open(src, "rb").read())
+    onnx.save(model, dst)
+    print(f"[models] {src} -> {dst}: {len(model.graph.node)} nodes")

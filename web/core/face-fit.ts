@@ -1,0 +1,54 @@
+import { FaceFitCore } from './pkg/blendface_core.js';
+import { HeapView } from './memory';
+
+export interface FaceFitBasis {
+  /** 3 floats per landmark vertex. */
+  neutral: Float32Array;
+  /** For each target, 3 floats per landmark (its linear delta). */
+  basis: Float32Array;
+  names: string[];
+  lo: Float32Array;
+  hi: Float32Array;
+}
+
+export interface FaceFitOptions {
+  /** Per-landmark weights (default 1). */
+  landmarkWeights?: Float32Array;
+  /** Rigid basis for head pose (landmark ids and weights). */
+  poseIds: Uint32Array;
+  poseWeights: Float32Array;
+  /** Regularisation (survey §4.3.1): L2 (default 2e-3), L1 (1e-3), temporal (0.05). */
+  l2?: number;
+  l1?: number;
+  temporal?: number;
+}
+
+/**
+ * Head pose + weights from tracked landmarks, in the Wasm core (Procrustes + the shared solver).
+ *
+ * @example
+ * const fit = new FaceFit(basis, { poseIds, poseWeights });
+ * fit.fit(landmarks); fit.weights; fit.rotation; // row-major 3×3
+ */
+export class FaceFit {
+  private raw: FaceFitCore;
+  private out: HeapView<Float32Array>;
+  readonly n: number;
+  constructor(b: FaceFitBasis, o: FaceFitOptions) {
+    const nl = b.neutral.length / 3;
+    this.n = b.names.length;
+    this.raw = new FaceFitCore(b.neutral, b.basis, this.n, o.landmarkWeights ?? new Float32Array(nl).fill(1), o.poseIds, o.poseWeights, b.lo, b.hi, o.l2 ?? 2e-3, o.l1 ?? 1e-3, o.temporal ?? 0.05);
+    const raw = this.raw;
+    this.out = new HeapView(Float32Array, () => raw.out_ptr(), () => raw.out_len());
+  }
+  /** Fits a frame: 3 floats per landmark, y up, z towards the camera, any scale. Returns status bits. */
+  fit(obs: Float32Array): number { return this.raw.fit(obs); }
+  get weights(): Float32Array { return this.out.get().subarray(0, this.n); }
+  get scale(): number { return this.out.get()[this.n]; }
+  get rotation(): Float32Array { return this.out.get().subarray(this.n + 1, this.n + 10); }
+  get translation(): Float32Array { return this.out.get().subarray(this.n + 10, this.n + 13); }
+  calibrate(obs: Float32Array) { this.raw.calibrate(obs); }
+  finishCalibration(): number { return this.raw.finish_calibration(); }
+  resetCalibration() { this.raw.reset_calibration(); }
+  dispose() { this.raw.free(); }
+}

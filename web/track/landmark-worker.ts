@@ -1,0 +1,124 @@
+/**
+ * The tracker's worker: face detection and the 468-landmark network in onnxruntime-web (Wasm SIMD,
+ * two threads when the page is cross-origin isolated, models and runtime from our own origin).
+ * Per frame: track the ROI from the previous landmarks, or detect when no face is tracked; crop
+ * (rotated, ×1.5) to 192×192; infer; map the landmarks back to image pixels; declare the face lost
+ * when the presence score drops below 0.5.
+ *
+ * Messages in:  { type: 'init', base } · { type: 'frame', id, bitmap, time } · { type: 'reset' }
+ * Messages out: { type: 'ready', threads } · { type: 'result', id, time, found, presence,
+ *               landmarks (Float32Array, image px), roi, timings } · { type: 'error', message }
+ */
+import * as ort from 'onnxruntime-web/wasm';
+import { decodeDetections } from './blazeface';
+import { cropToImage, roiFromDetection, roiFromLandmarks, type Roi } from './roi';
+
+let detector: ort.InferenceSession | null = null;
+let landmarker: ort.InferenceSession | null = null;
+let roi: Roi | null = null;
+const LM = 192, DET = 128;
+const crop = new OffscreenCanvas(LM, LM);
+const cropCtx = crop.getContext('2d', { willReadFrequently: true })!;
+const det = new OffscreenCanvas(DET, DET);
+const detCtx = det.getContext('2d', { willReadFrequently: true })!;
+const lmInput = new Float32Array(LM * LM * 3);
+const detInput = new Float32Array(DET * DET * 3);
+
+function toTensor(ctx: OffscreenCanvasRenderingContext2D, n: number, out: Float32Array, lo: number, hi: number) {
+  const px = ctx.getImageData(0, 0, n, n).data;
+  const k = (hi - lo) / 255;
+  for (let i = 0, j = 0; i < px.length; i += 4, j += 3) {
+    out[j] = px[i] * k + lo;
+    out[j + 1] = px[i + 1] * k + lo;
+    out[j + 2] = px[i + 2] * k + lo;
+  }
+}
+
+async function detect(bitmap: ImageBitmap): Promise<Roi | null> {
+  const { width: w, height: h } = bitmap;
+  const s = DET / Math.max(w, h);
+  const ox = (DET - w * s) / 2, oy = (DET - h * s) / 2;
+  detCtx.fillStyle = '#000';
+  detCtx.fillRect(0, 0, DET, DET);
+  detCtx.drawImage(bitmap, ox, oy, w * s, h * s);
+  toTensor(detCtx, DET, detInput, -1, 1);
+  const out = await detector!.run({ input: new ort.Tensor('float32', detInput, [1, DET, DET, 3]) });
+  const faces = decodeDetections(out.regressors.data as Float32Array, out.classificators.data as Float32Array, 0.5);
+  if (!faces.length) return null;
+  const f = faces[0];
+  const px = (x: number, y: number): [number, number] => [(x * DET - ox) / s, (y * DET - oy) / s];
+  const [cx, cy] = px(f.cx, f.cy);
+  return roiFromDetection({ cx, cy, w: (f.w * DET) / s, h: (f.h * DET) / s }, px(...f.keypoints[0]), px(...f.keypoints[1]), 1.5);
+}
+
+async function landmarks(bitmap: ImageBitmap, r: Roi) {
+  const [a, b, c, d, e, f] = cropToImage(r, LM);
+  // image → crop is the inverse of crop → image
+  const det2 = a * d - b * c;
+  const ia = d / det2, ib = -b / det2, ic = -c / det2, id = a / det2;
+  cropCtx.setTransform(ia, ib, ic, id, -(ia * e + ic * f), -(ib * e + id * f));
+  cropCtx.fillStyle = '#000';
+  cropCtx.fillRect(-1e4, -1e4, 2e4, 2e4);
+  cropCtx.drawImage(bitmap, 0, 0);
+  cropCtx.setTransform(1, 0, 0, 1, 0, 0);
+  toTensor(cropCtx, LM, lmInput, 0, 1);
+  const t0 = performance.now();
+  const out = await landmarker!.run({ input: new ort.Tensor('float32', lmInput, [1, LM, LM, 3]) });
+  const inferMs = performance.now() - t0;
+  const raw = out.conv2d_21.data as Float32Array;
+  const logit = (out.conv2d_31.data as Float32Array)[0];
+  const presence = 1 / (1 + Math.exp(-logit));
+  const lm = new Float32Array(468 * 3);
+  const zs = r.size / LM;
+  for (let i = 0; i < 468; i++) {
+    const x = raw[i * 3], y = raw[i * 3 + 1];
+    lm[i * 3] = a * x + c * y + e;
+    lm[i * 3 + 1] = b * x + d * y + f;
+    lm[i * 3 + 2] = raw[i * 3 + 2] * zs;
+  }
+  return { lm, presence, inferMs };
+}
+
+self.onmessage = async (ev: MessageEvent) => {
+  const msg = ev.data;
+  try {
+    if (msg.type === 'init') {
+      ort.env.wasm.wasmPaths = `${msg.base}generated/ort/`;
+      // two threads help the 192×192 network on this kind of machine (measured); one without isolation
+      ort.env.wasm.numThreads = self.crossOriginIsolated ? Math.min(2, navigator.hardwareConcurrency || 1) : 1;
+      const opts: ort.InferenceSession.SessionOptions = { executionProviders: ['wasm'], graphOptimizationLevel: 'all' };
+      [detector, landmarker] = await Promise.all([
+        ort.InferenceSession.create(`${msg.base}generated/models/face_detection_short_range.onnx`, opts),
+        ort.InferenceSession.create(`${msg.base}generated/models/face_landmark.onnx`, opts),
+      ]);
+      self.postMessage({ type: 'ready', threads: ort.env.wasm.numThreads });
+    } else if (msg.type === 'reset') {
+      roi = null;
+    } else if (msg.type === 'frame') {
+      const bitmap: ImageBitmap = msg.bitmap;
+      const t0 = performance.now();
+      let detected = false;
+      if (!roi) { roi = await detect(bitmap); detected = true; }
+      let result = null;
+      if (roi) {
+        result = await landmarks(bitmap, roi);
+        if (result.presence < 0.5) {
+          // lost: one fresh detection this frame before giving up
+          if (!detected) { roi = await detect(bitmap); detected = true; result = roi ? await landmarks(bitmap, roi) : null; }
+          if (!result || result.presence < 0.5) { roi = null; }
+        }
+      }
+      const found = !!result && result.presence >= 0.5 && result.lm.every(Number.isFinite);
+      const usedRoi = roi;
+      if (found) roi = roiFromLandmarks(result!.lm, 1.5);
+      else roi = null;
+      const w = bitmap.width, h = bitmap.height;
+      bitmap.close();
+      const reply = { type: 'result', id: msg.id, time: msg.time, found, presence: result?.presence ?? 0, width: w, height: h,
+        landmarks: found ? result!.lm : null, roi: usedRoi, timings: { stepMs: performance.now() - t0, inferMs: result?.inferMs ?? 0, detected } };
+      (self as unknown as Worker).postMessage(reply, found ? [result!.lm.buffer] : []);
+    }
+  } catch (e) {
+    self.postMessage({ type: 'error', message: (e as Error).message ?? String(e), id: msg.id });
+  }
+};

@@ -1,0 +1,87 @@
+/**
+ * The camera panel: start/stop the webcam, pause, calibrate neutral, a mirrored preview with the
+ * landmarks drawn over it, fps and latency, and the loaded rig's targets the tracker cannot drive.
+ */
+import type { TrackFrame } from '../track/tracker';
+
+export interface CameraActions {
+  start(): Promise<void>;
+  stop(): void;
+  setPaused(p: boolean): void;
+  calibrate(): void;
+}
+
+export class CameraPanel {
+  readonly root = document.createElement('div');
+  readonly preview = document.createElement('canvas');
+  readonly readout = document.createElement('div');
+  readonly unmatchedEl = document.createElement('div');
+  private startBtn = document.createElement('button');
+  private pauseBtn = document.createElement('button');
+  private calibBtn = document.createElement('button');
+  private on = false;
+  private paused = false;
+
+  constructor(container: HTMLElement, private video: HTMLVideoElement, private a: CameraActions) {
+    this.root.className = 'camera-panel';
+    this.root.id = 'camera-panel';
+    this.preview.width = 240; this.preview.height = 180;
+    this.preview.id = 'camera-preview';
+    this.readout.id = 'camera-readout';
+    this.readout.className = 'camera-readout';
+    this.unmatchedEl.className = 'camera-unmatched';
+    this.startBtn.id = 'camera-start';
+    this.startBtn.textContent = 'Start camera';
+    this.pauseBtn.id = 'camera-pause';
+    this.pauseBtn.textContent = 'Pause';
+    this.calibBtn.id = 'camera-calibrate';
+    this.calibBtn.textContent = 'Calibrate neutral';
+    this.calibBtn.title = 'Relax your face and look at the camera for two seconds';
+    this.startBtn.addEventListener('click', async () => {
+      if (this.on) { a.stop(); this.setOn(false); return; }
+      this.startBtn.disabled = true;
+      this.readout.textContent = 'Opening the camera…';
+      try { await a.start(); this.setOn(true); } catch { this.setOn(false); } finally { this.startBtn.disabled = false; }
+    });
+    this.pauseBtn.addEventListener('click', () => { this.paused = !this.paused; a.setPaused(this.paused); this.pauseBtn.textContent = this.paused ? 'Resume' : 'Pause'; });
+    this.calibBtn.addEventListener('click', () => a.calibrate());
+    const row = document.createElement('div');
+    row.className = 'camera-buttons';
+    row.append(this.startBtn, this.pauseBtn, this.calibBtn);
+    this.root.append(row, this.preview, this.readout, this.unmatchedEl);
+    container.append(this.root);
+    this.setOn(false);
+  }
+
+  setOn(on: boolean) {
+    this.on = on;
+    this.startBtn.textContent = on ? 'Stop camera' : 'Start camera';
+    this.pauseBtn.disabled = !on;
+    this.calibBtn.disabled = !on;
+    this.preview.hidden = !on;
+    if (!on) this.readout.textContent = 'Webcam puppeteering: your face drives the rig. Nothing leaves this machine.';
+  }
+
+  setUnmatched(names: string[]) {
+    this.unmatchedEl.textContent = names.length ? `Not driven by the camera: ${names.join(', ')}` : '';
+  }
+
+  draw(f: TrackFrame) {
+    const g = this.preview.getContext('2d')!;
+    const w = this.preview.width, h = this.preview.height;
+    g.save();
+    g.translate(w, 0);
+    g.scale(-1, 1); // a mirror, as people expect
+    if (this.video.readyState >= 2) g.drawImage(this.video, 0, 0, w, h);
+    if (f.landmarks) {
+      const sx = w / f.width, sy = h / f.height;
+      g.fillStyle = '#7ee787';
+      for (let i = 0; i < 468; i++) g.fillRect(f.landmarks[i * 3] * sx - 0.75, f.landmarks[i * 3 + 1] * sy - 0.75, 1.5, 1.5);
+    }
+    g.restore();
+    this.readout.textContent = f.found
+      ? `${f.fps.toFixed(0)} fps · latency ${f.latencyMs.toFixed(0)} ms (step ${f.stepMs.toFixed(1)} ms, fit ${f.fitMs.toFixed(2)} ms)`
+      : 'No face in view — look at the camera. The rig holds its last pose.';
+    this.readout.dataset.found = String(f.found);
+  }
+}
