@@ -167,6 +167,26 @@ export function exposeTestApi(s: Studio) {
       return { found: f.found, presence: f.presence, stepMs: f.stepMs, fitMs: f.fitMs, weights: s.tracker!.weightsByName(), landmarks: f.landmarks ? Array.from(f.landmarks) : null };
     },
     trackerActive: () => !!s.tracker?.active,
+    /** Resolves once the face models have loaded in the worker (they preload while the studio is idle). */
+    trackerReady: () => s.tracker!.warmUp(),
+    trackerStats: () => ({ ...s.tracker!.stats, now: performance.now() }),
+    /** Collects the tracker's frames for `ms` milliseconds: weights, landmark nose tips, found flags. */
+    collectTracking: (ms: number) => new Promise((resolve) => {
+      const t = s.tracker!;
+      const frames: { found: boolean; w: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number }[] = [];
+      const prev = t.onFrame;
+      t.onFrame = (f) => {
+        prev(f);
+        let bbox: number[] | null = null;
+        if (f.landmarks) {
+          let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+          for (let i = 0; i < 468; i++) { x0 = Math.min(x0, f.landmarks[i * 3]); x1 = Math.max(x1, f.landmarks[i * 3]); y0 = Math.min(y0, f.landmarks[i * 3 + 1]); y1 = Math.max(y1, f.landmarks[i * 3 + 1]); }
+          bbox = [x0, y0, x1, y1];
+        }
+        frames.push({ found: f.found, w: t.weightsByName(), nose: f.landmarks ? [f.landmarks[3], f.landmarks[4]] : null, bbox, width: f.width, height: f.height });
+      };
+      setTimeout(() => { t.onFrame = prev; resolve(frames); }, ms);
+    }),
     trackerWeights: () => s.tracker?.weightsByName() ?? null,
     timelineInsert: (t: number) => s.timeline.insertAt(t),
     timelineDelete: () => s.timeline.deleteSelected(),

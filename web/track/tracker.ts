@@ -45,6 +45,8 @@ export class Tracker {
   private obs = new Float32Array(468 * 3);
   private running = false;
   ready: Promise<number> | null = null;
+  /** Counters for readouts and tests. */
+  stats = { startedAt: 0, firstFaceAt: 0, frames: 0, found: 0 };
 
   constructor(private pose: Pose, readonly basis: FaceFitBasis, procrustes: { id: number; weight: number }[]) {
     this.fit = new FaceFit(basis, {
@@ -84,6 +86,7 @@ export class Tracker {
 
   /** Opens the camera and starts tracking. Throws CameraError with a user-facing reason. */
   async start() {
+    this.stats = { startedAt: performance.now(), firstFaceAt: 0, frames: 0, found: 0 };
     if (!navigator.mediaDevices?.getUserMedia) throw new CameraError('This browser gives no camera access here (it needs a secure page: https or localhost).');
     try {
       this.stream = await navigator.mediaDevices.getUserMedia({ video: { width: { ideal: 640 }, height: { ideal: 480 } }, audio: false });
@@ -169,6 +172,8 @@ export class Tracker {
       fitMs = performance.now() - t0;
       if (status === 0 || (status & ~1) === 0) this.apply();
     }
+    this.stats.frames++;
+    if (m.found) { this.stats.found++; if (!this.stats.firstFaceAt) this.stats.firstFaceAt = now; }
     const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs };
     this.onFrame(frame);
     return frame;
