@@ -50,6 +50,8 @@ if (!args.has('--skip-models')) {
   const ort = join(root, 'node_modules/onnxruntime-web/dist');
   mkdirSync(join(gen, 'ort'), { recursive: true });
   for (const f of ['ort-wasm-simd-threaded.wasm', 'ort-wasm-simd-threaded.mjs']) cpSync(join(ort, f), join(gen, 'ort', f));
+  // MediaPipe's own face_mesh solution, only for the benchmark baseline (served locally, never from a CDN)
+  cpSync(join(root, 'node_modules/@mediapipe/face_mesh'), join(gen, 'mediapipe'), { recursive: true });
 }
 
 if (!args.has('--skip-rig')) {

@@ -21,3 +21,35 @@ const results: Line[] = [];
     (window as unknown as { benchError: string }).benchError = String(e);
   }
 })();
+
+// the closed-loop quality harness needs a photo the bench page cannot fetch (test data is outside
+// public/): the runner passes it in
+(window as unknown as { runQuality: (url: string, frames: number, fit?: object) => Promise<Line[]> }).runQuality = async (url: string, frames: number, fit?: object) => {
+  const { runClosedLoop } = await import('./closed-loop');
+  await initCore();
+  const r = await runClosedLoop(url, { frames, fit });
+  return [
+    ...Object.entries(r.mae).map(([k, v]) => [`quality.mae_${k}`, v, 'weight'] as Line),
+    ['quality.mae_mean', r.maeMean, 'weight'],
+    ['quality.head_deg', r.headDeg, 'degrees'],
+    ['quality.tracked_fraction', r.tracked / r.frames, 'of frames'],
+  ];
+};
+(window as unknown as { runProbe: (url: string) => Promise<void> }).runProbe = async (url: string) => {
+  const { runClosedLoop } = await import('./closed-loop');
+  await initCore();
+  await runClosedLoop(url, { frames: 1, probe: true } as never);
+};
+
+// tracker benchmark on frames of a real clip the runner passes in (as JPEG data URLs)
+(window as unknown as { runTrack: (urls: string[]) => Promise<Line[]> }).runTrack = async (urls: string[]) => {
+  const { trackBench } = await import('./track-bench');
+  await initCore();
+  const frames = await Promise.all(urls.map(async (u) => { const i = new Image(); i.src = u; await i.decode(); return createImageBitmap(i); }));
+  const ours = await trackBench(frames);
+  const { mediapipeBench } = await import('./mediapipe-bench');
+  let theirs: Line[] = [];
+  try { theirs = await mediapipeBench(frames); } catch (e) { theirs = [['track.mediapipe_error', NaN, String(e)]]; }
+  const step = ours.find((l) => l[0] === 'track.step_ms')![1], mp = theirs.find((l) => l[0] === 'track.mediapipe_step_ms')?.[1] ?? NaN;
+  return [...ours, ...theirs, ['track.step_vs_mediapipe', step / mp, 'x (lower is faster)']];
+};

@@ -32,10 +32,9 @@ export function faceBasisFromGltf(gltf: GLTF): FaceFitBasis {
   return { neutral, basis, names, lo, hi };
 }
 
-/** Per-landmark weights: the expressive contours (lips, eyes, brows) 10×. */
-export function landmarkWeights(): Float32Array {
+/** Per-landmark weights: the expressive contours (lips, eyes, brows) `contour`× (default 10). */
+export function landmarkWeights(contour = 10): Float32Array {
   const w = new Float32Array(468).fill(1);
-  const mirror = (ids: number[]) => ids; // contours below list both sides explicitly
-  for (const i of mirror([...L.LIPS_OUTER_UPPER, ...L.LIPS_OUTER_LOWER, ...L.LIPS_INNER_UPPER, ...L.LIPS_INNER_LOWER, ...L.LEFT_EYE_UPPER, ...L.LEFT_EYE_LOWER, ...L.RIGHT_EYE_UPPER, ...L.RIGHT_EYE_LOWER, ...L.LEFT_BROW_UPPER, ...L.LEFT_BROW_LOWER, 70, 63, 105, 66, 107, 46, 53, 52, 65, 55])) w[i] = 10;
+  for (const i of ([...L.LIPS_OUTER_UPPER, ...L.LIPS_OUTER_LOWER, ...L.LIPS_INNER_UPPER, ...L.LIPS_INNER_LOWER, ...L.LEFT_EYE_UPPER, ...L.LEFT_EYE_LOWER, ...L.RIGHT_EYE_UPPER, ...L.RIGHT_EYE_LOWER, ...L.LEFT_BROW_UPPER, ...L.LEFT_BROW_LOWER, 70, 63, 105, 66, 107, 46, 53, 52, 65, 55])) w[i] = contour;
   return w;
 }

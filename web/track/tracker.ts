@@ -47,10 +47,13 @@ export class Tracker {
   ready: Promise<number> | null = null;
   /** Counters for readouts and tests. */
   stats = { startedAt: 0, firstFaceAt: 0, frames: 0, found: 0 };
+  /** The last 200 landmark-network inference times (ms), for benchmarks. */
+  lastInferTimes: number[] = [];
 
-  constructor(private pose: Pose, readonly basis: FaceFitBasis, procrustes: { id: number; weight: number }[]) {
+  constructor(private pose: Pose, readonly basis: FaceFitBasis, procrustes: { id: number; weight: number }[], fitOptions: { l2?: number; l1?: number; temporal?: number; contourWeight?: number } = {}) {
     this.fit = new FaceFit(basis, {
-      landmarkWeights: landmarkWeights(),
+      ...fitOptions,
+      landmarkWeights: landmarkWeights(fitOptions.contourWeight),
       poseIds: Uint32Array.from(procrustes.map((p) => p.id)),
       poseWeights: Float32Array.from(procrustes.map((p) => p.weight)),
     });
@@ -173,6 +176,8 @@ export class Tracker {
       if (status === 0 || (status & ~1) === 0) this.apply();
     }
     this.stats.frames++;
+    const inferMs = (m as unknown as { timings?: { inferMs?: number } }).timings?.inferMs;
+    if (inferMs) { this.lastInferTimes.push(inferMs); if (this.lastInferTimes.length > 200) this.lastInferTimes.shift(); }
     if (m.found) { this.stats.found++; if (!this.stats.firstFaceAt) this.stats.firstFaceAt = now; }
     const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs };
     this.onFrame(frame);
