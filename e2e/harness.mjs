@@ -11,7 +11,7 @@ export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..');
 export const DATA = process.env.BLENDFACE_DATA ?? join(ROOT, '..', 'shared', 'data');
 export const URL_ = process.env.BLENDFACE_URL ?? 'http://127.0.0.1:5173/';
 
-export async function openStudio({ args = [], viewport = { width: 1280, height: 800 }, query = '' } = {}) {
+export async function openStudio({ args = [], viewport = { width: 1280, height: 800 }, query = '', page: which = 'studio' } = {}) {
   const context = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'blendface-e2e-')), {
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     headless: true,
@@ -24,8 +24,11 @@ export async function openStudio({ args = [], viewport = { width: 1280, height: 
   page.on('request', (r) => requests.push(r.url()));
   page.on('pageerror', (e) => errors.push(e.message));
   await page.goto(URL_ + query);
-  await page.waitForFunction(() => window.blendface?.ready);
-  await page.evaluate(() => window.blendface.ready);
+  if (which === 'bench') await page.waitForFunction(() => window.runQuality);
+  else {
+    await page.waitForFunction(() => window.blendface?.ready);
+    await page.evaluate(() => window.blendface.ready);
+  }
   const origin = new URL(URL_).origin;
   return {
     context, page, requests, errors,

@@ -7,7 +7,6 @@ page.on('pageerror', (e) => console.log('[pageerror]', e.message));
 await page.goto('http://localhost:4173/bench.html?suite=none');
 await page.waitForFunction(() => window.runQuality);
 const url = 'data:image/png;base64,' + readFileSync(process.env.PHOTO ?? '../shared/data/images/astronaut.png').toString('base64');
-await page.evaluate(async (u) => { const { runClosedLoop } = await import('/assets/closed-loop.js').catch(() => ({})); return u; }, url).catch(() => {});
 await page.evaluate(([u]) => window.runProbe(u), [url]);
 console.log(JSON.stringify(await page.evaluate(() => window.probe), null, 1));
 const src = await page.evaluate(() => document.getElementById('probe-frame').src);

@@ -26,6 +26,8 @@ export interface ClosedLoopOptions {
   pitchRollDeg?: number;
   seed?: number;
   size?: [number, number];
+  /** Diagnostics: also fit each quality target alone and publish what the fit read (window.probe). */
+  probe?: boolean;
   /** Fit terms to try (defaults: the tracker's own). */
   fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number };
 }
@@ -126,7 +128,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   for (let f = 0; f < 20; f++) await render(w, 0, 0, 0);
   await done;
 
-  if ((opt as { probe?: boolean }).probe) {
+  if (opt.probe) {
     // diagnostics: each quality target alone at 1, held for a few frames; what does the fit read?
     const out: Record<string, string> = {};
     for (const n of QUALITY_TARGETS) {

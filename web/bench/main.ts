@@ -38,7 +38,7 @@ const results: Line[] = [];
 (window as unknown as { runProbe: (url: string) => Promise<void> }).runProbe = async (url: string) => {
   const { runClosedLoop } = await import('./closed-loop');
   await initCore();
-  await runClosedLoop(url, { frames: 1, probe: true } as never);
+  await runClosedLoop(url, { frames: 1, probe: true });
 };
 
 // tracker benchmark on frames of a real clip the runner passes in (as JPEG data URLs)
