@@ -11,6 +11,9 @@ const isolation = {
 export default defineConfig({
   root: 'web',
   publicDir: '../public',
+  // pre-bundled up front so the dev server never reloads the page when a worker first imports them
+  optimizeDeps: { include: ['three', 'lil-gui', '@gltf-transform/core', '@gltf-transform/extensions', '@gltf-transform/functions', 'meshoptimizer', 'onnxruntime-web/wasm'] },
+  worker: { format: 'es' },
   server: { headers: isolation, port: 5173, strictPort: false, fs: { allow: ['..'] } },
   preview: { headers: isolation, port: 4173 },
   build: {

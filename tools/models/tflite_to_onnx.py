@@ -117,6 +117,15 @@ class Converter:
         onnx.checker.check_model(model)
         return model
 
+    def conv_pads(self, i, kh, kw, o):
+        """Explicit [top, left, bottom, right] pads; TF SAME puts the odd pixel at the end."""
+        if o.Padding() != tflite.Padding.SAME:
+            return [0, 0, 0, 0]
+        _, h, wd, _ = self.shape(i)
+        t, b = same_pads(h, kh, o.StrideH(), o.DilationHFactor())
+        l, r = same_pads(wd, kw, o.StrideW(), o.DilationWFactor())
+        return [t, l, b, r]
+
     # --- ops
     def op_DEQUANTIZE(self, op, ins, outs):
         self.consts[outs[0]] = self.const(ins[0]).astype(np.float32)
@@ -125,13 +134,8 @@ class Converter:
         o = options(op, tflite.Conv2DOptions)
         w = self.const(ins[1])  # O KH KW I
         b = self.const(ins[2]) if len(ins) > 2 and ins[2] >= 0 else np.zeros(w.shape[0], np.float32)
-        _, h, wd, _ = self.shape(ins[0])
         kh, kw = w.shape[1], w.shape[2]
-        pads = [0, 0, 0, 0]
-        if o.Padding() == tflite.Padding.SAME:
-            t, bo = same_pads(h, kh, o.StrideH(), o.DilationHFactor())
-            l, r = same_pads(wd, kw, o.StrideW(), o.DilationWFactor())
-            pads = [t, l, bo, r]
+        pads = self.conv_pads(ins[0], kh, kw, o)
         out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction())
         self.node("Conv", [self.name(ins[0]), self.init("w", w.transpose(0, 3, 1, 2).astype(np.float32)), self.init("b", b.astype(np.float32))], [out],
                   kernel_shape=[kh, kw], strides=[o.StrideH(), o.StrideW()], dilations=[o.DilationHFactor(), o.DilationWFactor()], pads=pads)
@@ -143,13 +147,9 @@ class Converter:
         o = options(op, tflite.DepthwiseConv2DOptions)
         w = self.const(ins[1])  # 1 KH KW C*M
         b = self.const(ins[2]) if len(ins) > 2 and ins[2] >= 0 else np.zeros(w.shape[3], np.float32)
-        _, h, wd, c = self.shape(ins[0])
+        c = self.shape(ins[0])[3]
         kh, kw = w.shape[1], w.shape[2]
-        pads = [0, 0, 0, 0]
-        if o.Padding() == tflite.Padding.SAME:
-            t, bo = same_pads(h, kh, o.StrideH(), o.DilationHFactor())
-            l, r = same_pads(wd, kw, o.StrideW(), o.DilationWFactor())
-            pads = [t, l, bo, r]
+        pads = self.conv_pads(ins[0], kh, kw, o)
         out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction())
         self.node("Conv", [self.name(ins[0]), self.init("dw", w.transpose(3, 0, 1, 2).astype(np.float32)), self.init("b", b.astype(np.float32))], [out],
                   kernel_shape=[kh, kw], strides=[o.StrideH(), o.StrideW()], dilations=[o.DilationHFactor(), o.DilationWFactor()], pads=pads, group=c)
