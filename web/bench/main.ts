@@ -47,6 +47,8 @@ const results: Line[] = [];
   await initCore();
   const frames = await Promise.all(urls.map(async (u) => { const i = new Image(); i.src = u; await i.decode(); return createImageBitmap(i); }));
   const ours = await trackBench(frames);
+  const single = await trackBench(frames.slice(0, 80), 1);
+  ours.push(['track.landmarks_1thread_ms', single.find((l) => l[0] === 'track.landmarks_ms')![1], 'ms (same network, one ort thread)']);
   const { mediapipeBench } = await import('./mediapipe-bench');
   let theirs: Line[] = [];
   try { theirs = await mediapipeBench(frames); } catch (e) { theirs = [['track.mediapipe_error', NaN, String(e)]]; }

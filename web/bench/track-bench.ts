@@ -11,7 +11,7 @@ import type { Line } from './timing';
 
 const median = (a: number[]) => { const s = [...a].sort((x, y) => x - y); return s[s.length >> 1]; };
 
-export async function trackBench(frames: ImageBitmap[]): Promise<Line[]> {
+export async function trackBench(frames: ImageBitmap[], threads?: number): Promise<Line[]> {
   const base = `${import.meta.env.BASE_URL}generated/`;
   const gltf = (await loadGltfUrl(`${base}canonical-face.glb`)).gltf;
   const procrustes = await (await fetch(`${base}procrustes-basis.json`)).json();
@@ -19,7 +19,7 @@ export async function trackBench(frames: ImageBitmap[]): Promise<Line[]> {
   const tracker = new Tracker(pose, faceBasisFromGltf(gltf), procrustes);
   pose.reset(tracker.basis.names.map((name) => ({ name, lo: 0, hi: 1 })));
   tracker.remap();
-  const threads = await tracker.warmUp();
+  const used = await tracker.warmUp(threads);
   // warm-up pass, then timed passes
   for (const f of frames.slice(0, 10)) await tracker.trackImage(f);
   const infer: number[] = [], step: number[] = [], fit: number[] = [];
@@ -39,6 +39,6 @@ export async function trackBench(frames: ImageBitmap[]): Promise<Line[]> {
     ['track.fit_ms', median(fit), 'ms'],
     ['track.fps', (frames.length * 1000) / wall, 'frames/s (whole loop incl. fit, one frame in flight)'],
     ['track.found_fraction', found / frames.length, 'of frames'],
-    ['track.threads', threads, 'ort threads'],
+    ['track.threads', used, 'ort threads'],
   ];
 }

@@ -84,8 +84,9 @@ self.onmessage = async (ev: MessageEvent) => {
   try {
     if (msg.type === 'init') {
       ort.env.wasm.wasmPaths = `${msg.base}generated/ort/`;
-      // two threads help the 192×192 network on this kind of machine (measured); one without isolation
-      ort.env.wasm.numThreads = self.crossOriginIsolated ? Math.min(2, navigator.hardwareConcurrency || 1) : 1;
+      // two threads help the 192×192 network (see track.landmarks_1thread_ms in the benchmarks);
+      // threads need cross-origin isolation, so one without it
+      ort.env.wasm.numThreads = msg.threads ?? (self.crossOriginIsolated ? Math.min(2, navigator.hardwareConcurrency || 1) : 1);
       const opts: ort.InferenceSession.SessionOptions = { executionProviders: ['wasm'], graphOptimizationLevel: 'all' };
       [detector, landmarker] = await Promise.all([
         ort.InferenceSession.create(`${msg.base}generated/models/face_detection_short_range.onnx`, opts),

@@ -12,6 +12,7 @@ import { FaceFit, type FaceFitBasis } from '../core';
 import type { Pose } from '../state/pose';
 import { mapColumns } from '../record/take';
 import { landmarkWeights } from './face-basis';
+import { OneEuro } from './one-euro';
 
 export interface TrackFrame {
   found: boolean;
@@ -43,6 +44,9 @@ export class Tracker {
   private cols: Int32Array = new Int32Array(0);
   private out = new Float32Array(0);
   private obs = new Float32Array(468 * 3);
+  /** Head rotation smoothing without lag (weights are smoothed by the solver's temporal term). */
+  private headFilter = new OneEuro(4, { minCutoff: 3, beta: 2 });
+  private q = [0, 0, 0, 1];
   private running = false;
   ready: Promise<number> | null = null;
   /** Counters for readouts and tests. */
@@ -74,7 +78,7 @@ export class Tracker {
   }
 
   /** Starts the worker (models load in the background; call early). Resolves with its thread count. */
-  warmUp(): Promise<number> {
+  warmUp(threads?: number): Promise<number> {
     if (this.ready) return this.ready;
     this.worker = new Worker(new URL('./landmark-worker.ts', import.meta.url), { type: 'module' });
     this.ready = new Promise((resolve, reject) => {
@@ -83,7 +87,7 @@ export class Tracker {
         else if (e.data.type === 'error') reject(new Error(e.data.message));
       };
     });
-    this.worker.postMessage({ type: 'init', base: new URL(import.meta.env.BASE_URL, location.href).href });
+    this.worker.postMessage({ type: 'init', base: new URL(import.meta.env.BASE_URL, location.href).href, threads });
     return this.ready;
   }
 
@@ -195,7 +199,13 @@ export class Tracker {
       for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) m[i * 3 + j] = a[i * 3] * b[j * 3] + a[i * 3 + 1] * b[j * 3 + 1] + a[i * 3 + 2] * b[j * 3 + 2];
       r = m;
     }
-    quatFromRows(r, this.pose.rotation);
+    quatFromRows(r, this.q);
+    // keep the quaternion on one hemisphere so the filter never averages q with −q
+    const p = this.pose.rotation;
+    if (p[0] * this.q[0] + p[1] * this.q[1] + p[2] * this.q[2] + p[3] * this.q[3] < 0) for (let a = 0; a < 4; a++) this.q[a] = -this.q[a];
+    this.headFilter.filter(this.q, performance.now() / 1000);
+    const l = Math.hypot(this.q[0], this.q[1], this.q[2], this.q[3]) || 1;
+    for (let a = 0; a < 4; a++) p[a] = this.q[a] / l;
     this.pose.setAll(this.out, 'track');
   }
 
