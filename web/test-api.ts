@@ -134,12 +134,16 @@ export function exposeTestApi(s: Studio) {
       const clip = gltf.animations.find((a) => a.name === take.name);
       if (!clip) return { error: `no animation named ${take.name}`, animations: gltf.animations.map((a) => a.name) };
       const mixer = new THREE.AnimationMixer(gltf.scene);
-      mixer.clipAction(clip).play();
+      // play once and hold the end: a looping action wraps the last frame's time back to 0
+      const action = mixer.clipAction(clip).setLoop(THREE.LoopOnce, 1);
+      action.clampWhenFinished = true;
+      action.play();
       const meshes: THREE.Mesh[] = [];
       gltf.scene.traverse((o) => { const x = o as THREE.Mesh; if (x.isMesh && x.morphTargetInfluences?.length) meshes.push(x); });
       const cols = mapColumns(take.names, m.names);
       const n = take.names.length;
       let worst = 0;
+      let at: number[] = [];
       const w = new Float32Array(m.names.length);
       for (let f = 0; f < take.times.length; f++) {
         mixer.setTime(take.times[f]);
@@ -151,12 +155,13 @@ export function exposeTestApi(s: Studio) {
           const b = m.bindings[mi];
           for (let sIdx = 0; sIdx < c.length; sIdx++) {
             const j = b.influence[sIdx];
-            if (j >= 0) worst = Math.max(worst, Math.abs(mesh.morphTargetInfluences![j] - c[sIdx]));
+            const d = j >= 0 ? Math.abs(mesh.morphTargetInfluences![j] - c[sIdx]) : 0;
+            if (d > worst) { worst = d; at = [f, take.times[f], mi, sIdx, mesh.morphTargetInfluences![j], c[sIdx]]; }
           }
         });
       }
       m.apply(s.pose.weights);
-      return { worst, animations: gltf.animations.map((a) => a.name), frames: take.times.length, meshes: meshes.length };
+      return { worst, at, animations: gltf.animations.map((a) => a.name), frames: take.times.length, meshes: meshes.length, clipDuration: clip.duration, tracks: clip.tracks.map((t) => `${t.name}:${t.times.length}`) };
     },
     /** Tracks one image (an <img>, canvas or bitmap) and returns the fit. */
     trackImage: async (src: string) => {

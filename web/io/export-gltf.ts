@@ -187,19 +187,37 @@ export function addTakeAnimations(doc: Document, takes: Take[], interpolation: '
   return out;
 }
 
+/** Parsed rig documents, kept per loaded rig so repeated exports do not parse the file again. */
+const parsed = new WeakMap<RigSource, Promise<Document>>();
+
 /** The whole export path: the rig's file + the takes → GLB bytes or .gltf text. */
 export async function exportTakes(source: RigSource, takes: Take[], options: ExportOptions = {}): Promise<Uint8Array | string> {
   const io = await makeIO(options.io);
-  const doc = await readRigDocument(source, io);
-  addTakeAnimations(doc, takes, options.interpolation ?? 'LINEAR');
-  doc.getRoot().getAsset().generator = 'Blendface';
-  if ((options.format ?? 'glb') === 'glb') {
-    await doc.transform(unpartition()); // a GLB holds one buffer (SimpleMorph, for one, has two)
-    return io.writeBinary(doc);
+  if (!parsed.has(source)) parsed.set(source, readRigDocument(source, io).then(async (d) => { await d.transform(unpartition()); return d; }));
+  let doc: Document;
+  try {
+    doc = await parsed.get(source)!;
+  } catch (e) {
+    parsed.delete(source);
+    throw e;
   }
-  const { json, resources } = await io.writeJSON(doc, { format: Format.GLTF });
-  const toBase64 = (u: Uint8Array) => { let s = ''; for (let i = 0; i < u.length; i += 0x8000) s += String.fromCharCode(...u.subarray(i, i + 0x8000)); return btoa(s); };
-  for (const b of json.buffers ?? []) if (b.uri && resources[b.uri]) b.uri = `data:application/octet-stream;base64,${toBase64(resources[b.uri])}`;
-  for (const img of json.images ?? []) if (img.uri && resources[img.uri]) img.uri = `data:${img.mimeType ?? 'image/png'};base64,${toBase64(resources[img.uri])}`;
-  return JSON.stringify(json);
+  // the takes are added to the cached document for this write and removed again afterwards
+  const before = new Set(doc.getRoot().listAccessors());
+  const added = addTakeAnimations(doc, takes, options.interpolation ?? 'LINEAR');
+  try {
+    doc.getRoot().getAsset().generator = 'Blendface';
+    if ((options.format ?? 'glb') === 'glb') return await io.writeBinary(doc); // one buffer: a GLB holds one (SimpleMorph, for one, has two)
+    const { json, resources } = await io.writeJSON(doc, { format: Format.GLTF });
+    const toBase64 = (u: Uint8Array) => { let s = ''; for (let i = 0; i < u.length; i += 0x8000) s += String.fromCharCode(...u.subarray(i, i + 0x8000)); return btoa(s); };
+    for (const b of json.buffers ?? []) if (b.uri && resources[b.uri]) b.uri = `data:application/octet-stream;base64,${toBase64(resources[b.uri])}`;
+    for (const img of json.images ?? []) if (img.uri && resources[img.uri]) img.uri = `data:${img.mimeType ?? 'image/png'};base64,${toBase64(resources[img.uri])}`;
+    return JSON.stringify(json);
+  } finally {
+    for (const a of added) {
+      for (const smp of a.listSamplers()) smp.dispose();
+      for (const ch of a.listChannels()) ch.dispose();
+      a.dispose();
+    }
+    for (const acc of doc.getRoot().listAccessors()) if (!before.has(acc)) acc.dispose();
+  }
 }

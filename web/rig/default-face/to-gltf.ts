@@ -31,6 +31,8 @@ export function defaultFaceDocument(face: DefaultFace): Document {
   const buffer = doc.createBuffer();
   const acc = (type: 'VEC3' | 'VEC2' | 'SCALAR', array: Float32Array | Uint32Array | Uint16Array) =>
     doc.createAccessor().setType(type).setArray(array).setBuffer(buffer);
+  // morph deltas touch a region of the face: written as sparse accessors (a fraction of the bytes)
+  const delta = (array: Float32Array) => acc('VEC3', array).setSparse(true);
 
   const skin = doc.createMaterial('Skin').setBaseColorFactor([0.72, 0.42, 0.31, 1]).setRoughnessFactor(0.62).setMetallicFactor(0);
   const inner = doc.createMaterial('Eyes and mouth').setBaseColorFactor([1, 1, 1, 1]).setRoughnessFactor(0.35).setMetallicFactor(0).setDoubleSided(true);
@@ -60,11 +62,11 @@ export function defaultFaceDocument(face: DefaultFace): Document {
       const name = shapeName(t.name, s.knot);
       names.push(name);
       skinPrim.addTarget(doc.createPrimitiveTarget(name)
-        .setAttribute('POSITION', acc('VEC3', s.face))
-        .setAttribute('NORMAL', acc('VEC3', normalDelta(face.face.positions, s.face, face.face.indices, fn0))));
+        .setAttribute('POSITION', delta(s.face))
+        .setAttribute('NORMAL', delta(normalDelta(face.face.positions, s.face, face.face.indices, fn0))));
       partsPrim.addTarget(doc.createPrimitiveTarget(name)
-        .setAttribute('POSITION', acc('VEC3', s.parts))
-        .setAttribute('NORMAL', acc('VEC3', normalDelta(face.parts.positions, s.parts, face.parts.indices, pn0))));
+        .setAttribute('POSITION', delta(s.parts))
+        .setAttribute('NORMAL', delta(normalDelta(face.parts.positions, s.parts, face.parts.indices, pn0))));
     }
   }
   const mesh = doc.createMesh('Face').addPrimitive(skinPrim).addPrimitive(partsPrim)
