@@ -472,3 +472,17 @@ fn nan_in_b_drops_only_that_row() {
     assert!((w[0] - 0.3 / 1.001).abs() < 1e-12);
     assert_eq!(w[1], 0.0);
 }
+
+#[test]
+fn a_clean_b_after_a_nan_b_uses_every_row_again() {
+    let mut s = Solver::new(2);
+    s.set_matrix(2, &[1.0, 0.0, 0.0, 1.0]);
+    s.l2 = vec![1e-3, 1e-3];
+    s.set_rhs(&[0.3, f64::NAN]);
+    let mut w = [0.0, 0.0];
+    s.solve(&mut w);
+    s.set_rhs(&[0.3, 0.6]);
+    let info = s.solve(&mut w);
+    assert_eq!(info.status, Status::OPTIMAL);
+    assert!((w[1] - 0.6 / 1.001).abs() < 1e-12, "w1 = {}", w[1]);
+}

@@ -174,7 +174,7 @@ impl SolverCore {
         self.solver.l2.copy_from_slice(l2);
         self.solver.l1.copy_from_slice(l1);
     }
-    /// Temporal term λt‖w − w_prev‖²; w_prev is the current solution buffer when `follow` is set.
+    /// Temporal term λt‖w − w_prev‖²; w_prev is the previous solution (see `solve`).
     pub fn set_temporal(&mut self, lambda: f64) {
         self.solver.temporal = lambda;
     }

@@ -57,10 +57,14 @@ pub struct Solver {
     n: usize,
     rows: usize,
     a: Vec<f64>,
+    /// AᵀA as given; `gram` is the working copy (rows of b that were NaN/Inf are taken out of it).
+    gram_full: Vec<f64>,
     gram: Vec<f64>,
+    gram_dropped: bool,
     atb: Vec<f64>,
     btb: f64,
     input_status: u32,
+    rhs_status: u32,
     /// Per-target lower and upper bounds (default 0 and 1).
     pub lo: Vec<f64>,
     pub hi: Vec<f64>,
@@ -100,10 +104,13 @@ impl Solver {
             n,
             rows: 0,
             a: Vec::new(),
+            gram_full: vec![0.0; n * n],
             gram: vec![0.0; n * n],
+            gram_dropped: false,
             atb: vec![0.0; n],
             btb: 0.0,
             input_status: 0,
+            rhs_status: 0,
             lo: vec![0.0; n],
             hi: vec![1.0; n],
             l2: vec![0.0; n],
@@ -170,6 +177,9 @@ impl Solver {
                 self.gram[i * n + j] = self.gram[j * n + i];
             }
         }
+        self.gram_full.copy_from_slice(&self.gram);
+        self.gram_dropped = false;
+        self.rhs_status = 0;
         self.chol_valid = false;
         self.ridge = 0.0;
     }
@@ -189,14 +199,24 @@ impl Solver {
                 self.input_status |= Status::NONFINITE_INPUT;
             }
         }
+        self.gram_full.copy_from_slice(&self.gram);
+        self.gram_dropped = false;
+        self.rhs_status = 0;
         self.chol_valid = false;
         self.ridge = 0.0;
     }
 
-    /// Sets b for the A given to [`Solver::set_matrix`]. Non-finite entries of b drop their row.
+    /// Sets b for the A given to [`Solver::set_matrix`]. Non-finite entries of b drop their row
+    /// for this b only (the next b starts from the whole AᵀA again).
     pub fn set_rhs(&mut self, b: &[f64]) {
         let n = self.n;
         assert_eq!(b.len(), self.rows, "b must have one entry per row of A");
+        if self.gram_dropped {
+            self.gram.copy_from_slice(&self.gram_full);
+            self.gram_dropped = false;
+            self.chol_valid = false;
+        }
+        self.rhs_status = 0;
         for v in self.atb.iter_mut() {
             *v = 0.0;
         }
@@ -229,8 +249,9 @@ impl Solver {
                     }
                 }
             }
+            self.gram_dropped = true;
             self.chol_valid = false;
-            self.input_status |= Status::NONFINITE_INPUT;
+            self.rhs_status = Status::NONFINITE_INPUT;
         }
     }
 
@@ -273,7 +294,7 @@ impl Solver {
     pub fn solve(&mut self, w: &mut [f64]) -> SolveInfo {
         let n = self.n;
         assert_eq!(w.len(), n);
-        let mut status = self.input_status;
+        let mut status = self.input_status | self.rhs_status;
 
         // --- sanitize the terms into H's diagonal, g and the bounds
         let lt = clean(self.temporal);

@@ -143,6 +143,11 @@ impl DragSolver {
     /// The drag energy at `w` (what each Gauss–Newton step must lower).
     fn energy(&mut self, rig: &Rig, pins: &[Pin], w0: &[f32], w: &[f32], opt: &DragOptions) -> f64 {
         rig.coefficients(w, &mut self.coeffs);
+        self.energy_at_coefficients(pins, w0, w, opt)
+    }
+
+    /// The drag energy at `w`, with `self.coeffs` already holding w's shape coefficients.
+    fn energy_at_coefficients(&self, pins: &[Pin], w0: &[f32], w: &[f32], opt: &DragOptions) -> f64 {
         let mut e = 0.0;
         for (pi, pin) in pins.iter().enumerate() {
             let p = self.point(pi);
@@ -245,7 +250,8 @@ impl DragSolver {
             self.solver.set_rhs(&self.b);
             self.w_old.clear();
             self.w_old.extend_from_slice(w);
-            let e_old = self.energy(rig, pins, w0, w, opt);
+            // self.coeffs still holds the coefficients of w from the top of this step
+            let e_old = self.energy_at_coefficients(pins, w0, w, opt);
             info = self.solver.solve_f32(w);
             // in-betweens make the model piecewise linear: backtrack until the true energy drops
             self.w_new.clear();
