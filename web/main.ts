@@ -195,13 +195,11 @@ async function exportGltf(format: 'glb' | 'gltf', interpolation: 'LINEAR' | 'CUB
     const data = await exportTakes(source, takes, { format, interpolation });
     const name = `${safeName(model.label.replace(/\.(glb|gltf)$/i, ''))}-${safeName(all ? 'takes' : takes[0].name)}.${format}`;
     download(name, data, format === 'glb' ? 'model/gltf-binary' : 'model/gltf+json');
-    lastExport = data;
     messages.info(`Exported ${name} (${takes.length} animation${takes.length > 1 ? 's' : ''}, ${interpolation}) in ${(performance.now() - t0).toFixed(0)} ms.`);
   } catch (e) {
     messages.error(`Export failed: ${(e as Error).message}. Your takes are unchanged.`);
   }
 }
-let lastExport: Uint8Array | string | null = null;
 
 const panel = new TakesPanel($('takes'), {
   toggleRecord, togglePlay,
@@ -234,6 +232,7 @@ const panel = new TakesPanel($('takes'), {
 });
 const timeline = new Timeline($<HTMLCanvasElement>('timeline'), $('timeline-controls'), {
   seek: (t) => panel.actions.seek(t),
+  changing: (t) => { if (player.take === t) player.seek(player.time); },
   edited: (t) => { library.changed(t); if (player.take === t) player.seek(player.time); },
 });
 player.onTime = (t) => { panel.setTime(t, player.take ? duration(player.take) : 0); timeline.setTime(t); if (!player.playing) panel.setState(recorder.recording, false); };
@@ -302,12 +301,13 @@ const ready = (async () => {
   try {
     const { gltf, source: from } = await loadGltfUrl(DEFAULT_RIG_URL, view.renderer);
     useRig(gltf, 'Canonical face (built-in)', from);
-    // the tracking model is the built-in face itself (its 468 vertices are the network's landmarks)
-    await setUpTracker((await loadGltfUrl(DEFAULT_RIG_URL)).gltf);
+    // the tracking model is the built-in face itself (its 468 vertices are the network's landmarks),
+    // copied out of the same file (posing never changes the geometry)
+    await setUpTracker(gltf);
   } catch (e) {
     messages.error(`The built-in rig did not load (${(e as Error).message}). Run "npm run build" to generate it, or open a rig.`);
   }
   updateButtons();
 })();
 
-exposeTestApi({ ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, lastExport: () => lastExport, get tracker() { return tracker; } });
+exposeTestApi({ ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });

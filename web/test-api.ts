@@ -32,7 +32,6 @@ export interface Studio {
   recorder: Recorder;
   player: Player;
   timeline: Timeline;
-  lastExport: () => Uint8Array | string | null;
   readonly tracker: import('./track/tracker').Tracker | null;
 }
 
@@ -56,8 +55,7 @@ export function exposeTestApi(s: Studio) {
     /** Page coordinates of a rig vertex (core index) at the current weights. */
     vertexScreen: (i: number) => {
       const m = s.model!;
-      m.core.evaluate();
-      const p = m.core.positions;
+      const p = m.core.evaluated();
       return api.rootToScreen([p[i * 3], p[i * 3 + 1], p[i * 3 + 2]]);
     },
     rootToScreen: (p: number[]) => {
@@ -68,22 +66,20 @@ export function exposeTestApi(s: Studio) {
     },
     /** Root-space position of pin k at the current weights. */
     pinPosition: (k: number) => {
-      s.model!.core.evaluate();
       return s.pins.pinPosition(s.pins.pins[k]).toArray();
     },
     /** Pixel size of one rig unit at vertex i's depth (for converting mouse moves to rig units). */
     unitsPerPixel: (i: number) => {
       const a = api.vertexScreen(i);
       const m = s.model!;
-      const p = m.core.positions;
+      const p = m.core.evaluated();
       const b = api.rootToScreen([p[i * 3] + 1, p[i * 3 + 1], p[i * 3 + 2]]);
       return 1 / Math.hypot(b.x - a.x, b.y - a.y);
     },
     /** Max |Wasm evaluation − three.js computeMorphedAttributes| over every morph mesh at the current weights. */
     compareWithThree: () => {
       const m = s.model!;
-      m.core.evaluate();
-      const P = m.core.positions;
+      const P = m.core.evaluated();
       let worst = 0;
       const rootInv = new THREE.Matrix4().copy(m.root.matrixWorld).invert();
       for (const b of m.bindings) {
@@ -118,8 +114,6 @@ export function exposeTestApi(s: Studio) {
     recording: () => s.recorder.recording,
     playerTime: () => s.player.time,
     seek: (t: number) => s.player.seek(t),
-    /** The last exported file, as bytes (GLB) or text (.gltf). */
-    lastExport: () => { const e = s.lastExport(); return e == null ? null : typeof e === 'string' ? e : Array.from(e); },
     /**
      * Loads exported bytes with three.js's GLTFLoader, plays the take's animation with an
      * AnimationMixer and returns the largest |influence − expected| over every recorded frame

@@ -59,10 +59,11 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
 
   // the tracker, on its own pose
   const base = `${import.meta.env.BASE_URL}generated/`;
-  const trackGltf = (await loadGltfUrl(`${base}canonical-face.glb`)).gltf;
+  // one copy of the built-in rig: the tracker copies its basis out before the render below retextures it
+  const { gltf } = await loadGltfUrl(`${base}canonical-face.glb`);
   const procrustes = await (await fetch(`${base}procrustes-basis.json`)).json();
   const trackPose = new Pose();
-  const tracker = new Tracker(trackPose, faceBasisFromGltf(trackGltf), procrustes, opt.fit);
+  const tracker = new Tracker(trackPose, faceBasisFromGltf(gltf), procrustes, opt.fit);
   trackPose.reset(tracker.basis.names.map((name) => ({ name, lo: 0, hi: 1 })));
   tracker.remap();
 
@@ -76,8 +77,8 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const uvs = new Float32Array(468 * 2);
   for (let i = 0; i < 468; i++) { uvs[i * 2] = found.landmarks[i * 3] / img.width; uvs[i * 2 + 1] = found.landmarks[i * 3 + 1] / img.height; }
 
-  // the rendered face: the built-in rig, skin textured with the photo, eyes closed over with the photo's eyes
-  const { gltf } = await loadGltfUrl(`${base}canonical-face.glb`);
+  // the rendered face: the built-in rig, skin textured with the photo, eyes closed over with the photo's
+  // eyes; the inner parts (mouth cavity, teeth, tongue) stay as they are
   const model = RigModel.fromObject(gltf.scene, 'closed loop');
   const texture = new THREE.Texture(img);
   texture.flipY = false;
@@ -91,10 +92,6 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
       g.setIndex([...idx, ...eyeFill()]);
       g.deleteAttribute('color');
       b.mesh.material = new THREE.MeshStandardMaterial({ map: texture, roughness: 0.8, metalness: 0, side: THREE.DoubleSide });
-    } else {
-      // keep the mouth (cavity, teeth, tongue); the photo provides the eyes
-      const parts = b.mesh;
-      (parts.material as THREE.Material).visible = true;
     }
   }
   const scene = new THREE.Scene();

@@ -92,11 +92,18 @@ export class CoreRig {
   get coefficients(): Float32Array { return this.c.get(); }
   /** The evaluated positions (x y z per vertex) after `evaluate()`. */
   get positions(): Float32Array { return this.out.get(); }
+  /** The positions at the current weights and pose, evaluating only if something changed since the last evaluation. */
+  evaluated(): Float32Array {
+    if (this.stale) this.evaluate();
+    return this.out.get();
+  }
+  private stale = true;
 
   /** Head pose R (row-major 3×3) and t for evaluation. */
-  setPose(r: ArrayLike<number>, t: ArrayLike<number>) { this.raw.set_pose(Float32Array.from(r as number[]), Float32Array.from(t as number[])); }
-  updateCoefficients() { this.raw.update_coefficients(); }
-  evaluate() { this.raw.evaluate(); }
+  setPose(r: ArrayLike<number>, t: ArrayLike<number>) { this.raw.set_pose(Float32Array.from(r as number[]), Float32Array.from(t as number[])); this.stale = true; }
+  /** Call after writing `weights`: updates the coefficients (and marks the positions stale). */
+  updateCoefficients() { this.raw.update_coefficients(); this.stale = true; }
+  evaluate() { this.raw.evaluate(); this.stale = false; }
 
   /** Remembers the current weights as the drag's anchor w0 (call on pointer down). */
   beginDrag() { this.raw.begin_drag(); }
@@ -119,6 +126,7 @@ export class CoreRig {
       if (p.plane) { d.set(p.plane.u, o + 7); d.set(p.plane.v, o + 10); }
     });
     this.raw.set_pins(this.pinVerts, this.pinData);
+    this.stale = true;
     return this.raw.drag(options.anchor ?? 1e-5, options.l2 ?? 1e-7);
   }
   private pinVerts = new Uint32Array(0);

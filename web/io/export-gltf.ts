@@ -14,8 +14,8 @@ import { Document, Format, WebIO, type Animation, type Mesh, type Node, type Pla
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
 import { unpartition } from '@gltf-transform/functions';
 import { MeshoptDecoder, MeshoptEncoder } from 'meshoptimizer';
-import { parseShapeName } from '../rig/rig-model';
-import { shapeCoefficients } from '../rig/inbetweens';
+import { Quaternion } from 'three';
+import { groupShapes, shapeCoefficients } from '../rig/inbetweens';
 import { evalKeys } from '../record/reduce-keys';
 import { mapColumns, type Take } from '../record/take';
 import type { RigSource } from './load-gltf';
@@ -69,13 +69,6 @@ function headNode(doc: Document, meshNodes: Node[]): Node | null {
   return common ?? chains[0][0];
 }
 
-function quatMul(a: ArrayLike<number>, b: ArrayLike<number>, out: Float32Array, o: number) {
-  const [ax, ay, az, aw] = [a[0], a[1], a[2], a[3]], [bx, by, bz, bw] = [b[0], b[1], b[2], b[3]];
-  out[o] = aw * bx + ax * bw + ay * bz - az * by;
-  out[o + 1] = aw * by - ax * bz + ay * bw + az * bx;
-  out[o + 2] = aw * bz + ax * by - ay * bx + az * bw;
-  out[o + 3] = aw * bw - ax * bx - ay * by - az * bz;
-}
 
 /** Adds one animation per take to `doc`. */
 export function addTakeAnimations(doc: Document, takes: Take[], interpolation: 'LINEAR' | 'CUBICSPLINE' = 'LINEAR'): Animation[] {
@@ -87,40 +80,28 @@ export function addTakeAnimations(doc: Document, takes: Take[], interpolation: '
   const meshNodes = morphMeshes.flatMap(nodesOf);
   const head = headNode(doc, meshNodes);
   const out: Animation[] = [];
+  // per mesh, its targets (in-betweens grouped, knots ascending), worked out once for all takes
+  const meshTargets = new Map(morphMeshes.map((m) => [m, { targets: groupShapes(meshTargetNames(m)), shapes: meshTargetNames(m).length }]));
+  // reduced keys are used for CUBICSPLINE unless a driven target has in-betweens: its hat-function
+  // coefficients bend at the knots, which a cubic between sparse keys cannot follow
+  const inbetweens = [...meshTargets.values()].some((m) => m.targets.some((t) => t.knots.length !== 1 || t.knots[0] !== 1));
   for (const take of takes) {
     const F = take.times.length;
     if (F < 1) throw new ExportError(`take "${take.name}" has no frames`);
     for (let i = 1; i < F; i++) if (!(take.times[i] > take.times[i - 1])) throw new ExportError(`take "${take.name}": times must increase (frame ${i})`);
     const anim = doc.createAnimation(take.name);
     const nT = take.names.length;
-    // reduced keys are used for CUBICSPLINE unless a driven target has in-betweens: its hat-function
-    // coefficients bend at the knots, which a cubic between sparse keys cannot follow
-    const inbetweens = morphMeshes.some((m) => meshTargetNames(m).some((n) => parseShapeName(n)[1] !== 1));
     const keyed = interpolation === 'CUBICSPLINE' && !inbetweens && take.keys && take.keys.times.length >= 2 ? take.keys : null;
     const times = keyed ? keyed.times : take.times;
     const K = times.length;
     const input = doc.createAccessor(`${take.name} time`).setType('SCALAR').setArray(Float32Array.from(times, (t) => t - times[0])).setBuffer(buffer);
     for (const mesh of morphMeshes) {
-      const shapes = meshTargetNames(mesh).map(parseShapeName);
-      // rig targets of this mesh (name → knots) and the take column for each
-      const targets: { name: string; knots: number[]; shapeIdx: number[] }[] = [];
-      shapes.forEach(([name, knot], i) => {
-        let t = targets.find((x) => x.name === name);
-        if (!t) targets.push((t = { name, knots: [], shapeIdx: [] }));
-        t.knots.push(knot);
-        t.shapeIdx.push(i);
-      });
-      for (const t of targets) {
-        const order = t.knots.map((_, i) => i).sort((a, b) => t.knots[a] - t.knots[b]);
-        t.knots = order.map((i) => t.knots[i]);
-        t.shapeIdx = order.map((i) => t.shapeIdx[i]);
-      }
+      const { targets, shapes: S } = meshTargets.get(mesh)!;
       const cols = mapColumns(take.names, targets.map((t) => t.name));
-      const S = shapes.length;
       const cubic = interpolation === 'CUBICSPLINE';
       // coefficient of every shape at every key (hat functions for in-betweens)
       const coeffs = new Float32Array(K * S);
-      const tmp = new Float32Array(16);
+      const tmp = new Float32Array(Math.max(1, ...targets.map((t) => t.knots.length)));
       for (let f = 0; f < K; f++) {
         targets.forEach((t, ti) => {
           const c = cols[ti];
@@ -170,8 +151,9 @@ export function addTakeAnimations(doc: Document, takes: Take[], interpolation: '
       const frames = take.times.length;
       const hin = keyed ? doc.createAccessor(`${take.name} head time`).setType('SCALAR').setArray(Float32Array.from(take.times)).setBuffer(buffer) : input;
       const rot = new Float32Array(frames * 4), pos = new Float32Array(frames * 3);
+      const qRest = new Quaternion().fromArray(rest), q = new Quaternion();
       for (let f = 0; f < frames; f++) {
-        quatMul(take.rotation.subarray(f * 4, f * 4 + 4), rest, rot, f * 4);
+        q.fromArray(take.rotation, f * 4).multiply(qRest).toArray(rot, f * 4);
         for (let a = 0; a < 3; a++) pos[f * 3 + a] = t0[a] + take.translation[f * 3 + a];
       }
       const channels = [...(rotates ? [['rotation', rot, 'VEC4'] as const] : []), ...(translates ? [['translation', pos, 'VEC3'] as const] : [])];
@@ -201,23 +183,27 @@ export async function exportTakes(source: RigSource, takes: Take[], options: Exp
     parsed.delete(source);
     throw e;
   }
-  // the takes are added to the cached document for this write and removed again afterwards
-  const before = new Set(doc.getRoot().listAccessors());
-  const added = addTakeAnimations(doc, takes, options.interpolation ?? 'LINEAR');
+  // the takes are added to the cached document for this write and removed again afterwards,
+  // also when adding them fails half way
+  const root = doc.getRoot();
+  const accessorsBefore = new Set(root.listAccessors()), animationsBefore = new Set(root.listAnimations());
   try {
-    doc.getRoot().getAsset().generator = 'Blendface';
-    if ((options.format ?? 'glb') === 'glb') return await io.writeBinary(doc); // one buffer: a GLB holds one (SimpleMorph, for one, has two)
+    addTakeAnimations(doc, takes, options.interpolation ?? 'LINEAR');
+    root.getAsset().generator = 'Blendface';
+    // the cached document was unpartitioned into one buffer, as a GLB needs (SimpleMorph, for one, has two)
+    if ((options.format ?? 'glb') === 'glb') return await io.writeBinary(doc);
     const { json, resources } = await io.writeJSON(doc, { format: Format.GLTF });
     const toBase64 = (u: Uint8Array) => { let s = ''; for (let i = 0; i < u.length; i += 0x8000) s += String.fromCharCode(...u.subarray(i, i + 0x8000)); return btoa(s); };
     for (const b of json.buffers ?? []) if (b.uri && resources[b.uri]) b.uri = `data:application/octet-stream;base64,${toBase64(resources[b.uri])}`;
     for (const img of json.images ?? []) if (img.uri && resources[img.uri]) img.uri = `data:${img.mimeType ?? 'image/png'};base64,${toBase64(resources[img.uri])}`;
     return JSON.stringify(json);
   } finally {
-    for (const a of added) {
+    for (const a of root.listAnimations()) {
+      if (animationsBefore.has(a)) continue;
       for (const smp of a.listSamplers()) smp.dispose();
       for (const ch of a.listChannels()) ch.dispose();
       a.dispose();
     }
-    for (const acc of doc.getRoot().listAccessors()) if (!before.has(acc)) acc.dispose();
+    for (const acc of root.listAccessors()) if (!accessorsBefore.has(acc)) acc.dispose();
   }
 }

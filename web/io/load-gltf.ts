@@ -100,15 +100,15 @@ export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRendere
 
 /** Loads a rig from a URL on our own origin. */
 export async function loadGltfUrl(url: string, renderer?: THREE.WebGLRenderer): Promise<{ gltf: GLTF; label: string; source: RigSource }> {
+  if (!/\.glb$/i.test(url)) throw new RigFileError('loadGltfUrl takes .glb files');
   const res = await fetch(url);
   if (!res.ok) throw new RigFileError(`Could not fetch ${url}: HTTP ${res.status}`);
   const bytes = await res.arrayBuffer();
   const label = baseName(url);
-  if (/\.glb$/i.test(url)) checkGlbHeader(label, bytes);
+  checkGlbHeader(label, bytes);
   const base = url.slice(0, url.lastIndexOf('/') + 1);
   const loader = makeLoader(new LoadingManager(), renderer);
   loader.setPath(base);
-  if (!/\.glb$/i.test(url)) throw new RigFileError('loadGltfUrl takes .glb files');
   return { gltf: await parse(loader, bytes, label, base), label, source: { kind: 'glb', bytes: new Uint8Array(bytes) } };
 }
 

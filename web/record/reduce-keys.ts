@@ -125,6 +125,7 @@ export function reduceKeys(take: Take, options: ReduceOptions = {}): KeySet {
   const keys: KeySet = { times: new Float64Array(0), values: new Float32Array(0), inTangents: new Float32Array(0), outTangents: new Float32Array(0), modes: [] };
   if (F === 0) return keys;
   let idx = F > 1 ? [0, F - 1] : [0];
+  let errScratch = new Float64Array(0);
   for (let iter = 0; iter < 64; iter++) {
     fitKeys(times, w, n, idx, smoothing, keys);
     // each segment that misses somewhere gets a key at its worst frame within its middle half
@@ -134,11 +135,14 @@ export function reduceKeys(take: Take, options: ReduceOptions = {}): KeySet {
       const a = idx[i], b = idx[i + 1];
       let worst = tol, worstMid = -1, at = -1;
       const q = (b - a) / 4;
+      // every |curve − frame| of the segment, computed once
+      const err = errScratch.length >= (b - a + 1) * n ? errScratch : (errScratch = new Float64Array((b - a + 1) * n * 2));
+      for (let f = a; f <= b; f++) for (let k = 0; k < n; k++) err[(f - a) * n + k] = Math.abs(evalKeys(keys, n, k, times[f]) - w[f * n + k]);
       for (let f = a; f <= b; f++) {
         for (let k = 0; k < n; k++) {
-          const e = Math.abs(evalKeys(keys, n, k, times[f]) - w[f * n + k]);
+          const e = err[(f - a) * n + k];
           if (e > worst) { worst = e; at = f; }
-          if (f > a && f < b && f >= a + q && f <= b - q && e > tol && (worstMid < 0 || e > Math.abs(evalKeys(keys, n, k, times[worstMid]) - w[worstMid * n + k]))) worstMid = f;
+          if (f > a && f < b && f >= a + q && f <= b - q && e > tol && (worstMid < 0 || e > err[(worstMid - a) * n + k])) worstMid = f;
         }
       }
       if (at < 0) continue;

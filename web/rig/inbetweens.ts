@@ -23,3 +23,42 @@ export function shapeCoefficients(knots: ArrayLike<number>, w: number, out: Floa
   if (ja >= 0) out[offset + ja] += 1 - u;
   if (jb >= 0) out[offset + jb] += u;
 }
+
+/** Splits a morph target name into its target and knot: `jawOpen@0.5` → [`jawOpen`, 0.5]. */
+export function parseShapeName(name: string): [string, number] {
+  const m = /^(.*)@(-?\d*\.?\d+)$/.exec(name);
+  if (m && Number(m[2]) !== 0) return [m[1], Number(m[2])];
+  return [name, 1];
+}
+
+/** A target's shapes: their knots ascending and where each shape sits in the list it came from. */
+export interface ShapeGroup {
+  name: string;
+  knots: number[];
+  shapeIdx: number[];
+}
+
+/**
+ * Groups morph target names into targets (in-betweens `name@knot` with their target), in order of
+ * first appearance, knots ascending.
+ *
+ * @example
+ * groupShapes(['jawOpen@0.5', 'jawOpen', 'smile']);
+ * // [{ name: 'jawOpen', knots: [0.5, 1], shapeIdx: [0, 1] }, { name: 'smile', knots: [1], shapeIdx: [2] }]
+ */
+export function groupShapes(shapeNames: string[]): ShapeGroup[] {
+  const groups = new Map<string, ShapeGroup>();
+  shapeNames.forEach((s, i) => {
+    const [name, knot] = parseShapeName(s);
+    let g = groups.get(name);
+    if (!g) groups.set(name, (g = { name, knots: [], shapeIdx: [] }));
+    g.knots.push(knot);
+    g.shapeIdx.push(i);
+  });
+  for (const g of groups.values()) {
+    const order = g.knots.map((_, i) => i).sort((a, b) => g.knots[a] - g.knots[b]);
+    g.knots = order.map((i) => g.knots[i]);
+    g.shapeIdx = order.map((i) => g.shapeIdx[i]);
+  }
+  return [...groups.values()];
+}

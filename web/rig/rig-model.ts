@@ -11,6 +11,7 @@
  */
 import * as THREE from 'three';
 import { CoreRig, type CoreTarget } from '../core';
+import { groupShapes } from './inbetweens';
 
 export interface MorphBinding {
   mesh: THREE.Mesh;
@@ -27,12 +28,7 @@ export interface RigTargetInfo {
   hi: number;
 }
 
-/** Splits a morph target name into its target and knot: `jawOpen@0.5` → [`jawOpen`, 0.5]. */
-export function parseShapeName(name: string): [string, number] {
-  const m = /^(.*)@(-?\d*\.?\d+)$/.exec(name);
-  if (m && Number(m[2]) !== 0) return [m[1], Number(m[2])];
-  return [name, 1];
-}
+export { parseShapeName } from './inbetweens';
 
 export class RigModel {
   private constructor(
@@ -57,26 +53,16 @@ export class RigModel {
     if (!meshes.length) throw new Error('this file has no morph targets (blendshapes), so there is nothing to pose');
 
     // shape names in first-seen order, grouped into targets
+    const namesOf = new Map(meshes.map((m) => [m, meshShapeNames(m)]));
     const shapeNames: string[] = [];
     const seen = new Set<string>();
-    for (const m of meshes) {
-      const names = meshShapeNames(m);
+    for (const names of namesOf.values()) {
       for (const n of names) if (!seen.has(n)) { seen.add(n); shapeNames.push(n); }
     }
-    const byTarget = new Map<string, { knot: number; shape: string }[]>();
-    for (const s of shapeNames) {
-      const [t, k] = parseShapeName(s);
-      if (!byTarget.has(t)) byTarget.set(t, []);
-      byTarget.get(t)!.push({ knot: k, shape: s });
-    }
-    const targets: RigTargetInfo[] = [];
-    const shapeOrder: string[] = [];
-    for (const [name, list] of byTarget) {
-      list.sort((a, b) => a.knot - b.knot);
-      const ranges = rangesFrom(meshes);
-      targets.push({ name, knots: list.map((l) => l.knot), lo: ranges[name]?.[0] ?? 0, hi: ranges[name]?.[1] ?? 1 });
-      shapeOrder.push(...list.map((l) => l.shape));
-    }
+    const ranges = rangesFrom(meshes);
+    const groups = groupShapes(shapeNames);
+    const targets: RigTargetInfo[] = groups.map((g) => ({ name: g.name, knots: g.knots, lo: ranges[g.name]?.[0] ?? 0, hi: ranges[g.name]?.[1] ?? 1 }));
+    const shapeOrder = groups.flatMap((g) => g.shapeIdx.map((i) => shapeNames[i]));
     const shapeIndex = new Map(shapeOrder.map((s, i) => [s, i]));
 
     // concatenate meshes into the core, in root space
@@ -85,12 +71,12 @@ export class RigModel {
     const bindings: MorphBinding[] = meshes.map((mesh) => {
       const b: MorphBinding = { mesh, offset: total, influence: new Int32Array(shapeOrder.length).fill(-1) };
       total += mesh.geometry.attributes.position.count;
-      meshShapeNames(mesh).forEach((n, i) => { b.influence[shapeIndex.get(n)!] = i; });
+      namesOf.get(mesh)!.forEach((n, i) => { b.influence[shapeIndex.get(n)!] = i; });
       return b;
     });
     const neutral = new Float32Array(total * 3);
     const deltas = shapeOrder.map(() => new Float32Array(total * 3));
-    const v = new THREE.Vector3();
+    const v = new THREE.Vector3(), base = new THREE.Vector3();
     for (const b of bindings) {
       const g = b.mesh.geometry;
       const toRoot = new THREE.Matrix4().multiplyMatrices(rootInv, b.mesh.matrixWorld);
@@ -101,12 +87,13 @@ export class RigModel {
         neutral.set([v.x, v.y, v.z], (b.offset + i) * 3);
       }
       const relative = g.morphTargetsRelative;
-      g.morphAttributes.position!.forEach((attr, j) => {
-        const s = shapeOrder.indexOf(meshShapeNames(b.mesh)[j]);
-        const d = deltas[s];
+      deltas.forEach((d, s) => {
+        const j = b.influence[s];
+        if (j < 0) return;
+        const attr = g.morphAttributes.position![j];
         for (let i = 0; i < attr.count; i++) {
           v.fromBufferAttribute(attr, i);
-          if (!relative) v.sub(new THREE.Vector3().fromBufferAttribute(pos, i));
+          if (!relative) v.sub(base.fromBufferAttribute(pos, i));
           v.applyMatrix3(lin);
           d.set([v.x, v.y, v.z], (b.offset + i) * 3);
         }

@@ -8,6 +8,7 @@
  * const tracker = new Tracker(pose, basis, procrustes);
  * await tracker.start(); tracker.calibrate(); tracker.paused = true;
  */
+import { Matrix4, Quaternion } from 'three';
 import { FaceFit, type FaceFitBasis } from '../core';
 import type { Pose } from '../state/pose';
 import { mapColumns } from '../record/take';
@@ -47,6 +48,8 @@ export class Tracker {
   /** Head rotation smoothing without lag (weights are smoothed by the solver's temporal term). */
   private headFilter = new OneEuro(4, { minCutoff: 3, beta: 2 });
   private q = [0, 0, 0, 1];
+  private m4 = new Matrix4();
+  private quat = new Quaternion();
   private running = false;
   ready: Promise<number> | null = null;
   /** Counters for readouts and tests. */
@@ -154,7 +157,7 @@ export class Tracker {
 
   resetWorker() { this.worker?.postMessage({ type: 'reset' }); }
 
-  private result(m: { type: string; found: boolean; presence: number; landmarks: Float32Array | null; width: number; height: number; time: number; timings: { stepMs: number }; message?: string }): TrackFrame {
+  private result(m: { type: string; found: boolean; presence: number; landmarks: Float32Array | null; width: number; height: number; time: number; timings: { stepMs: number; inferMs?: number }; message?: string }): TrackFrame {
     this.busy = false;
     const now = performance.now();
     this.times.push(now);
@@ -180,7 +183,7 @@ export class Tracker {
       if (status === 0 || (status & ~1) === 0) this.apply();
     }
     this.stats.frames++;
-    const inferMs = (m as unknown as { timings?: { inferMs?: number } }).timings?.inferMs;
+    const inferMs = m.timings?.inferMs;
     if (inferMs) { this.lastInferTimes.push(inferMs); if (this.lastInferTimes.length > 200) this.lastInferTimes.shift(); }
     if (m.found) { this.stats.found++; if (!this.stats.firstFaceAt) this.stats.firstFaceAt = now; }
     const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs };
@@ -199,7 +202,8 @@ export class Tracker {
       for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) m[i * 3 + j] = a[i * 3] * b[j * 3] + a[i * 3 + 1] * b[j * 3 + 1] + a[i * 3 + 2] * b[j * 3 + 2];
       r = m;
     }
-    quatFromRows(r, this.q);
+    this.m4.set(r[0], r[1], r[2], 0, r[3], r[4], r[5], 0, r[6], r[7], r[8], 0, 0, 0, 0, 1);
+    this.quat.setFromRotationMatrix(this.m4).toArray(this.q);
     // keep the quaternion on one hemisphere so the filter never averages q with −q
     const p = this.pose.rotation;
     if (p[0] * this.q[0] + p[1] * this.q[1] + p[2] * this.q[2] + p[3] * this.q[3] < 0) for (let a = 0; a < 4; a++) this.q[a] = -this.q[a];
@@ -215,15 +219,4 @@ export class Tracker {
     return Object.fromEntries(this.basis.names.map((n, k) => [n, w[k]]));
   }
 
-  get headRotation(): Float32Array { return this.fit.rotation; }
-}
-
-/** Row-major rotation matrix → quaternion (x, y, z, w). */
-export function quatFromRows(m: ArrayLike<number>, q: number[]) {
-  const [m00, m01, m02, m10, m11, m12, m20, m21, m22] = [m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]];
-  const tr = m00 + m11 + m22;
-  if (tr > 0) { const s = 0.5 / Math.sqrt(tr + 1); q[3] = 0.25 / s; q[0] = (m21 - m12) * s; q[1] = (m02 - m20) * s; q[2] = (m10 - m01) * s; }
-  else if (m00 > m11 && m00 > m22) { const s = 2 * Math.sqrt(1 + m00 - m11 - m22); q[3] = (m21 - m12) / s; q[0] = 0.25 * s; q[1] = (m01 + m10) / s; q[2] = (m02 + m20) / s; }
-  else if (m11 > m22) { const s = 2 * Math.sqrt(1 + m11 - m00 - m22); q[3] = (m02 - m20) / s; q[0] = (m01 + m10) / s; q[1] = 0.25 * s; q[2] = (m12 + m21) / s; }
-  else { const s = 2 * Math.sqrt(1 + m22 - m00 - m11); q[3] = (m10 - m01) / s; q[0] = (m02 + m20) / s; q[1] = (m12 + m21) / s; q[2] = 0.25 * s; }
 }

@@ -20,6 +20,8 @@ export class SlidersPanel {
   private search: HTMLInputElement;
   private activeOnly: HTMLInputElement;
   private syncing = false;
+  /** A slider drag in progress: its undo snapshot was taken at the first change. */
+  private gesture = false;
 
   constructor(private container: HTMLElement, private pose: Pose, private history: History) {
     const head = document.createElement('div');
@@ -80,7 +82,6 @@ export class SlidersPanel {
     }
     this.filter();
   }
-  private gesture = false;
 
   private reset(names: string[]) {
     this.history.record(this.pose.weights);

@@ -10,8 +10,10 @@ import { duration, type Take, type TangentMode } from '../record/take';
 
 export interface TimelineEvents {
   seek(t: number): void;
-  /** The take's keys (and so its frames) changed. */
+  /** The take's keys (and so its frames) changed: save it. */
   edited(take: Take): void;
+  /** A key is being dragged: the frames changed but the edit is not finished (refresh, don't save). */
+  changing(take: Take): void;
 }
 
 const COLORS = ['#6aa9ff', '#7ee787', '#f2cc60', '#ff7b72', '#d2a8ff', '#56d4dd'];
@@ -24,7 +26,9 @@ export class Timeline {
   t1 = 1;
   private time = 0;
   private ctx: CanvasRenderingContext2D;
-  private drag: { kind: 'scrub' | 'pan' | 'key'; x: number; t0: number; t1: number } | null = null;
+  private drag: { kind: 'scrub' | 'pan' | 'key'; x: number; t0: number; t1: number; moved?: boolean } | null = null;
+  /** Target indices, most active first (by range of motion); computed per take and after edits, not per draw. */
+  private activity: number[] = [];
   readonly targetSelect: HTMLSelectElement;
   readonly tangentSelect: HTMLSelectElement;
 
@@ -43,7 +47,7 @@ export class Timeline {
     canvas.addEventListener('wheel', (e) => this.wheel(e), { passive: false });
     canvas.addEventListener('pointerdown', (e) => this.down(e));
     canvas.addEventListener('pointermove', (e) => this.move(e));
-    canvas.addEventListener('pointerup', () => (this.drag = null));
+    canvas.addEventListener('pointerup', () => this.up());
     canvas.addEventListener('dblclick', (e) => this.insertAt(this.timeAt(e.offsetX)));
     canvas.tabIndex = 0;
     canvas.addEventListener('keydown', (e) => { if (e.key === 'Delete' || e.key === 'Backspace') { e.preventDefault(); this.deleteSelected(); } });
@@ -55,7 +59,8 @@ export class Timeline {
     this.selectedKey = -1;
     this.t0 = 0;
     this.t1 = take ? Math.max(duration(take), 1e-3) : 1;
-    this.targetSelect.replaceChildren(...(take ? this.byActivity().map((k) => new Option(take.names[k], String(k))) : []));
+    this.activity = take ? this.byActivity() : [];
+    this.targetSelect.replaceChildren(...(take ? this.activity.map((k) => new Option(take.names[k], String(k))) : []));
     this.target = take ? Number(this.targetSelect.value || 0) : 0;
     this.draw();
   }
@@ -97,7 +102,7 @@ export class Timeline {
     const t = this.take;
     if (!t) { g.fillStyle = '#6b7280'; g.fillText('No take selected: record one (R) or import a CSV', 10, h / 2); return; }
     const n = t.names.length;
-    const order = this.byActivity().filter((k) => k !== this.target).slice(0, 5);
+    const order = this.activity.filter((k) => k !== this.target).slice(0, 5);
     const curve = (k: number, color: string, width: number) => {
       g.strokeStyle = color; g.lineWidth = width; g.beginPath();
       let first = true;
@@ -188,9 +193,22 @@ export class Timeline {
     } else if (d.kind === 'key' && t.keys && this.selectedKey >= 0) {
       moveKey(t.keys, t.names.length, this.selectedKey, this.timeAt(e.offsetX), this.target, this.valueAt(e.offsetY));
       bakeKeys(t);
-      this.ev.edited(t);
+      d.moved = true;
+      this.ev.changing(t);
       this.draw();
     }
+  }
+
+  private up() {
+    const d = this.drag;
+    this.drag = null;
+    if (d?.kind === 'key' && d.moved && this.take) this.finishEdit(this.take);
+  }
+
+  /** A finished edit: re-rank the curves and hand the take over to be saved. */
+  private finishEdit(t: Take) {
+    this.activity = this.byActivity();
+    this.ev.edited(t);
   }
 
   /** Inserts a key at time `time` (when the take has keys); returns its index or -1. */
@@ -199,7 +217,7 @@ export class Timeline {
     if (!t?.keys) return -1;
     this.selectedKey = insertKey(t.keys, t.names.length, time);
     bakeKeys(t);
-    this.ev.edited(t);
+    this.finishEdit(t);
     this.draw();
     return this.selectedKey;
   }
@@ -208,7 +226,7 @@ export class Timeline {
     const t = this.take;
     if (!t?.keys || this.selectedKey < 0) return false;
     const ok = deleteKey(t.keys, t.names.length, this.selectedKey);
-    if (ok) { this.selectedKey = -1; bakeKeys(t); this.ev.edited(t); this.draw(); }
+    if (ok) { this.selectedKey = -1; bakeKeys(t); this.finishEdit(t); this.draw(); }
     return ok;
   }
 
@@ -218,7 +236,7 @@ export class Timeline {
     t.keys.modes[this.selectedKey] = mode;
     applyTangentMode(t.keys, t.names.length, this.selectedKey);
     bakeKeys(t);
-    this.ev.edited(t);
+    this.finishEdit(t);
     this.draw();
   }
 

@@ -55,7 +55,7 @@ export class PinTool {
 
   /** Position of a pinned surface point at the current weights (rig root space). */
   pinPosition(pin: Pin, out = new THREE.Vector3()): THREE.Vector3 {
-    const p = this.model()!.core.positions;
+    const p = this.model()!.core.evaluated();
     out.set(0, 0, 0);
     for (let c = 0; c < 3; c++) {
       const i = pin.vertices[c] * 3;
@@ -69,11 +69,9 @@ export class PinTool {
   private follow() {
     const m = this.model();
     if (!m || !this.pins.length) return;
-    m.core.evaluate();
     const root = m.root;
     for (const pin of this.pins) {
-      this.pinPosition(pin, tmp);
-      pin.sphere.position.copy(root.localToWorld(tmp.clone()));
+      pin.sphere.position.copy(root.localToWorld(this.pinPosition(pin, tmp)));
       pin.sphere.scale.setScalar(this.view.rigRadius * 0.025);
     }
   }
@@ -117,9 +115,8 @@ export class PinTool {
 
   private makePin(offset: number, mesh: THREE.Mesh, face: THREE.Face, point: THREE.Vector3): Pin {
     const m = this.model()!;
-    m.core.evaluate();
     // barycentric coordinates of the hit in the triangle of the (morphed) surface, in root space
-    const P = m.core.positions;
+    const P = m.core.evaluated();
     const vi: [number, number, number] = [offset + face.a, offset + face.b, offset + face.c];
     const local = m.root.worldToLocal(point.clone());
     const tri = vi.map((i) => new THREE.Vector3(P[i * 3], P[i * 3 + 1], P[i * 3 + 2]));
@@ -170,7 +167,6 @@ export class PinTool {
   /** Begins dragging `pin` from the pointer at `ndc`. */
   startDrag(pin: Pin, ndc: THREE.Vector2) {
     const m = this.model()!;
-    m.core.evaluate();
     for (const p of this.pins) this.pinPosition(p, p.hold);
     const world = m.root.localToWorld(pin.hold.clone());
     const normal = this.view.camera.getWorldDirection(new THREE.Vector3());
@@ -217,7 +213,6 @@ export class PinTool {
       else list.push({ vertices: p.vertices, bary: p.bary, target: [p.hold.x, p.hold.y, p.hold.z] });
     }
     const status = m.core.drag(list);
-    m.core.evaluate();
     const got = this.pinPosition(pin);
     const miss = got.sub(target);
     const inPlane = Math.hypot(miss.dot(u), miss.dot(v));
