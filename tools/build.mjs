@@ -40,7 +40,7 @@ if (!args.has('--skip-models')) {
   const out = join(gen, 'models');
   mkdirSync(cache, { recursive: true });
   mkdirSync(out, { recursive: true });
-  for (const name of ['face_landmark', 'face_detection_short_range']) {
+  for (const name of ['face_landmark', 'face_landmark_with_attention', 'face_detection_short_range']) {
     if (existsSync(join(out, `${name}.onnx`)) && existsSync(join(cache, `${name}.tflite`)) && !args.has('--force-models')) continue;
     console.log(`[build] ${name}.tflite → ONNX`);
     run(py, ['tools/models/extract.py', 'node_modules/@mediapipe/face_mesh', `${name}.tflite`, join(cache, `${name}.tflite`)]);

@@ -54,3 +54,67 @@ def test_onnx_matches_tflite_on_a_real_photo(name, size, lo, hi, box):
         presence = 1 / (1 + np.exp(-got["conv2d_31"].item()))
         assert presence > 0.9, "the photo shows a face"
         assert lm[:, 0].min() > 0 and lm[:, 0].max() < size and lm[:, 1].min() > 0 and lm[:, 1].max() < size
+
+
+# --- face_landmark_with_attention: MediaPipe's custom ops, written out in ONNX ops
+
+ATTENTION = ROOT / ".cache" / "models" / "face_landmark_with_attention.tflite"
+INNER = ["multiply_by_constant", "landmarks_to_transform_matrix_v2", "p_re_lu_3", "transform_tensor_bilinear_v2",
+         "reshape_1", "multiply_by_constant_1", "transform_landmarks_v2"]
+
+
+def custom_options():
+    import tflite
+    from flatbuffers import flexbuffers
+    m = tflite.Model.GetRootAsModel(ATTENTION.read_bytes(), 0)
+    g = m.Subgraphs(0)
+    out = {}
+    for i in range(g.OperatorsLength()):
+        op = g.Operators(i)
+        code = m.OperatorCodes(op.OpcodeIndex())
+        if code.CustomCode():
+            name = g.Tensors(op.Outputs(0)).Name().decode()
+            out[name] = flexbuffers.Loads(bytes(op.CustomOptionsAsNumpy())) if op.CustomOptionsLength() else {}
+    return out
+
+
+@pytest.fixture(scope="module")
+def attention():
+    import sys
+    import onnxruntime as ort
+    sys.path.insert(0, str(ROOT / "tools" / "models"))
+    from tflite_to_onnx import convert
+    model = convert(ATTENTION.read_bytes(), expose=INNER)
+    s = ort.InferenceSession(model.SerializeToString(), providers=["CPUExecutionProvider"])
+    x = photo(192, 0.0, 1.0, (150, 30, 330, 210))
+    return dict(zip([o.name for o in s.get_outputs()], s.run(None, {"input": x}))), custom_options()
+
+
+def test_custom_ops_match_their_reference_loops(attention):
+    import custom_ops as ops
+    out, opts = attention
+    m = ops.reference_landmarks_to_transform_matrix(out["multiply_by_constant"], opts["landmarks_to_transform_matrix_v2"])
+    np.testing.assert_allclose(out["landmarks_to_transform_matrix_v2"], m, rtol=1e-4, atol=1e-4)
+    f = ops.reference_transform_tensor_bilinear(out["p_re_lu_3"], out["landmarks_to_transform_matrix_v2"], 16, 16)
+    print("bilinear max |diff|", np.abs(f - out["transform_tensor_bilinear_v2"]).max(), "range", np.abs(f).max())
+    np.testing.assert_allclose(out["transform_tensor_bilinear_v2"], f, rtol=1e-4, atol=1e-4)
+    assert np.abs(f).max() > 0.1, "the crop samples real features"
+    p = ops.reference_transform_landmarks(out["reshape_1"], out["multiply_by_constant_1"])
+    np.testing.assert_allclose(out["transform_landmarks_v2"], p, rtol=1e-4, atol=1e-3)
+
+
+def test_refined_landmarks_sit_on_the_face_mesh(attention):
+    out, opts = attention
+    mesh = out["output_mesh_identity"].reshape(468, 3)[:, :2]
+    subsets = [opts[k]["subset_idxs"] for k in ("landmarks_to_transform_matrix_v2", "landmarks_to_transform_matrix_v2_1", "landmarks_to_transform_matrix_v2_2")]
+    for name, sub in zip(("output_lips", "output_left_eye", "output_right_eye"), subsets):
+        r = out[name].reshape(-1, 2)
+        d = np.linalg.norm(r - mesh[sub], axis=1)
+        print(f"{name}: {len(sub)} points, mean {d.mean():.2f} px / max {d.max():.2f} px from the mesh's own")
+        assert d.mean() < 2.0 and d.max() < 5.0
+    for name, sub in (("output_left_iris", subsets[1]), ("output_right_iris", subsets[2])):
+        iris = out[name].reshape(5, 2)
+        eye = mesh[sub[:16]]  # the eye's contour
+        assert np.all(iris[0] > eye.min(0)) and np.all(iris[0] < eye.max(0)), "iris centre inside the eye"
+        radius = np.linalg.norm(iris[1:] - iris[0], axis=1)
+        assert 1.5 < radius.mean() < 10 and radius.std() < 0.3 * radius.mean(), "four points around the centre"

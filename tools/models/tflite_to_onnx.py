@@ -2,10 +2,12 @@
 Converts MediaPipe's face models (.tflite) to ONNX for onnxruntime-web.
 
 Handles exactly the ops those models use: DEQUANTIZE (fp16 weights, folded into float32
-constants), CONV_2D, DEPTHWISE_CONV_2D, PRELU, ADD, RELU, MAX_POOL_2D, PAD, RESHAPE and
-CONCATENATION. The ONNX graph keeps the TFLite input layout (NHWC) and output shapes; inside, 4-D
-tensors are NCHW. TF "SAME" padding is asymmetric (the extra pixel goes at the end), so every
-padding is written out explicitly.
+constants), CONV_2D, DEPTHWISE_CONV_2D, PRELU, ADD, MUL, RELU, MAX_POOL_2D, PAD, RESHAPE,
+STRIDED_SLICE (the identity one the attention model has) and CONCATENATION, plus the three
+MediaPipe custom ops of face_landmark_with_attention (version 2 semantics, written out in ONNX
+ops; see `custom_ops.py`). The ONNX graph keeps the TFLite input layout (NHWC) and output shapes;
+inside, 4-D tensors are NCHW. TF "SAME" padding is asymmetric (the extra pixel goes at the end),
+so every padding is written out explicitly.
 
 Usage: python tools/models/tflite_to_onnx.py IN.tflite OUT.onnx
 """
@@ -14,6 +16,9 @@ import numpy as np
 import onnx
 from onnx import helper, numpy_helper, TensorProto
 import tflite
+from flatbuffers import flexbuffers
+
+import custom_ops
 
 OPS = {v: k for k, v in tflite.BuiltinOperator.__dict__.items() if not k.startswith("_")}
 DTYPES = {tflite.TensorType.FLOAT32: np.float32, tflite.TensorType.FLOAT16: np.float16, tflite.TensorType.INT32: np.int32, tflite.TensorType.INT64: np.int64}
@@ -91,7 +96,8 @@ class Converter:
             return out
         return self.name(i)
 
-    def convert(self):
+    def convert(self, expose=()):
+        """The ONNX model; `expose`: names of inner TFLite tensors to add as outputs (NHWC), for tests."""
         g = self.g
         inp = g.Inputs(0)
         shape = self.shape(inp)
@@ -102,6 +108,8 @@ class Converter:
             op = g.Operators(k)
             code = self.m.OperatorCodes(op.OpcodeIndex())
             kind = OPS[max(code.BuiltinCode(), code.DeprecatedBuiltinCode())]
+            if kind == "CUSTOM":
+                kind = "CUSTOM_" + code.CustomCode().decode()
             ins = [op.Inputs(j) for j in range(op.InputsLength())]
             outs = [op.Outputs(j) for j in range(op.OutputsLength())]
             getattr(self, "op_" + kind)(op, ins, outs)
@@ -111,8 +119,13 @@ class Converter:
             name = self.tensor(o).Name().decode()
             self.node("Identity", [self.nhwc(o)], [name])
             outputs.append(helper.make_tensor_value_info(name, TensorProto.FLOAT, self.shape(o)))
+        by_name = {self.tensor(i).Name().decode(): i for i in range(g.TensorsLength())}
+        for name in expose:
+            i = by_name[name]
+            self.node("Identity", [self.nhwc(i)], [name])
+            outputs.append(helper.make_tensor_value_info(name, TensorProto.FLOAT, self.shape(i)))
         graph = helper.make_graph(self.nodes, "mediapipe", [graph_in], outputs, self.inits)
-        model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 13)], producer_name="blendface tflite_to_onnx")
+        model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 16)], producer_name="blendface tflite_to_onnx")
         model.ir_version = 8
         onnx.checker.check_model(model)
         return model
@@ -207,6 +220,42 @@ class Converter:
         self.node("Reshape", [self.nhwc(ins[0]), self.init("shape", shape)], [self.name(outs[0])])
         self.layout[outs[0]] = "plain"
 
+    def op_MUL(self, op, ins, outs):
+        o = options(op, tflite.MulOptions)
+        names = []
+        for i in ins:
+            c = self.const(i) if i not in self.layout else None
+            names.append(self.init("mulc", c.astype(np.float32).transpose(0, 3, 1, 2) if c is not None and c.ndim == 4 else c.astype(np.float32)) if c is not None else self.name(i))
+        out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction())
+        self.node("Mul", names, [out])
+        if act:
+            self.node(act[0], act[1], act[2], **act[3])
+        self.layout[outs[0]] = self.layout.get(ins[0], "plain")
+
+    def op_STRIDED_SLICE(self, op, ins, outs):
+        begin, end, strides = (self.const(i) for i in ins[1:4])
+        shape = self.shape(ins[0])
+        if not (np.all(begin == 0) and np.all(end == shape) and np.all(strides == 1)):
+            raise NotImplementedError("STRIDED_SLICE other than the identity")
+        self.node("Identity", [self.nhwc(ins[0])], [self.name(outs[0])])
+        self.layout[outs[0]] = "plain"
+
+    def custom_options(self, op):
+        return flexbuffers.Loads(bytes(op.CustomOptionsAsNumpy())) if op.CustomOptionsLength() else {}
+
+    def op_CUSTOM_Landmarks2TransformMatrix(self, op, ins, outs):
+        custom_ops.landmarks_to_transform_matrix(self, self.name(ins[0]), self.name(outs[0]), self.custom_options(op))
+        self.layout[outs[0]] = "plain"
+
+    def op_CUSTOM_TransformTensorBilinear(self, op, ins, outs):
+        _, h, w, _ = self.shape(ins[0])
+        custom_ops.transform_tensor_bilinear(self, self.name(ins[0]), self.name(ins[1]), self.name(outs[0]), h, w, self.custom_options(op))
+        self.layout[outs[0]] = "nchw"
+
+    def op_CUSTOM_TransformLandmarks(self, op, ins, outs):
+        custom_ops.transform_landmarks(self, self.name(ins[0]), self.name(ins[1]), self.name(outs[0]))
+        self.layout[outs[0]] = "plain"
+
     def op_CONCATENATION(self, op, ins, outs):
         o = options(op, tflite.ConcatenationOptions)
         axis = o.Axis()
@@ -218,8 +267,8 @@ class Converter:
         self.layout[outs[0]] = "plain"
 
 
-def convert(tflite_bytes: bytes) -> onnx.ModelProto:
-    return Converter(tflite_bytes).convert()
+def convert(tflite_bytes: bytes, expose=()) -> onnx.ModelProto:
+    return Converter(tflite_bytes).convert(expose)
 
 
 if __name__ == "__main__":

@@ -258,4 +258,16 @@ impl FaceFitCore {
     pub fn reset_calibration(&mut self) {
         self.fit.reset_calibration();
     }
+    pub fn add_response(&mut self, neutral_obs: &[f32], shape_obs: &[f32], k: usize, weight: f64) -> bool {
+        self.fit.add_response(neutral_obs, shape_obs, k, weight)
+    }
+    pub fn finish_response(&mut self) -> usize {
+        self.fit.finish_response()
+    }
+    pub fn reset_response(&mut self) {
+        self.fit.reset_response();
+    }
+    pub fn basis_column(&self, k: usize) -> Vec<f32> {
+        self.fit.basis_column(k)
+    }
 }

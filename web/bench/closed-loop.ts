@@ -10,10 +10,11 @@
  */
 import * as THREE from 'three';
 import { loadGltfUrl } from '../io/load-gltf';
-import { RigModel } from '../rig/rig-model';
 import { Pose } from '../state/pose';
 import { Tracker } from '../track/tracker';
 import { faceBasisFromGltf } from '../track/face-basis';
+import { FaceRender } from '../track/face-render';
+import { learnResponse, type LearnResponseOptions } from '../track/learn-response';
 import * as L from '../rig/default-face/landmarks';
 
 export const QUALITY_TARGETS = ['jawOpen', 'eyeBlinkLeft', 'eyeBlinkRight', 'mouthSmileLeft', 'mouthSmileRight', 'browInnerUp', 'mouthPucker', 'cheekPuff'] as const;
@@ -26,10 +27,18 @@ export interface ClosedLoopOptions {
   pitchRollDeg?: number;
   seed?: number;
   size?: [number, number];
-  /** Diagnostics: also fit each quality target alone and publish what the fit read (window.probe). */
-  probe?: boolean;
+  /** Diagnostics: render these expressions (held still) and return them with the network's landmarks (red) over the true ones (green). */
+  snapshots?: { weights: Record<string, number>; yaw?: number }[];
   /** Fit terms to try (defaults: the tracker's own). */
   fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number };
+  /** Diagnostics: fit the rendered landmark vertices themselves (projected), not the network's. */
+  oracle?: boolean;
+  /** Learn the network's response to each target after calibrating (default false). */
+  response?: boolean;
+  /** Options of the response learning (diagnostics). */
+  learn?: LearnResponseOptions;
+  /** Tell the tracker the camera's focal length (default true; false: its default guess). */
+  knownFocal?: boolean;
 }
 
 export interface ClosedLoopResult {
@@ -38,18 +47,16 @@ export interface ClosedLoopResult {
   headDeg: number;
   tracked: number;
   frames: number;
+  /** Mean distance (px) of the network's landmarks from the rendered landmark vertices, by region. */
+  landmarkPx: Record<string, number>;
+  /** Per frame: true and fitted weights of the quality targets (diagnostics). */
+  trace: { truth: number[]; got: number[]; yaw: number }[];
+  snapshots?: { got: Record<string, number>; png: string }[];
+  /** Targets read through a learned response (0: the geometric basis). */
+  responseTargets: number;
 }
 
 const deg = Math.PI / 180;
-
-/** Quads between matching upper and lower lid vertices: the closed eye, skinned with the photo's eyes. */
-function eyeFill(): number[] {
-  const out: number[] = [];
-  for (const [u, l] of [[L.LEFT_EYE_UPPER, L.LEFT_EYE_LOWER], [L.RIGHT_EYE_UPPER, L.RIGHT_EYE_LOWER]]) {
-    for (let k = 0; k + 1 < u.length; k++) out.push(u[k], l[k], u[k + 1], u[k + 1], l[k], l[k + 1]);
-  }
-  return out;
-}
 
 export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {}): Promise<ClosedLoopResult> {
   const frames = opt.frames ?? 240, yawMax = (opt.yawDeg ?? 30) * deg, prMax = (opt.pitchRollDeg ?? 10) * deg;
@@ -59,7 +66,6 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
 
   // the tracker, on its own pose
   const base = `${import.meta.env.BASE_URL}generated/`;
-  // one copy of the built-in rig: the tracker copies its basis out before the render below retextures it
   const { gltf } = await loadGltfUrl(`${base}canonical-face.glb`);
   const procrustes = await (await fetch(`${base}procrustes-basis.json`)).json();
   const trackPose = new Pose();
@@ -67,83 +73,95 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   trackPose.reset(tracker.basis.names.map((name) => ({ name, lo: 0, hi: 1 })));
   tracker.remap();
 
-  // the photo's landmarks → UVs of the 468 skin vertices
+  // the rendered face: the built-in rig skinned with the photo (its landmarks become the UVs)
   const img = new Image();
   img.src = photoUrl;
   await img.decode();
-  const found = await tracker.trackImage(img);
+  const found = await tracker.landmarksOf(img);
   if (!found.found || !found.landmarks) throw new Error('no face found in the photo');
-  tracker.resetWorker();
-  const uvs = new Float32Array(468 * 2);
-  for (let i = 0; i < 468; i++) { uvs[i * 2] = found.landmarks[i * 3] / img.width; uvs[i * 2 + 1] = found.landmarks[i * 3 + 1] / img.height; }
-
-  // the rendered face: the built-in rig, skin textured with the photo, eyes closed over with the photo's
-  // eyes; the inner parts (mouth cavity, teeth, tongue) stay as they are
-  const model = RigModel.fromObject(gltf.scene, 'closed loop');
-  const texture = new THREE.Texture(img);
-  texture.flipY = false;
-  texture.colorSpace = THREE.SRGBColorSpace;
-  texture.needsUpdate = true;
-  for (const b of model.bindings) {
-    const g = b.mesh.geometry;
-    if (g.attributes.position.count === 468) {
-      g.setAttribute('uv', new THREE.BufferAttribute(uvs, 2));
-      const idx = Array.from(g.index!.array);
-      g.setIndex([...idx, ...eyeFill()]);
-      g.deleteAttribute('color');
-      b.mesh.material = new THREE.MeshStandardMaterial({ map: texture, roughness: 0.8, metalness: 0, side: THREE.DoubleSide });
-    }
-  }
-  const scene = new THREE.Scene();
-  scene.background = new THREE.Color(0x404040);
-  scene.add(new THREE.AmbientLight(0xffffff, 1.6));
-  const key = new THREE.DirectionalLight(0xffffff, 1.2);
-  key.position.set(0.3, 0.4, 1);
-  scene.add(key);
-  const head = new THREE.Group();
-  head.add(gltf.scene);
-  scene.add(head);
-  const camera = new THREE.PerspectiveCamera(40, W / H, 0.01, 10);
-  camera.position.set(0, 0, 0.42);
-  const canvas = document.createElement('canvas');
-  canvas.width = W; canvas.height = H;
-  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
-  renderer.setSize(W, H, false);
-
-  const names = model.names;
+  const face = await FaceRender.load(img, found.landmarks, img.width, img.height, { size: [W, H] });
+  const canvas = face.canvas;
+  const names = face.names;
   const idx = QUALITY_TARGETS.map((n) => names.indexOf(n));
   const w = new Float32Array(names.length);
+  const truthLm = new Float32Array(468 * 3);
+  // the camera's intrinsics are known here, and its frames come at 30 fps
+  tracker.focalPx = opt.knownFocal === false ? null : face.focalPx;
+  let clock = 0;
+  const regions: Record<string, readonly number[]> = {
+    lips: [...L.LIPS_OUTER_UPPER, ...L.LIPS_OUTER_LOWER, ...L.LIPS_INNER_UPPER, ...L.LIPS_INNER_LOWER],
+    eyes: [...L.LEFT_EYE_UPPER, ...L.LEFT_EYE_LOWER, ...L.RIGHT_EYE_UPPER, ...L.RIGHT_EYE_LOWER],
+    brows: [...L.LEFT_BROW_UPPER, ...L.LEFT_BROW_LOWER],
+    all: Array.from({ length: 468 }, (_, i) => i),
+  };
+  let snaps: ClosedLoopResult['snapshots'];
+  const lmErr: Record<string, number[]> = Object.fromEntries(Object.keys(regions).map((k) => [k, []]));
   const render = async (weights: Float32Array, yaw: number, pitch: number, roll: number) => {
-    model.apply(weights);
-    head.quaternion.setFromEuler(new THREE.Euler(pitch, yaw, roll, 'YXZ'));
-    renderer.render(scene, camera);
-    return tracker.trackImage(await createImageBitmap(canvas));
+    face.render(weights, yaw, pitch, roll);
+    face.project(truthLm);
+    clock += 1000 / 30;
+    if (opt.oracle) {
+      tracker.fitLandmarks(truthLm, W, H, clock);
+      return { found: true };
+    }
+    const r = await tracker.trackImage(await createImageBitmap(canvas), clock);
+    if (r.found && r.landmarks) {
+      for (const [k, ids] of Object.entries(regions)) {
+        let s = 0;
+        for (const i of ids) s += Math.hypot(r.landmarks[i * 3] - truthLm[i * 3], r.landmarks[i * 3 + 1] - truthLm[i * 3 + 1]);
+        lmErr[k].push(s / ids.length);
+      }
+    }
+    return r;
   };
 
   // neutral calibration: a second of the relaxed face, facing the camera
   const done = tracker.calibrate(20);
   for (let f = 0; f < 20; f++) await render(w, 0, 0, 0);
   await done;
+  // …and, as the studio's Calibrate does, learn how the network sees each target on that face,
+  // from the last calibration frame alone
+  let responseTargets = 0;
+  if (opt.response && !opt.oracle) {
+    const frame = await createImageBitmap(canvas);
+    const seen = await tracker.landmarksOf(frame);
+    if (seen.found) {
+      const geo = tracker.basis.names.map((_, k) => tracker.basisColumn(k));
+      responseTargets = await learnResponse(tracker, frame, seen.landmarks!, W, H, opt.learn);
+      const dbg: string[] = [];
+      tracker.basis.names.forEach((n, k) => {
+        const a = geo[k], b = tracker.basisColumn(k);
+        let ab = 0, aa = 0, bb = 0;
+        for (let i = 0; i < a.length; i++) { ab += a[i] * b[i]; aa += a[i] * a[i]; bb += b[i] * b[i]; }
+        dbg.push(`${n} |geo|=${Math.sqrt(aa).toFixed(4)} |resp|=${Math.sqrt(bb).toFixed(4)} cos=${(ab / Math.sqrt(aa * bb + 1e-30)).toFixed(2)}`);
+      });
+      console.warn(dbg.join('\n'));
+    }
+    frame.close();
+  }
 
-  if (opt.probe) {
-    // diagnostics: each quality target alone at 1, held for a few frames; what does the fit read?
-    const out: Record<string, string> = {};
-    for (const n of QUALITY_TARGETS) {
+  if (opt.snapshots) {
+    // diagnostics: each requested expression held for a few frames; what the network and the fit saw
+    snaps = [];
+    for (const sn of opt.snapshots) {
       w.fill(0);
-      w[names.indexOf(n)] = 1;
-      for (let f = 0; f < 6; f++) await render(w, 0, 0, 0);
-      const got = tracker.weightsByName();
-      out[n] = Object.entries(got).filter(([, v]) => v > 0.08).sort((x, y) => y[1] - x[1]).slice(0, 5).map(([k, v]) => `${k}=${v.toFixed(2)}`).join(' ');
+      for (const [n, x] of Object.entries(sn.weights)) w[names.indexOf(n)] = x;
+      let r: { found: boolean; landmarks?: Float32Array | null } = { found: false };
+      for (let f = 0; f < 6; f++) r = await render(w, (sn.yaw ?? 0) * deg, 0, 0);
+      const got = Object.entries(tracker.weightsByName()).filter(([, x]) => x > 0.05).sort((x, y) => y[1] - x[1]).slice(0, 6);
+      const c2 = document.createElement('canvas');
+      c2.width = W; c2.height = H;
+      const g = c2.getContext('2d')!;
+      g.drawImage(canvas, 0, 0);
+      const dot = (lm: Float32Array, col: string) => { g.fillStyle = col; for (let i = 0; i < 468; i++) g.fillRect(lm[i * 3] - 1, lm[i * 3 + 1] - 1, 2, 2); };
+      dot(truthLm, '#0f0');
+      if (r.landmarks) dot(r.landmarks, '#f00');
+      g.fillStyle = '#fff'; g.font = '14px sans-serif';
+      g.fillText(got.map(([k, x]) => `${k} ${x.toFixed(2)}`).join('  '), 8, H - 10);
+      snaps.push({ got: Object.fromEntries(got), png: c2.toDataURL() });
       w.fill(0);
       for (let f = 0; f < 4; f++) await render(w, 0, 0, 0);
     }
-    (window as unknown as { probe: unknown }).probe = out;
-    const g = document.createElement('img');
-    g.id = 'probe-frame';
-    w.fill(0); w[names.indexOf('jawOpen')] = 0.7; w[names.indexOf('mouthSmileLeft')] = 0.8;
-    model.apply(w); head.quaternion.setFromEuler(new THREE.Euler(0.1, 0.4, 0.05, 'YXZ')); renderer.render(scene, camera);
-    g.src = canvas.toDataURL();
-    document.body.append(g);
   }
 
   // smooth random motion: a new target pose every 12 frames, eased in between
@@ -151,6 +169,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   let a = { w: idx.map(() => 0), yaw: 0, pitch: 0, roll: 0 }, b = keyPose();
   const err: number[][] = QUALITY_TARGETS.map(() => []);
   const headErr: number[] = [];
+  const trace: ClosedLoopResult['trace'] = [];
   let tracked = 0;
   const qTrue = new THREE.Quaternion(), qEst = new THREE.Quaternion();
   for (let f = 0; f < frames; f++) {
@@ -165,13 +184,14 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     tracked++;
     const got = tracker.weightsByName();
     QUALITY_TARGETS.forEach((n, k) => err[k].push(Math.abs(got[n] - w[idx[k]])));
+    trace.push({ truth: idx.map((i) => w[i]), got: QUALITY_TARGETS.map((n) => got[n]), yaw: yaw / deg });
     qTrue.setFromEuler(new THREE.Euler(pitch, yaw, roll, 'YXZ'));
     qEst.fromArray(trackPose.rotation);
     headErr.push(qTrue.angleTo(qEst) / deg);
   }
   const mean = (v: number[]) => (v.length ? v.reduce((s, x) => s + x, 0) / v.length : NaN);
   const mae = Object.fromEntries(QUALITY_TARGETS.map((n, k) => [n, mean(err[k])]));
-  renderer.dispose();
-  model.dispose();
-  return { mae, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames };
+  face.dispose();
+  const landmarkPx = Object.fromEntries(Object.entries(lmErr).map(([k, e]) => [k, mean(e)]));
+  return { mae, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, responseTargets };
 }

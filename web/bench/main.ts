@@ -35,12 +35,11 @@ const results: Line[] = [];
     ['quality.tracked_fraction', r.tracked / r.frames, 'of frames'],
   ];
 };
-(window as unknown as { runProbe: (url: string) => Promise<void> }).runProbe = async (url: string) => {
+(window as unknown as { runClosedLoop: unknown }).runClosedLoop = async (url: string, opt: object) => {
   const { runClosedLoop } = await import('./closed-loop');
   await initCore();
-  await runClosedLoop(url, { frames: 1, probe: true });
+  return runClosedLoop(url, opt);
 };
-
 // tracker benchmark on frames of a real clip the runner passes in (as JPEG data URLs)
 (window as unknown as { runTrack: (urls: string[]) => Promise<Line[]> }).runTrack = async (urls: string[]) => {
   const { trackBench } = await import('./track-bench');

@@ -6,8 +6,11 @@
  * when the presence score drops below 0.5.
  *
  * Messages in:  { type: 'init', base } · { type: 'frame', id, bitmap, time } · { type: 'reset' }
+ *               · { type: 'probe', id, bitmap, roi? } (one image on its own: detects unless given
+ *               a ROI, never touches the tracked ROI)
  * Messages out: { type: 'ready', threads } · { type: 'result', id, time, found, presence,
- *               landmarks (Float32Array, image px), roi, timings } · { type: 'error', message }
+ *               landmarks (Float32Array, image px), roi, timings } · { type: 'probe', id, found,
+ *               landmarks, roi (from the landmarks) } · { type: 'error', message }
  */
 import * as ort from 'onnxruntime-web/wasm';
 import { decodeDetections } from './blazeface';
@@ -93,6 +96,13 @@ self.onmessage = async (ev: MessageEvent) => {
         ort.InferenceSession.create(`${msg.base}generated/models/face_landmark.onnx`, opts),
       ]);
       self.postMessage({ type: 'ready', threads: ort.env.wasm.numThreads });
+    } else if (msg.type === 'probe') {
+      const bitmap: ImageBitmap = msg.bitmap;
+      const r: Roi | null = msg.roi ?? (await detect(bitmap));
+      const result = r ? await landmarks(bitmap, r) : null;
+      bitmap.close();
+      const found = !!result && result.presence >= 0.5 && result.lm.every(Number.isFinite);
+      (self as unknown as Worker).postMessage({ type: 'probe', id: msg.id, found, landmarks: found ? result!.lm : null, roi: found ? roiFromLandmarks(result!.lm, 1.5) : null }, found ? [result!.lm.buffer] : []);
     } else if (msg.type === 'reset') {
       roi = null;
     } else if (msg.type === 'frame') {

@@ -14,6 +14,7 @@ import type { Pose } from '../state/pose';
 import { mapColumns } from '../record/take';
 import { landmarkWeights } from './face-basis';
 import { OneEuro } from './one-euro';
+import type { Roi } from './roi';
 
 export interface TrackFrame {
   found: boolean;
@@ -28,6 +29,8 @@ export interface TrackFrame {
 }
 
 export class CameraError extends Error {}
+
+interface WorkerResult { type: string; id: number; found: boolean; presence: number; landmarks: Float32Array | null; width: number; height: number; time: number; timings: { stepMs: number; inferMs?: number }; message?: string }
 
 export class Tracker {
   paused = false;
@@ -46,11 +49,15 @@ export class Tracker {
   private out = new Float32Array(0);
   private obs = new Float32Array(468 * 3);
   /** Head rotation smoothing without lag (weights are smoothed by the solver's temporal term). */
-  private headFilter = new OneEuro(4, { minCutoff: 3, beta: 2 });
+  private headFilter = new OneEuro(4, { minCutoff: 3, beta: 30 });
   private q = [0, 0, 0, 1];
   private m4 = new Matrix4();
   private quat = new Quaternion();
   private running = false;
+  private pending = new Map<number, (d: unknown) => void>();
+  private frameTime = 0;
+  /** Camera focal length in pixels (default: from a 60° horizontal field of view). */
+  focalPx: number | null = null;
   ready: Promise<number> | null = null;
   /** Counters for readouts and tests. */
   stats = { startedAt: 0, firstFaceAt: 0, frames: 0, found: 0 };
@@ -84,10 +91,14 @@ export class Tracker {
   warmUp(threads?: number): Promise<number> {
     if (this.ready) return this.ready;
     this.worker = new Worker(new URL('./landmark-worker.ts', import.meta.url), { type: 'module' });
+    let loaded = false;
     this.ready = new Promise((resolve, reject) => {
       this.worker!.onmessage = (e) => {
-        if (e.data.type === 'ready') resolve(e.data.threads);
-        else if (e.data.type === 'error') reject(new Error(e.data.message));
+        const d = e.data;
+        if (d.type === 'ready') { loaded = true; resolve(d.threads); }
+        else if (d.type === 'error' && !loaded) reject(new Error(d.message));
+        else if (this.pending.has(d.id)) { this.pending.get(d.id)!(d.type === 'error' ? null : d); this.pending.delete(d.id); }
+        else this.result(d); // the live loop's frames (an error frame counts as no face)
       };
     });
     this.worker.postMessage({ type: 'init', base: new URL(import.meta.env.BASE_URL, location.href).href, threads });
@@ -110,7 +121,6 @@ export class Tracker {
     this.video.srcObject = this.stream;
     await this.video.play();
     await this.warmUp();
-    this.worker!.onmessage = (e) => this.result(e.data);
     this.running = true;
     this.loop();
   }
@@ -139,14 +149,37 @@ export class Tracker {
     this.worker!.postMessage({ type: 'frame', id: this.nextId++, bitmap, time }, [bitmap]);
   }
 
-  /** Tracks one frame from any image (tests, benchmarks): resolves when its result is applied. */
-  async trackImage(source: ImageBitmapSource): Promise<TrackFrame> {
+  /**
+   * Tracks one frame from any image (tests, benchmarks): resolves when its result is applied.
+   * `frameTimeMs` is when the frame was captured (default now): smoothing follows frame time, so a
+   * clip fed faster or slower than real time is filtered as it would be live.
+   */
+  async trackImage(source: ImageBitmapSource, frameTimeMs?: number): Promise<TrackFrame> {
     await this.warmUp();
-    return new Promise((resolve) => {
-      this.worker!.onmessage = (e) => resolve(this.result(e.data));
-      const time = performance.now();
-      createImageBitmap(source).then((bitmap) => this.worker!.postMessage({ type: 'frame', id: this.nextId++, bitmap, time }, [bitmap]));
+    const id = this.nextId++, time = performance.now();
+    const bitmap = await createImageBitmap(source);
+    const d = await new Promise<WorkerResult | null>((resolve) => {
+      this.pending.set(id, resolve as (d: unknown) => void);
+      this.worker!.postMessage({ type: 'frame', id, bitmap, time }, [bitmap]);
     });
+    if (!d) throw new Error('the tracker could not process the frame');
+    return this.result(d, frameTimeMs);
+  }
+
+  /**
+   * The landmarks of one image on its own (image pixels), without fitting or touching the tracked
+   * face: detects the face unless given a ROI (pass the returned `roi` to look at later images the
+   * same way).
+   */
+  async landmarksOf(source: ImageBitmapSource, roi?: Roi | null): Promise<{ found: boolean; landmarks: Float32Array | null; roi: Roi | null }> {
+    await this.warmUp();
+    const id = this.nextId++;
+    const bitmap = await createImageBitmap(source);
+    const d = await new Promise<{ found: boolean; landmarks: Float32Array | null; roi: Roi | null } | null>((resolve) => {
+      this.pending.set(id, resolve as (d: unknown) => void);
+      this.worker!.postMessage({ type: 'probe', id, bitmap, roi: roi ?? null }, [bitmap]);
+    });
+    return d ?? { found: false, landmarks: null, roi: null };
   }
 
   /** Averages the next `frames` tracked frames of a relaxed face into the personal neutral. */
@@ -157,31 +190,14 @@ export class Tracker {
 
   resetWorker() { this.worker?.postMessage({ type: 'reset' }); }
 
-  private result(m: { type: string; found: boolean; presence: number; landmarks: Float32Array | null; width: number; height: number; time: number; timings: { stepMs: number; inferMs?: number }; message?: string }): TrackFrame {
+  private result(m: WorkerResult, frameTimeMs = m.time): TrackFrame {
     this.busy = false;
     const now = performance.now();
     this.times.push(now);
     while (this.times.length > 30) this.times.shift();
     const fps = this.times.length > 1 ? ((this.times.length - 1) * 1000) / (now - this.times[0]) : 0;
     let fitMs = 0;
-    if (m.type === 'result' && m.found && m.landmarks) {
-      const lm = m.landmarks;
-      // image (x right, y down, z away) → the rig's frame (x right, y up, z towards the camera)
-      for (let i = 0; i < 468; i++) { this.obs[i * 3] = lm[i * 3]; this.obs[i * 3 + 1] = -lm[i * 3 + 1]; this.obs[i * 3 + 2] = -lm[i * 3 + 2]; }
-      const t0 = performance.now();
-      if (this.calibrating > 0) {
-        this.fit.calibrate(this.obs);
-        if (--this.calibrating === 0) {
-          const n = this.fit.finishCalibration();
-          this.fit.fit(this.obs);
-          this.rest = this.fit.rotation.slice();
-          this.calibrated?.(n);
-        }
-      }
-      const status = this.fit.fit(this.obs);
-      fitMs = performance.now() - t0;
-      if (status === 0 || (status & ~1) === 0) this.apply();
-    }
+    if (m.type === 'result' && m.found && m.landmarks) fitMs = this.fitLandmarks(m.landmarks, m.width, m.height, frameTimeMs);
     this.stats.frames++;
     const inferMs = m.timings?.inferMs;
     if (inferMs) { this.lastInferTimes.push(inferMs); if (this.lastInferTimes.length > 200) this.lastInferTimes.shift(); }
@@ -190,6 +206,69 @@ export class Tracker {
     this.onFrame(frame);
     return frame;
   }
+
+  /**
+   * Fits and applies one frame of 468 landmarks in image pixels (x right, y down, z away from the
+   * camera in x's scale, relative to the face) from a `width`×`height` image; returns the fit's ms.
+   *
+   * Perspective: the network reports where each point projects plus its relative depth z; a point
+   * z further away than the face's centre projects (f + z)/f times closer to the principal point
+   * than it would at the centre's depth, so scaling its offset from the principal point by
+   * (f + z)/f gives the scaled-orthographic view the rigid fit assumes (exact for a pinhole
+   * camera of focal length f px, `focalPx`, default: a 60° horizontal field of view).
+   */
+  fitLandmarks(lm: Float32Array, width: number, height: number, frameTimeMs = performance.now()): number {
+    this.toObs(lm, width, height, this.focalPx, this.obs);
+    this.frameTime = frameTimeMs / 1000;
+    const t0 = performance.now();
+    if (this.calibrating > 0) {
+      this.fit.calibrate(this.obs);
+      if (--this.calibrating === 0) {
+        const n = this.fit.finishCalibration();
+        this.fit.fit(this.obs);
+        this.rest = this.fit.rotation.slice();
+        this.calibrated?.(n);
+      }
+    }
+    const status = this.fit.fit(this.obs);
+    if (status === 0 || (status & ~1) === 0) this.apply();
+    return performance.now() - t0;
+  }
+
+  /** Image landmarks → the fit's observation frame (x right, y up, z towards the camera), perspective undone. */
+  private toObs(lm: Float32Array, width: number, height: number, focalPx: number | null, out: Float32Array) {
+    const f = focalPx ?? width / 2 / Math.tan(Math.PI / 6);
+    const cx = width / 2, cy = height / 2;
+    for (let i = 0; i < 468; i++) {
+      const z = lm[i * 3 + 2], k = (f + z) / f;
+      out[i * 3] = cx + (lm[i * 3] - cx) * k;
+      out[i * 3 + 1] = -(cy + (lm[i * 3 + 1] - cy) * k);
+      out[i * 3 + 2] = -z;
+    }
+    return out;
+  }
+
+  /**
+   * One observation for target `k`'s learned response (see `learnResponse`): image landmarks of a
+   * neutral view and of the same view with the target at `weight`, from a camera of `focalPx`.
+   */
+  addResponse(neutral: Float32Array, shape: Float32Array, width: number, height: number, focalPx: number, k: number, weight: number): boolean {
+    const a = this.toObs(neutral, width, height, focalPx, new Float32Array(468 * 3));
+    const b = this.toObs(shape, width, height, focalPx, new Float32Array(468 * 3));
+    return this.fit.addResponse(a, b, k, weight);
+  }
+
+  /** Fits with the learned responses from now on; returns how many targets have one. */
+  finishResponse(): number { this.responseTargets = this.fit.finishResponse(); return this.responseTargets; }
+
+  /** Column `k` of the fit's basis in use (3 floats per landmark, the rig's frame). */
+  basisColumn(k: number): Float32Array { return this.fit.basisColumn(k); }
+
+  /** Back to the rig's geometric basis. */
+  resetResponse() { this.fit.resetResponse(); this.responseTargets = 0; }
+
+  /** How many targets the fit reads through a learned response (0: the geometric basis). */
+  responseTargets = 0;
 
   private apply() {
     const w = this.fit.weights;
@@ -207,7 +286,7 @@ export class Tracker {
     // keep the quaternion on one hemisphere so the filter never averages q with −q
     const p = this.pose.rotation;
     if (p[0] * this.q[0] + p[1] * this.q[1] + p[2] * this.q[2] + p[3] * this.q[3] < 0) for (let a = 0; a < 4; a++) this.q[a] = -this.q[a];
-    this.headFilter.filter(this.q, performance.now() / 1000);
+    this.headFilter.filter(this.q, this.frameTime);
     const l = Math.hypot(this.q[0], this.q[1], this.q[2], this.q[3]) || 1;
     for (let a = 0; a < 4; a++) p[a] = this.q[a] / l;
     this.pose.setAll(this.out, 'track');

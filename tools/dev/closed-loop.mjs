@@ -1,0 +1,22 @@
+// Diagnostics: runs the closed loop with options (JSON) against `vite preview` on :4173 and prints
+// the summary, landmark error by region and (with "trace") per-frame truth/fit of the quality targets.
+import { chromium } from 'playwright-core';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+const ctx = await chromium.launchPersistentContext(mkdtempSync('/tmp/pw-'), { executablePath: '/usr/bin/chromium', headless: true });
+const page = ctx.pages()[0];
+page.on('pageerror', (e) => console.log('[pageerror]', e.message));
+page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') console.log('[console]', m.text()); });
+await page.goto('http://localhost:4173/bench.html?suite=none');
+await page.waitForFunction(() => window.runClosedLoop);
+const url = 'data:image/png;base64,' + readFileSync(process.env.PHOTO ?? '/work/shared/data/images/astronaut.png').toString('base64');
+const opt = JSON.parse(process.argv[2] ?? '{}');
+const t0 = Date.now();
+const r = await page.evaluate(([u, o]) => window.runClosedLoop(u, o), [url, opt]);
+const f = (o) => Object.entries(o).map(([k, v]) => `${k}=${v.toFixed(3)}`).join(' ');
+console.log(JSON.stringify(opt), `response=${r.responseTargets} mean=${r.maeMean.toFixed(3)} head=${r.headDeg.toFixed(2)} tracked=${r.tracked}/${r.frames}`);
+console.log('  mae', f(r.mae));
+console.log('  px ', f(r.landmarkPx));
+r.snapshots?.forEach((sn, i) => { writeFileSync(`/tmp/snap${i}.png`, Buffer.from(sn.png.split(',')[1], 'base64')); console.log(`  /tmp/snap${i}.png`, f(sn.got)); });
+if (process.argv[3]) writeFileSync(process.argv[3], JSON.stringify(r.trace));
+console.log('took', (Date.now() - t0) / 1000, 's');
+await ctx.close();
