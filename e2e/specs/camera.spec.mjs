@@ -29,7 +29,7 @@ test('a face is found within a second of asking for the camera', async () => {
 });
 
 test('over the clip: landmarks stay on the face, weights are finite and in range, jaw and blinks move', async () => {
-  const frames = await s.page.evaluate(() => window.blendface.collectTracking(8000));
+  const frames = await s.page.evaluate(() => window.blendface.collectTracking(10000));
   const found = frames.filter((f) => f.found);
   assert.ok(found.length >= 50, `${found.length} of ${frames.length} frames tracked`);
   assert.ok(found.length / frames.length > 0.9, `tracked ${found.length}/${frames.length}`);

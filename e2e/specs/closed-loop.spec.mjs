@@ -17,7 +17,23 @@ test('the tracker recovers head pose and weights from rendered frames of a photo
   const r = Object.fromEntries(lines.map(([id, v]) => [id, v]));
   console.log(lines.map(([id, v]) => `${id}=${v.toFixed(3)}`).join(' '));
   assert.equal(r['quality.tracked_fraction'], 1);
-  assert.ok(r['quality.head_deg'] < 6, `head error ${r['quality.head_deg']}°`);
-  assert.ok(r['quality.mae_jawOpen'] < 0.3, `jawOpen MAE ${r['quality.mae_jawOpen']}`);
-  assert.ok(r['quality.mae_mean'] < 0.4, `mean MAE ${r['quality.mae_mean']}`);
+  assert.ok(r['quality.head_deg'] < 5, `head error ${r['quality.head_deg']}°`);
+  assert.ok(r['quality.mae_jawOpen'] < 0.2, `jawOpen MAE ${r['quality.mae_jawOpen']}`);
+  assert.ok(r['quality.mae_mean'] < 0.3, `mean MAE ${r['quality.mae_mean']}`);
+  // gaze: the rig's own eyes turning, read from the irises
+  assert.ok(r['quality.gaze_mae'] < 0.2, `gaze MAE ${r['quality.gaze_mae']}`);
+});
+
+test('with the true landmarks (the rendered vertices, projected) the fit itself is near exact, head turned ±30°', async () => {
+  // separates the fit (perspective, pose, solver) from what the network sees
+  const photo = `data:image/png;base64,${readFileSync(join(DATA, 'images/astronaut.png')).toString('base64')}`;
+  const r = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 72, oracle: true }), photo);
+  console.log(`oracle: mae_mean ${r.maeMean.toFixed(4)}, head ${r.headDeg.toFixed(2)}°`, JSON.stringify(r.mae));
+  assert.ok(r.maeMean < 0.03, `mean MAE ${r.maeMean}`);
+  for (const [n, v] of Object.entries(r.mae)) assert.ok(v < 0.05, `${n} ${v}`);
+  assert.ok(r.headDeg < 1.5, `head ${r.headDeg}°`);
+  // the weak-perspective view the fit used before would not pass: the same frames, a far-off focal length
+  const weak = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 72, oracle: true, knownFocal: false, focalPx: 1e6 }), photo);
+  console.log(`oracle, perspective not undone: mae_mean ${weak.maeMean.toFixed(4)}`);
+  assert.ok(weak.maeMean > 2 * r.maeMean, 'undoing perspective matters');
 });

@@ -13,7 +13,7 @@ const opt = JSON.parse(process.argv[2] ?? '{}');
 const t0 = Date.now();
 const r = await page.evaluate(([u, o]) => window.runClosedLoop(u, o), [url, opt]);
 const f = (o) => Object.entries(o).map(([k, v]) => `${k}=${v.toFixed(3)}`).join(' ');
-console.log(JSON.stringify(opt), `response=${r.responseTargets} mean=${r.maeMean.toFixed(3)} head=${r.headDeg.toFixed(2)} tracked=${r.tracked}/${r.frames}`);
+console.log(JSON.stringify(opt), `mean=${r.maeMean.toFixed(3)} head=${r.headDeg.toFixed(2)} tracked=${r.tracked}/${r.frames}`);
 console.log('  mae', f(r.mae));
 console.log('  px ', f(r.landmarkPx));
 r.snapshots?.forEach((sn, i) => { writeFileSync(`/tmp/snap${i}.png`, Buffer.from(sn.png.split(',')[1], 'base64')); console.log(`  /tmp/snap${i}.png`, f(sn.got)); });

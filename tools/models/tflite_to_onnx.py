@@ -10,6 +10,7 @@ inside, 4-D tensors are NCHW. TF "SAME" padding is asymmetric (the extra pixel g
 so every padding is written out explicitly.
 
 Usage: python tools/models/tflite_to_onnx.py IN.tflite OUT.onnx
+(for the attention model also OUT.json: which mesh landmarks each refined output refines)
 """
 import sys
 import numpy as np
@@ -267,12 +268,48 @@ class Converter:
         self.layout[outs[0]] = "plain"
 
 
+def refinements(tflite_bytes: bytes) -> dict:
+    """For each refined output of the attention model (lips, eyes, irises): the mesh landmarks its
+    points refine, in order (from the crop op that feeds it), or for an iris (new points) the
+    contour of the eye around it."""
+    m = tflite.Model.GetRootAsModel(tflite_bytes, 0)
+    g = m.Subgraphs(0)
+    producer, consumer, ops = {}, {}, []
+    for k in range(g.OperatorsLength()):
+        op = g.Operators(k)
+        code = m.OperatorCodes(op.OpcodeIndex())
+        kind = code.CustomCode().decode() if code.CustomCode() else OPS[max(code.BuiltinCode(), code.DeprecatedBuiltinCode())]
+        ops.append((kind, op))
+        for j in range(op.OutputsLength()):
+            producer[op.Outputs(j)] = (kind, op)
+        for j in range(op.InputsLength()):
+            consumer.setdefault(op.Inputs(j), []).append((kind, op))
+    out = {}
+    for kind, op in ops:
+        if kind != "TransformLandmarks":
+            continue
+        mkind, mop = producer[op.Inputs(1)]  # MUL(matrix, scale)
+        _, l2tm = producer[mop.Inputs(0)] if mkind == "MUL" else (mkind, mop)
+        subset = flexbuffers.Loads(bytes(l2tm.CustomOptionsAsNumpy()))["subset_idxs"]
+        _, reshape = consumer[op.Outputs(0)][0]
+        name = g.Tensors(reshape.Outputs(0)).Name().decode()
+        n = int(g.Tensors(op.Inputs(0)).ShapeAsNumpy()[1])
+        out[name] = {"points": n, "refines": subset if len(subset) == n else None, "eye": subset[:16] if len(subset) != n else None}
+    return out
+
+
 def convert(tflite_bytes: bytes, expose=()) -> onnx.ModelProto:
     return Converter(tflite_bytes).convert(expose)
 
 
 if __name__ == "__main__":
     src, dst = sys.argv[1], sys.argv[2]
-    model = convert(open(src, "rb").read())
+    buf = open(src, "rb").read()
+    model = convert(buf)
     onnx.save(model, dst)
+    meta = refinements(buf)
+    if meta:
+        import json
+        with open(dst.replace(".onnx", ".json"), "w") as f:
+            json.dump({"refinements": meta}, f)
     print(f"[models] {src} -> {dst}: {len(model.graph.node)} nodes")

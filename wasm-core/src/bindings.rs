@@ -213,7 +213,7 @@ impl FaceFitCore {
     #[allow(clippy::too_many_arguments)]
     pub fn new(neutral: &[f32], basis: &[f32], n_targets: usize, landmark_w: &[f32], pose_ids: &[u32], pose_w: &[f32], lo: &[f32], hi: &[f32], l2: f64, l1: f64, temporal: f64) -> Result<FaceFitCore, JsError> {
         let n_lm = neutral.len() / 3;
-        if basis.len() != n_targets * n_lm * 3 || landmark_w.len() != n_lm || pose_ids.len() != pose_w.len() || lo.len() != n_targets || hi.len() != n_targets {
+        if basis.len() != n_targets * n_lm * 3 || (landmark_w.len() != n_lm && landmark_w.len() != n_lm * 3) || pose_ids.len() != pose_w.len() || lo.len() != n_targets || hi.len() != n_targets {
             return Err(JsError::new("FaceFitCore: array sizes do not match"));
         }
         if pose_ids.iter().any(|&i| i as usize >= n_lm) {
@@ -257,17 +257,5 @@ impl FaceFitCore {
     }
     pub fn reset_calibration(&mut self) {
         self.fit.reset_calibration();
-    }
-    pub fn add_response(&mut self, neutral_obs: &[f32], shape_obs: &[f32], k: usize, weight: f64) -> bool {
-        self.fit.add_response(neutral_obs, shape_obs, k, weight)
-    }
-    pub fn finish_response(&mut self) -> usize {
-        self.fit.finish_response()
-    }
-    pub fn reset_response(&mut self) {
-        self.fit.reset_response();
-    }
-    pub fn basis_column(&self, k: usize) -> Vec<f32> {
-        self.fit.basis_column(k)
     }
 }

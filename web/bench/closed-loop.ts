@@ -14,8 +14,10 @@ import { Pose } from '../state/pose';
 import { Tracker } from '../track/tracker';
 import { faceBasisFromGltf } from '../track/face-basis';
 import { FaceRender } from '../track/face-render';
-import { learnResponse, type LearnResponseOptions } from '../track/learn-response';
 import * as L from '../rig/default-face/landmarks';
+
+/** Gaze targets, measured with `gaze: true` (the rig's own eyeballs, turning). */
+export const GAZE_TARGETS = ['eyeLookInLeft', 'eyeLookOutLeft', 'eyeLookUpLeft', 'eyeLookDownLeft', 'eyeLookInRight', 'eyeLookOutRight', 'eyeLookUpRight', 'eyeLookDownRight'] as const;
 
 export const QUALITY_TARGETS = ['jawOpen', 'eyeBlinkLeft', 'eyeBlinkRight', 'mouthSmileLeft', 'mouthSmileRight', 'browInnerUp', 'mouthPucker', 'cheekPuff'] as const;
 
@@ -31,14 +33,17 @@ export interface ClosedLoopOptions {
   snapshots?: { weights: Record<string, number>; yaw?: number }[];
   /** Fit terms to try (defaults: the tracker's own). */
   fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number };
+  /**
+   * Gaze instead: the rendered face shows the rig's eyeballs, which look around (both eyes
+   * together, up to `gazeMax`, default 0.8) while the head turns; errors are of GAZE_TARGETS.
+   */
+  gaze?: boolean;
+  gazeMax?: number;
   /** Diagnostics: fit the rendered landmark vertices themselves (projected), not the network's. */
   oracle?: boolean;
-  /** Learn the network's response to each target after calibrating (default false). */
-  response?: boolean;
-  /** Options of the response learning (diagnostics). */
-  learn?: LearnResponseOptions;
-  /** Tell the tracker the camera's focal length (default true; false: its default guess). */
+  /** Tell the tracker the camera's focal length (default true; false: `focalPx` or its default guess). */
   knownFocal?: boolean;
+  focalPx?: number;
 }
 
 export interface ClosedLoopResult {
@@ -52,8 +57,6 @@ export interface ClosedLoopResult {
   /** Per frame: true and fitted weights of the quality targets (diagnostics). */
   trace: { truth: number[]; got: number[]; yaw: number }[];
   snapshots?: { got: Record<string, number>; png: string }[];
-  /** Targets read through a learned response (0: the geometric basis). */
-  responseTargets: number;
 }
 
 const deg = Math.PI / 180;
@@ -79,14 +82,15 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   await img.decode();
   const found = await tracker.landmarksOf(img);
   if (!found.found || !found.landmarks) throw new Error('no face found in the photo');
-  const face = await FaceRender.load(img, found.landmarks, img.width, img.height, { size: [W, H] });
+  const face = await FaceRender.load(img, found.landmarks, img.width, img.height, { size: [W, H], eyes: opt.gaze ? 'rig' : 'photo' });
   const canvas = face.canvas;
   const names = face.names;
-  const idx = QUALITY_TARGETS.map((n) => names.indexOf(n));
+  const targets: readonly string[] = opt.gaze ? GAZE_TARGETS : QUALITY_TARGETS;
+  const idx = targets.map((n) => names.indexOf(n));
   const w = new Float32Array(names.length);
   const truthLm = new Float32Array(468 * 3);
   // the camera's intrinsics are known here, and its frames come at 30 fps
-  tracker.focalPx = opt.knownFocal === false ? null : face.focalPx;
+  tracker.focalPx = opt.knownFocal === false ? opt.focalPx ?? null : face.focalPx;
   let clock = 0;
   const regions: Record<string, readonly number[]> = {
     lips: [...L.LIPS_OUTER_UPPER, ...L.LIPS_OUTER_LOWER, ...L.LIPS_INNER_UPPER, ...L.LIPS_INNER_LOWER],
@@ -119,30 +123,11 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const done = tracker.calibrate(20);
   for (let f = 0; f < 20; f++) await render(w, 0, 0, 0);
   await done;
-  // …and, as the studio's Calibrate does, learn how the network sees each target on that face,
-  // from the last calibration frame alone
-  let responseTargets = 0;
-  if (opt.response && !opt.oracle) {
-    const frame = await createImageBitmap(canvas);
-    const seen = await tracker.landmarksOf(frame);
-    if (seen.found) {
-      const geo = tracker.basis.names.map((_, k) => tracker.basisColumn(k));
-      responseTargets = await learnResponse(tracker, frame, seen.landmarks!, W, H, opt.learn);
-      const dbg: string[] = [];
-      tracker.basis.names.forEach((n, k) => {
-        const a = geo[k], b = tracker.basisColumn(k);
-        let ab = 0, aa = 0, bb = 0;
-        for (let i = 0; i < a.length; i++) { ab += a[i] * b[i]; aa += a[i] * a[i]; bb += b[i] * b[i]; }
-        dbg.push(`${n} |geo|=${Math.sqrt(aa).toFixed(4)} |resp|=${Math.sqrt(bb).toFixed(4)} cos=${(ab / Math.sqrt(aa * bb + 1e-30)).toFixed(2)}`);
-      });
-      console.warn(dbg.join('\n'));
-    }
-    frame.close();
-  }
 
   if (opt.snapshots) {
     // diagnostics: each requested expression held for a few frames; what the network and the fit saw
     snaps = [];
+    let neutralNet: Float32Array | null = null, neutralTrue = truthLm.slice();
     for (const sn of opt.snapshots) {
       w.fill(0);
       for (const [n, x] of Object.entries(sn.weights)) w[names.indexOf(n)] = x;
@@ -158,6 +143,16 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
       if (r.landmarks) dot(r.landmarks, '#f00');
       g.fillStyle = '#fff'; g.font = '14px sans-serif';
       g.fillText(got.map(([k, x]) => `${k} ${x.toFixed(2)}`).join('  '), 8, H - 10);
+      // how much of the true image motion (from the neutral) the network reports: <Δnet, Δtrue> / |Δtrue|²
+      if (neutralNet && r.landmarks) {
+        let num = 0, den = 0;
+        for (let i = 0; i < 468; i++) for (let a = 0; a < 2; a++) {
+          const dt = truthLm[i * 3 + a] - neutralTrue[i * 3 + a], dn = r.landmarks[i * 3 + a] - neutralNet[i * 3 + a];
+          num += dt * dn; den += dt * dt;
+        }
+        got.push(['imageGain', num / den]);
+      }
+      if (!neutralNet && r.landmarks) { neutralNet = r.landmarks.slice(); neutralTrue = truthLm.slice(); }
       snaps.push({ got: Object.fromEntries(got), png: c2.toDataURL() });
       w.fill(0);
       for (let f = 0; f < 4; f++) await render(w, 0, 0, 0);
@@ -165,9 +160,18 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   }
 
   // smooth random motion: a new target pose every 12 frames, eased in between
-  const keyPose = () => ({ w: idx.map(() => (rnd() < 0.5 ? 0 : rnd())), yaw: (rnd() * 2 - 1) * yawMax, pitch: (rnd() * 2 - 1) * prMax, roll: (rnd() * 2 - 1) * prMax });
+  const gazeMax = opt.gazeMax ?? 0.8;
+  /** Both eyes look the same way: h > 0 towards the face's left (+x: left eye out, right eye in), v > 0 up. */
+  const gazeWeights = (h: number, v: number) => {
+    const o: Record<string, number> = { eyeLookOutLeft: Math.max(h, 0), eyeLookInRight: Math.max(h, 0), eyeLookInLeft: Math.max(-h, 0), eyeLookOutRight: Math.max(-h, 0), eyeLookUpLeft: Math.max(v, 0), eyeLookUpRight: Math.max(v, 0), eyeLookDownLeft: Math.max(-v, 0), eyeLookDownRight: Math.max(-v, 0) };
+    return GAZE_TARGETS.map((n) => o[n]);
+  };
+  const keyPose = () => ({
+    w: opt.gaze ? gazeWeights((rnd() * 2 - 1) * gazeMax, (rnd() * 2 - 1) * gazeMax) : idx.map(() => (rnd() < 0.5 ? 0 : rnd())),
+    yaw: (rnd() * 2 - 1) * yawMax, pitch: (rnd() * 2 - 1) * prMax, roll: (rnd() * 2 - 1) * prMax,
+  });
   let a = { w: idx.map(() => 0), yaw: 0, pitch: 0, roll: 0 }, b = keyPose();
-  const err: number[][] = QUALITY_TARGETS.map(() => []);
+  const err: number[][] = targets.map(() => []);
   const headErr: number[] = [];
   const trace: ClosedLoopResult['trace'] = [];
   let tracked = 0;
@@ -183,15 +187,15 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     if (!r.found) continue;
     tracked++;
     const got = tracker.weightsByName();
-    QUALITY_TARGETS.forEach((n, k) => err[k].push(Math.abs(got[n] - w[idx[k]])));
-    trace.push({ truth: idx.map((i) => w[i]), got: QUALITY_TARGETS.map((n) => got[n]), yaw: yaw / deg });
+    targets.forEach((n, k) => err[k].push(Math.abs(got[n] - w[idx[k]])));
+    trace.push({ truth: idx.map((i) => w[i]), got: targets.map((n) => got[n]), yaw: yaw / deg });
     qTrue.setFromEuler(new THREE.Euler(pitch, yaw, roll, 'YXZ'));
     qEst.fromArray(trackPose.rotation);
     headErr.push(qTrue.angleTo(qEst) / deg);
   }
   const mean = (v: number[]) => (v.length ? v.reduce((s, x) => s + x, 0) / v.length : NaN);
-  const mae = Object.fromEntries(QUALITY_TARGETS.map((n, k) => [n, mean(err[k])]));
+  const mae = Object.fromEntries(targets.map((n, k) => [n, mean(err[k])]));
   face.dispose();
   const landmarkPx = Object.fromEntries(Object.entries(lmErr).map(([k, e]) => [k, mean(e)]));
-  return { mae, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, responseTargets };
+  return { mae, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps };
 }

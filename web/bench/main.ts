@@ -28,11 +28,14 @@ const results: Line[] = [];
   const { runClosedLoop } = await import('./closed-loop');
   await initCore();
   const r = await runClosedLoop(url, { frames, fit });
+  const g = await runClosedLoop(url, { frames, fit, gaze: true });
   return [
     ...Object.entries(r.mae).map(([k, v]) => [`quality.mae_${k}`, v, 'weight'] as Line),
     ['quality.mae_mean', r.maeMean, 'weight'],
     ['quality.head_deg', r.headDeg, 'degrees'],
     ['quality.tracked_fraction', r.tracked / r.frames, 'of frames'],
+    ['quality.gaze_mae', g.maeMean, 'weight (eyeLook*, the rig\'s eyes turning, head ±30°)'],
+    ['quality.gaze_head_deg', g.headDeg, 'degrees'],
   ];
 };
 (window as unknown as { runClosedLoop: unknown }).runClosedLoop = async (url: string, opt: object) => {
@@ -48,9 +51,18 @@ const results: Line[] = [];
   const ours = await trackBench(frames);
   const single = await trackBench(frames.slice(0, 80), 1);
   ours.push(['track.landmarks_1thread_ms', single.find((l) => l[0] === 'track.landmarks_ms')![1], 'ms (same network, one ort thread)']);
+  // the plain 468-point mesh model, for comparison (no irises, no refined lips/eyes)
+  const mesh = await trackBench(frames, undefined, 'mesh');
+  for (const id of ['track.landmarks_ms', 'track.step_ms', 'track.fps']) ours.push([id.replace('track.', 'track.mesh_'), mesh.find((l) => l[0] === id)![1], `${mesh.find((l) => l[0] === id)![2]} (plain mesh model)`]);
   const { mediapipeBench } = await import('./mediapipe-bench');
-  let theirs: Line[] = [];
-  try { theirs = await mediapipeBench(frames); } catch (e) { theirs = [['track.mediapipe_error', NaN, String(e)]]; }
-  const step = ours.find((l) => l[0] === 'track.step_ms')![1], mp = theirs.find((l) => l[0] === 'track.mediapipe_step_ms')?.[1] ?? NaN;
-  return [...ours, ...theirs, ['track.step_vs_mediapipe', step / mp, 'x (lower is faster)']];
+  const theirs: Line[] = [];
+  try {
+    theirs.push(...(await mediapipeBench(frames, true)));
+    const plain = await mediapipeBench(frames, false);
+    theirs.push(['track.mediapipe_mesh_step_ms', plain.find((l) => l[0] === 'track.mediapipe_step_ms')![1], 'ms (refineLandmarks off)']);
+  } catch (e) { theirs.push(['track.mediapipe_error', NaN, String(e)]); }
+  const get = (l: Line[], id: string) => l.find((x) => x[0] === id)?.[1] ?? NaN;
+  return [...ours, ...theirs,
+    ['track.step_vs_mediapipe', get(ours, 'track.step_ms') / get(theirs, 'track.mediapipe_step_ms'), 'x (attention model, both; lower is faster)'],
+    ['track.mesh_step_vs_mediapipe', get(ours, 'track.mesh_step_ms') / get(theirs, 'track.mediapipe_mesh_step_ms'), 'x (plain mesh model, both)']];
 };

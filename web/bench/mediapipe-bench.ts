@@ -16,7 +16,8 @@ interface FaceMeshApi {
 
 const median = (a: number[]) => { const s = [...a].sort((x, y) => x - y); return s[s.length >> 1]; };
 
-export async function mediapipeBench(frames: ImageBitmap[]): Promise<Line[]> {
+/** `refine`: run its attention model (refineLandmarks), the network the studio uses by default. */
+export async function mediapipeBench(frames: ImageBitmap[], refine = true): Promise<Line[]> {
   const base = `${import.meta.env.BASE_URL}generated/mediapipe/`;
   await new Promise<void>((resolve, reject) => {
     const s = document.createElement('script');
@@ -27,7 +28,7 @@ export async function mediapipeBench(frames: ImageBitmap[]): Promise<Line[]> {
   });
   const FaceMesh = (window as unknown as { FaceMesh: new (o: { locateFile: (f: string) => string }) => FaceMeshApi }).FaceMesh;
   const fm = new FaceMesh({ locateFile: (f) => `${base}${f}` });
-  fm.setOptions({ maxNumFaces: 1, refineLandmarks: false, useCpuInference: true });
+  fm.setOptions({ maxNumFaces: 1, refineLandmarks: refine, useCpuInference: true });
   let found = 0;
   fm.onResults((r) => { if (r.multiFaceLandmarks?.length) found++; });
   await fm.initialize();

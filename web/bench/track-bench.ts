@@ -11,12 +11,13 @@ import type { Line } from './timing';
 
 const median = (a: number[]) => { const s = [...a].sort((x, y) => x - y); return s[s.length >> 1]; };
 
-export async function trackBench(frames: ImageBitmap[], threads?: number): Promise<Line[]> {
+/** `model`: the landmark network (default the attention model, as the studio runs it). */
+export async function trackBench(frames: ImageBitmap[], threads?: number, model: 'attention' | 'mesh' = 'attention'): Promise<Line[]> {
   const base = `${import.meta.env.BASE_URL}generated/`;
   const gltf = (await loadGltfUrl(`${base}canonical-face.glb`)).gltf;
   const procrustes = await (await fetch(`${base}procrustes-basis.json`)).json();
   const pose = new Pose();
-  const tracker = new Tracker(pose, faceBasisFromGltf(gltf), procrustes);
+  const tracker = new Tracker(pose, faceBasisFromGltf(gltf), procrustes, { model });
   pose.reset(tracker.basis.names.map((name) => ({ name, lo: 0, hi: 1 })));
   tracker.remap();
   const used = await tracker.warmUp(threads);

@@ -50,16 +50,5 @@ export class FaceFit {
   calibrate(obs: Float32Array) { this.raw.calibrate(obs); }
   finishCalibration(): number { return this.raw.finish_calibration(); }
   resetCalibration() { this.raw.reset_calibration(); }
-  /**
-   * Adds one observation of how the landmarks respond to target `k` (see `learnResponse`): the
-   * neutral view and the same view with target `k` at `weight`. Returns false if it was refused.
-   */
-  addResponse(neutralObs: Float32Array, shapeObs: Float32Array, k: number, weight: number): boolean { return this.raw.add_response(neutralObs, shapeObs, k, weight); }
-  /** Fits with the learned responses from now on; returns how many targets have one. */
-  finishResponse(): number { return this.raw.finish_response(); }
-  /** Column `k` of the basis in use (3 floats per landmark). */
-  basisColumn(k: number): Float32Array { return this.raw.basis_column(k); }
-  /** Back to the rig's geometric basis. */
-  resetResponse() { this.raw.reset_response(); }
   dispose() { this.raw.free(); }
 }

@@ -21,6 +21,11 @@ export interface FaceRenderOptions {
   /** Vertical field of view (default 40°) and camera distance (default 0.42 m: the face fills ~half the height). */
   fovDeg?: number;
   distance?: number;
+  /**
+   * The eyes: 'photo' (default) closes the eye openings over with the photo's own eyes (they do
+   * not turn); 'rig' shows the rig's eyeballs through the openings (they turn with eyeLook*).
+   */
+  eyes?: 'photo' | 'rig';
   /** Ambient and key light intensities (defaults 1.6, 1.2) and the key light's direction (default (0.3, 0.4, 1)). */
   ambient?: number;
   key?: number;
@@ -88,7 +93,7 @@ export class FaceRender {
       if (g.attributes.position.count !== 468) continue;
       skin = b.mesh;
       g.setAttribute('uv', new THREE.BufferAttribute(uvs, 2));
-      g.setIndex([...Array.from(g.index!.array), ...eyeFill()]);
+      if (o.eyes !== 'rig') g.setIndex([...Array.from(g.index!.array), ...eyeFill()]);
       g.deleteAttribute('color');
       b.mesh.material = new THREE.MeshStandardMaterial({ map: texture, roughness: 0.8, metalness: 0, side: THREE.DoubleSide });
     }

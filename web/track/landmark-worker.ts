@@ -1,11 +1,13 @@
 /**
- * The tracker's worker: face detection and the 468-landmark network in onnxruntime-web (Wasm SIMD,
- * two threads when the page is cross-origin isolated, models and runtime from our own origin).
+ * The tracker's worker: face detection and the face-landmark network in onnxruntime-web (Wasm SIMD,
+ * two threads when the page is cross-origin isolated, models and runtime from our own origin): by
+ * default MediaPipe's attention model (468 mesh points with refined lips and eyes, plus 2 × 5 iris
+ * points: 478), or the plain 468-point mesh model.
  * Per frame: track the ROI from the previous landmarks, or detect when no face is tracked; crop
  * (rotated, ×1.5) to 192×192; infer; map the landmarks back to image pixels; declare the face lost
  * when the presence score drops below 0.5.
  *
- * Messages in:  { type: 'init', base } · { type: 'frame', id, bitmap, time } · { type: 'reset' }
+ * Messages in:  { type: 'init', base, threads?, model?: 'attention' | 'mesh' } · { type: 'frame', id, bitmap, time } · { type: 'reset' }
  *               · { type: 'probe', id, bitmap, roi? } (one image on its own: detects unless given
  *               a ROI, never touches the tracked ROI)
  * Messages out: { type: 'ready', threads } · { type: 'result', id, time, found, presence,
@@ -19,6 +21,10 @@ import { cropToImage, roiFromDetection, roiFromLandmarks, type Roi } from './roi
 let detector: ort.InferenceSession | null = null;
 let landmarker: ort.InferenceSession | null = null;
 let roi: Roi | null = null;
+/** The attention model's refined outputs (from its .json): which mesh landmarks each refines; null: the plain mesh model. */
+let refinements: Record<string, { points: number; refines: number[] | null; eye: number[] | null }> | null = null;
+/** 468 mesh landmarks + 2 × 5 iris points (MediaPipe's 478), or 468 with the plain model. */
+const LANDMARKS = 478;
 const LM = 192, DET = 128;
 const crop = new OffscreenCanvas(LM, LM);
 const cropCtx = crop.getContext('2d', { willReadFrequently: true })!;
@@ -68,12 +74,32 @@ async function landmarks(bitmap: ImageBitmap, r: Roi) {
   const t0 = performance.now();
   const out = await landmarker!.run({ input: new ort.Tensor('float32', lmInput, [1, LM, LM, 3]) });
   const inferMs = performance.now() - t0;
-  const raw = out.conv2d_21.data as Float32Array;
-  const logit = (out.conv2d_31.data as Float32Array)[0];
+  // crop pixels: the mesh (x, y, z), refined in place where the attention model refines it, then the irises
+  const raw = new Float32Array(LANDMARKS * 3);
+  let logit: number;
+  if (refinements) {
+    raw.set(out.output_mesh_identity.data as Float32Array);
+    logit = (out.conv_faceflag.data as Float32Array)[0];
+    let next = 468;
+    for (const [name, ref] of Object.entries(refinements)) {
+      const pts = out[name].data as Float32Array;
+      if (ref.refines) {
+        ref.refines.forEach((i, k) => { raw[i * 3] = pts[k * 2]; raw[i * 3 + 1] = pts[k * 2 + 1]; });
+      } else {
+        // new points (an iris): depth from the eye around it
+        const z = ref.eye!.reduce((s, i) => s + raw[i * 3 + 2], 0) / ref.eye!.length;
+        for (let k = 0; k < ref.points; k++, next++) raw.set([pts[k * 2], pts[k * 2 + 1], z], next * 3);
+      }
+    }
+  } else {
+    raw.set(out.conv2d_21.data as Float32Array);
+    logit = (out.conv2d_31.data as Float32Array)[0];
+  }
   const presence = 1 / (1 + Math.exp(-logit));
-  const lm = new Float32Array(468 * 3);
+  const n = refinements ? LANDMARKS : 468;
+  const lm = new Float32Array(n * 3);
   const zs = r.size / LM;
-  for (let i = 0; i < 468; i++) {
+  for (let i = 0; i < n; i++) {
     const x = raw[i * 3], y = raw[i * 3 + 1];
     lm[i * 3] = a * x + c * y + e;
     lm[i * 3 + 1] = b * x + d * y + f;
@@ -91,10 +117,13 @@ self.onmessage = async (ev: MessageEvent) => {
       // threads need cross-origin isolation, so one without it
       ort.env.wasm.numThreads = msg.threads ?? (self.crossOriginIsolated ? Math.min(2, navigator.hardwareConcurrency || 1) : 1);
       const opts: ort.InferenceSession.SessionOptions = { executionProviders: ['wasm'], graphOptimizationLevel: 'all' };
+      // the attention model (refined lips and eyes, irises) unless asked for the plain mesh model
+      const model = msg.model === 'mesh' ? 'face_landmark' : 'face_landmark_with_attention';
       [detector, landmarker] = await Promise.all([
         ort.InferenceSession.create(`${msg.base}generated/models/face_detection_short_range.onnx`, opts),
-        ort.InferenceSession.create(`${msg.base}generated/models/face_landmark.onnx`, opts),
+        ort.InferenceSession.create(`${msg.base}generated/models/${model}.onnx`, opts),
       ]);
+      refinements = msg.model === 'mesh' ? null : (await (await fetch(`${msg.base}generated/models/${model}.json`)).json()).refinements;
       self.postMessage({ type: 'ready', threads: ort.env.wasm.numThreads });
     } else if (msg.type === 'probe') {
       const bitmap: ImageBitmap = msg.bitmap;

@@ -12,7 +12,7 @@ import { Matrix4, Quaternion } from 'three';
 import { FaceFit, type FaceFitBasis } from '../core';
 import type { Pose } from '../state/pose';
 import { mapColumns } from '../record/take';
-import { landmarkWeights } from './face-basis';
+import { FIT_LANDMARKS, IRIS_CENTRES, UNTRACKED_WITHOUT_IRIS, landmarkWeights } from './face-basis';
 import { OneEuro } from './one-euro';
 import type { Roi } from './roi';
 
@@ -29,6 +29,16 @@ export interface TrackFrame {
 }
 
 export class CameraError extends Error {}
+
+export interface TrackerOptions {
+  /** The landmark network: 'attention' (default: refined lips and eyes, irises for gaze) or the plain 468-point 'mesh'. */
+  model?: 'attention' | 'mesh';
+  /** Fit terms (defaults: FaceFit's) and the weight of the expressive contours (default 10). */
+  l2?: number;
+  l1?: number;
+  temporal?: number;
+  contourWeight?: number;
+}
 
 interface WorkerResult { type: string; id: number; found: boolean; presence: number; landmarks: Float32Array | null; width: number; height: number; time: number; timings: { stepMs: number; inferMs?: number }; message?: string }
 
@@ -47,7 +57,7 @@ export class Tracker {
   private rest: Float32Array | null = null;
   private cols: Int32Array = new Int32Array(0);
   private out = new Float32Array(0);
-  private obs = new Float32Array(468 * 3);
+  private obs = new Float32Array(FIT_LANDMARKS * 3);
   /** Head rotation smoothing without lag (weights are smoothed by the solver's temporal term). */
   private headFilter = new OneEuro(4, { minCutoff: 3, beta: 30 });
   private q = [0, 0, 0, 1];
@@ -64,10 +74,16 @@ export class Tracker {
   /** The last 200 landmark-network inference times (ms), for benchmarks. */
   lastInferTimes: number[] = [];
 
-  constructor(private pose: Pose, readonly basis: FaceFitBasis, procrustes: { id: number; weight: number }[], fitOptions: { l2?: number; l1?: number; temporal?: number; contourWeight?: number } = {}) {
+  readonly model: 'attention' | 'mesh';
+
+  constructor(private pose: Pose, readonly basis: FaceFitBasis, procrustes: { id: number; weight: number }[], options: TrackerOptions = {}) {
+    this.model = options.model ?? 'attention';
+    const iris = this.model === 'attention';
+    if (!iris) basis = { ...basis, hi: Float32Array.from(basis.names, (n, k) => (UNTRACKED_WITHOUT_IRIS.test(n) ? 0 : basis.hi[k])) };
+    this.basis = basis;
     this.fit = new FaceFit(basis, {
-      ...fitOptions,
-      landmarkWeights: landmarkWeights(fitOptions.contourWeight),
+      ...options,
+      landmarkWeights: landmarkWeights(options.contourWeight, { iris }),
       poseIds: Uint32Array.from(procrustes.map((p) => p.id)),
       poseWeights: Float32Array.from(procrustes.map((p) => p.weight)),
     });
@@ -101,7 +117,7 @@ export class Tracker {
         else this.result(d); // the live loop's frames (an error frame counts as no face)
       };
     });
-    this.worker.postMessage({ type: 'init', base: new URL(import.meta.env.BASE_URL, location.href).href, threads });
+    this.worker.postMessage({ type: 'init', base: new URL(import.meta.env.BASE_URL, location.href).href, threads, model: this.model });
     return this.ready;
   }
 
@@ -208,7 +224,7 @@ export class Tracker {
   }
 
   /**
-   * Fits and applies one frame of 468 landmarks in image pixels (x right, y down, z away from the
+   * Fits and applies one frame of landmarks (468, or the attention model's 478 with irises) in image pixels (x right, y down, z away from the
    * camera in x's scale, relative to the face) from a `width`×`height` image; returns the fit's ms.
    *
    * Perspective: the network reports where each point projects plus its relative depth z; a point
@@ -239,36 +255,18 @@ export class Tracker {
   private toObs(lm: Float32Array, width: number, height: number, focalPx: number | null, out: Float32Array) {
     const f = focalPx ?? width / 2 / Math.tan(Math.PI / 6);
     const cx = width / 2, cy = height / 2;
-    for (let i = 0; i < 468; i++) {
-      const z = lm[i * 3 + 2], k = (f + z) / f;
-      out[i * 3] = cx + (lm[i * 3] - cx) * k;
-      out[i * 3 + 1] = -(cy + (lm[i * 3 + 1] - cy) * k);
+    const irises = lm.length >= 478 * 3;
+    for (let i = 0; i < FIT_LANDMARKS; i++) {
+      // 0–467 the mesh, then the iris centres (none from the plain model: those rows weigh 0)
+      const j = i < 468 ? i : irises ? IRIS_CENTRES[i - 468] : -1;
+      if (j < 0) { out.fill(0, i * 3, i * 3 + 3); continue; }
+      const z = lm[j * 3 + 2], k = (f + z) / f;
+      out[i * 3] = cx + (lm[j * 3] - cx) * k;
+      out[i * 3 + 1] = -(cy + (lm[j * 3 + 1] - cy) * k);
       out[i * 3 + 2] = -z;
     }
     return out;
   }
-
-  /**
-   * One observation for target `k`'s learned response (see `learnResponse`): image landmarks of a
-   * neutral view and of the same view with the target at `weight`, from a camera of `focalPx`.
-   */
-  addResponse(neutral: Float32Array, shape: Float32Array, width: number, height: number, focalPx: number, k: number, weight: number): boolean {
-    const a = this.toObs(neutral, width, height, focalPx, new Float32Array(468 * 3));
-    const b = this.toObs(shape, width, height, focalPx, new Float32Array(468 * 3));
-    return this.fit.addResponse(a, b, k, weight);
-  }
-
-  /** Fits with the learned responses from now on; returns how many targets have one. */
-  finishResponse(): number { this.responseTargets = this.fit.finishResponse(); return this.responseTargets; }
-
-  /** Column `k` of the fit's basis in use (3 floats per landmark, the rig's frame). */
-  basisColumn(k: number): Float32Array { return this.fit.basisColumn(k); }
-
-  /** Back to the rig's geometric basis. */
-  resetResponse() { this.fit.resetResponse(); this.responseTargets = 0; }
-
-  /** How many targets the fit reads through a learned response (0: the geometric basis). */
-  responseTargets = 0;
 
   private apply() {
     const w = this.fit.weights;

@@ -4,12 +4,7 @@
 //! the current expression) onto the observed landmarks; (2) the observed landmarks brought back
 //! into the rig's frame; (3) the weights by the shared bounded solver on Eq 2.4 with the §4.3.1
 //! terms (L2, L1, temporal); (1)–(3) alternate. The landmark basis A is fixed, so its Gram matrix is
-//! computed once (again when the basis changes). "Calibrate neutral" stores the user's own rest
-//! offsets (a personalised b0). A learned *response* basis can replace the geometric one: for each
-//! target, how the landmark network's output moves (in the rig's frame) when the rig shows that
-//! target on the user's own face (renders of the rig skinned with a calibration frame); the
-//! network sees some shapes smaller or differently than the geometry says, and fitting what it
-//! actually reports undoes that.
+//! computed once. "Calibrate neutral" stores the user's own rest offsets (a personalised b0).
 
 use super::{SolveInfo, Solver};
 use crate::pose::{weighted_similarity, Similarity};
@@ -25,14 +20,11 @@ pub struct FitOptions {
     pub alternations: u32,
     /// Weight of the depth (z) rows relative to x, y (default 0.25: the network's z is noisy).
     pub depth_weight: f64,
-    /// A learned response is kept only at landmarks the target moves by more than this fraction of
-    /// its largest motion (default 0.1).
-    pub response_support: f64,
 }
 
 impl Default for FitOptions {
     fn default() -> Self {
-        FitOptions { l2: 2e-3, l1: 1e-3, temporal: 0.05, alternations: 2, depth_weight: 0.25, response_support: 0.1 }
+        FitOptions { l2: 2e-3, l1: 1e-3, temporal: 0.05, alternations: 2, depth_weight: 0.25 }
     }
 }
 
@@ -40,13 +32,8 @@ pub struct LandmarkFitter {
     n_lm: usize,
     n_t: usize,
     neutral: Vec<f64>,
-    /// rows (3 per landmark) × targets, unweighted: the basis in use
+    /// rows (3 per landmark) × targets, unweighted
     basis: Vec<f64>,
-    /// the rig's own (geometric) basis, for `reset_response`
-    geometric: Vec<f64>,
-    /// learned response: sums of observed deltas (rows × targets) and of their weights (per target)
-    resp_sum: Vec<f64>,
-    resp_n: Vec<f64>,
     row_w: Vec<f64>,
     pose_ids: Vec<usize>,
     pose_w: Vec<f64>,
@@ -66,7 +53,8 @@ pub struct LandmarkFitter {
 
 impl LandmarkFitter {
     /// `neutral`: 3 per landmark; `basis`: for each target, 3 per landmark (its linear delta);
-    /// `landmark_w`: per landmark weight; `pose_ids`/`pose_w`: the rigid basis for head pose.
+    /// `landmark_w`: a weight per landmark (depth rows get `depth_weight` of it) or per row (3 per
+    /// landmark, used as given); `pose_ids`/`pose_w`: the rigid basis for head pose.
     pub fn new(neutral: &[f32], basis: &[f32], n_targets: usize, landmark_w: &[f32], pose_ids: &[u32], pose_w: &[f32], lo: &[f32], hi: &[f32], opt: FitOptions) -> LandmarkFitter {
         let n_lm = neutral.len() / 3;
         let rows = n_lm * 3;
@@ -74,7 +62,7 @@ impl LandmarkFitter {
         let mut bas = vec![0.0; rows * n_targets];
         let mut row_w = vec![0.0; rows];
         for r in 0..rows {
-            let lw = landmark_w[r / 3] as f64 * if r % 3 == 2 { opt.depth_weight } else { 1.0 };
+            let lw = if landmark_w.len() == rows { landmark_w[r] as f64 } else { landmark_w[r / 3] as f64 * if r % 3 == 2 { opt.depth_weight } else { 1.0 } };
             row_w[r] = lw;
             for k in 0..n_targets {
                 let v = basis[k * rows + r] as f64;
@@ -95,9 +83,6 @@ impl LandmarkFitter {
             n_lm,
             n_t: n_targets,
             neutral: neutral.iter().map(|&x| x as f64).collect(),
-            geometric: bas.clone(),
-            resp_sum: vec![0.0; rows * n_targets],
-            resp_n: vec![0.0; n_targets],
             basis: bas,
             row_w,
             pose_ids: pose_ids.iter().map(|&i| i as usize).collect(),
@@ -192,85 +177,6 @@ impl LandmarkFitter {
             *v = 0.0;
         }
         n
-    }
-
-    /// Brings `obs` into the rig's frame by the rigid fit of `reference` (both 3 per landmark) to the
-    /// personal neutral; writes into `out`.
-    fn to_rig_frame(&mut self, reference: &[f32], obs: &[f32], out: &mut [f64]) {
-        for (j, &i) in self.pose_ids.iter().enumerate() {
-            self.model_pts[j] = [0, 1, 2].map(|a| self.neutral[i * 3 + a] + self.offset[i * 3 + a]);
-            self.obs_pts[j] = [reference[i * 3] as f64, reference[i * 3 + 1] as f64, reference[i * 3 + 2] as f64];
-        }
-        let pose = weighted_similarity(&self.model_pts, &self.obs_pts, &self.pose_w);
-        for i in 0..self.n_lm {
-            out[i * 3..i * 3 + 3].copy_from_slice(&pose.invert_point([obs[i * 3] as f64, obs[i * 3 + 1] as f64, obs[i * 3 + 2] as f64]));
-        }
-    }
-
-    /// Adds one observation to the learned response of target `k`: the landmarks seen for the
-    /// neutral face and for the same view with target `k` at `weight` (> 0), each brought into the
-    /// rig's frame by its own rigid fit on the pose landmarks. Returns false (and adds nothing) for non-finite input or a bad `k`/`weight`.
-    pub fn add_response(&mut self, neutral_obs: &[f32], shape_obs: &[f32], k: usize, weight: f64) -> bool {
-        let rows = self.n_lm * 3;
-        if k >= self.n_t || !(weight > 0.0) || neutral_obs.len() < rows || shape_obs.len() < rows || neutral_obs.iter().chain(shape_obs).any(|v| !v.is_finite()) {
-            return false;
-        }
-        let mut a = vec![0.0; rows];
-        let mut b = vec![0.0; rows];
-        // each view by its own rigid fit: whatever the network moves rigidly with a shape (the whole
-        // mesh shifting as the mouth opens) is head pose to the fit, not expression
-        self.to_rig_frame(neutral_obs, neutral_obs, &mut a);
-        self.to_rig_frame(shape_obs, shape_obs, &mut b);
-        for r in 0..rows {
-            // least squares for the unit response over the observations: Σ x d / Σ x²
-            self.resp_sum[r * self.n_t + k] += weight * (b[r] - a[r]);
-        }
-        self.resp_n[k] += weight * weight;
-        true
-    }
-
-    /// Replaces the basis columns of every target with a learned response (the others keep the
-    /// geometric basis) and clears the sums; returns how many targets changed.
-    pub fn finish_response(&mut self) -> usize {
-        let rows = self.n_lm * 3;
-        let mut changed = 0;
-        for k in 0..self.n_t {
-            if self.resp_n[k] > 0.0 {
-                // the response only where the target moves the rig (elsewhere the network's output
-                // wanders with any change of the picture: that is noise to this target)
-                let g = &self.geometric;
-                let mag = |i: usize| (0..3).map(|a| g[(i * 3 + a) * self.n_t + k].powi(2)).sum::<f64>().sqrt();
-                let peak = (0..self.n_lm).map(mag).fold(0.0, f64::max);
-                for i in 0..self.n_lm {
-                    let inside = mag(i) > self.opt.response_support * peak;
-                    for a in 0..3 {
-                        let r = i * 3 + a;
-                        self.basis[r * self.n_t + k] = if inside { self.resp_sum[r * self.n_t + k] / self.resp_n[k] } else { 0.0 };
-                    }
-                }
-                changed += 1;
-            }
-        }
-        self.resp_sum.iter_mut().for_each(|v| *v = 0.0);
-        self.resp_n.iter_mut().for_each(|v| *v = 0.0);
-        self.rebuild_matrix();
-        changed
-    }
-
-    /// Column `k` of the basis in use (3 per landmark), e.g. to compare a learned response with the geometry.
-    pub fn basis_column(&self, k: usize) -> Vec<f32> {
-        (0..self.n_lm * 3).map(|r| self.basis[r * self.n_t + k] as f32).collect()
-    }
-
-    /// Goes back to the rig's geometric basis.
-    pub fn reset_response(&mut self) {
-        self.basis.copy_from_slice(&self.geometric);
-        self.rebuild_matrix();
-    }
-
-    fn rebuild_matrix(&mut self) {
-        let a: Vec<f64> = self.basis.iter().enumerate().map(|(i, &v)| v * self.row_w[i / self.n_t].sqrt()).collect();
-        self.solver.set_matrix(self.n_lm * 3, &a);
     }
 
     pub fn reset_calibration(&mut self) {
