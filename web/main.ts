@@ -259,10 +259,21 @@ window.addEventListener('keydown', (e) => {
 // --- webcam puppeteering
 let tracker: Tracker | null = null;
 let camera: CameraPanel | null = null;
+const MODEL_KEY = 'blendface.trackerModel';
 async function setUpTracker(gltf: GLTF) {
   const procrustes = await (await fetch(`${import.meta.env.BASE_URL}generated/procrustes-basis.json`)).json();
-  tracker = new Tracker(pose, faceBasisFromGltf(gltf), procrustes);
-  camera = new CameraPanel($('view'), tracker.video, {
+  const basis = faceBasisFromGltf(gltf);
+  const make = (model: 'attention' | 'mesh') => {
+    const t = new Tracker(pose, basis, procrustes, { model });
+    t.onFrame = (f) => camera?.draw(f);
+    // the models load while the studio is idle, so the first face is found quickly
+    t.warmUp().catch((e) => messages.error(`The face models did not load (${(e as Error).message}). Run "npm run build".`));
+    return t;
+  };
+  const saved = localStorage.getItem(MODEL_KEY) === 'mesh' ? 'mesh' : 'attention';
+  tracker = make(saved);
+  const video = tracker.video;
+  camera = new CameraPanel($('view'), video, {
     start: async () => {
       try {
         await tracker!.start();
@@ -279,11 +290,21 @@ async function setUpTracker(gltf: GLTF) {
       const n = await tracker!.calibrate(60);
       messages.info(`Neutral calibrated from ${n} frames.`);
     },
-  });
-  tracker.onFrame = (f) => camera!.draw(f);
+    setModel: async (model) => {
+      const wasOn = tracker!.active;
+      tracker!.stop();
+      tracker!.dispose();
+      tracker = make(model);
+      camera!.setVideo(tracker.video);
+      localStorage.setItem(MODEL_KEY, model);
+      camera!.setUnmatched(tracker.unmatched());
+      if (wasOn) {
+        try { await tracker.start(); } catch (e) { messages.error(e instanceof CameraError ? e.message : `Tracking could not start: ${(e as Error).message}`); camera!.setOn(false); }
+      }
+      messages.info(model === 'mesh' ? 'Fast landmark model: no gaze, plainer lips and eyes.' : 'Detailed landmark model: refined lips and eyes, gaze from the irises.');
+    },
+  }, saved);
   camera.setUnmatched(tracker.unmatched());
-  // the models load while the studio is idle, so the first face is found quickly
-  tracker.warmUp().catch((e) => messages.error(`The face models did not load (${(e as Error).message}). Run "npm run build".`));
 }
 
 // --- start on the built-in rig

@@ -172,7 +172,7 @@ export function exposeTestApi(s: Studio) {
     /** Collects the tracker's frames for `ms` milliseconds: weights, landmark nose tips, found flags. */
     collectTracking: (ms: number) => new Promise((resolve) => {
       const t = s.tracker!;
-      const frames: { found: boolean; w: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number }[] = [];
+      const frames: { found: boolean; w: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number; n: number; irises: number[] | null }[] = [];
       const prev = t.onFrame;
       t.onFrame = (f) => {
         prev(f);
@@ -182,11 +182,15 @@ export function exposeTestApi(s: Studio) {
           for (let i = 0; i < 468; i++) { x0 = Math.min(x0, f.landmarks[i * 3]); x1 = Math.max(x1, f.landmarks[i * 3]); y0 = Math.min(y0, f.landmarks[i * 3 + 1]); y1 = Math.max(y1, f.landmarks[i * 3 + 1]); }
           bbox = [x0, y0, x1, y1];
         }
-        frames.push({ found: f.found, w: t.weightsByName(), nose: f.landmarks ? [f.landmarks[3], f.landmarks[4]] : null, bbox, width: f.width, height: f.height });
+        const lm = f.landmarks;
+        // iris centres (attention model: landmarks 468 and 473)
+        const irises = lm && lm.length >= 478 * 3 ? [lm[468 * 3], lm[468 * 3 + 1], lm[473 * 3], lm[473 * 3 + 1]] : null;
+        frames.push({ found: f.found, w: t.weightsByName(), nose: lm ? [lm[3], lm[4]] : null, bbox, width: f.width, height: f.height, n: lm ? lm.length / 3 : 0, irises });
       };
       setTimeout(() => { t.onFrame = prev; resolve(frames); }, ms);
     }),
     trackerWeights: () => s.tracker?.weightsByName() ?? null,
+    trackerModel: () => s.tracker?.model ?? null,
     timelineInsert: (t: number) => s.timeline.insertAt(t),
     timelineDelete: () => s.timeline.deleteSelected(),
     timelineSelectKey: (i: number) => { s.timeline.selectedKey = i; },

@@ -42,6 +42,17 @@ test('over the clip: landmarks stay on the face, weights are finite and in range
     if (i > 0) assert.ok(Math.hypot(f.nose[0] - found[i - 1].nose[0], f.nose[1] - found[i - 1].nose[1]) < 0.1 * f.width, 'no jump off the face');
     for (const [name, v] of Object.entries(f.w)) assert.ok(Number.isFinite(v) && v >= 0 && v <= 1, `${name} = ${v}`);
   }
+  // the detailed model: 478 landmarks, each iris centre inside its eye's landmark box
+  assert.equal(await s.page.evaluate(() => window.blendface.trackerModel()), 'attention');
+  for (const f of found) {
+    assert.equal(f.n, 478);
+    const [ax, ay, bx, by] = f.irises;
+    const [x0, y0, x1, y1] = f.bbox;
+    assert.ok(ax > x0 && ax < x1 && bx > x0 && bx < x1 && ay > y0 && ay < y1 && by > y0 && by < y1, 'irises on the face');
+  }
+  const gaze = ['eyeLookInLeft', 'eyeLookOutLeft', 'eyeLookUpLeft', 'eyeLookDownLeft'].map((n) => { const v = found.map((f) => f.w[n]); return Math.max(...v) - Math.min(...v); });
+  console.log(`gaze ranges (left eye in/out/up/down): ${gaze.map((g) => g.toFixed(3)).join(' ')}`);
+  assert.ok(Math.max(...gaze) > 0.05, 'gaze is read');
   const range = (name) => { const v = found.map((f) => f.w[name]); return Math.max(...v) - Math.min(...v); };
   const report = ['jawOpen', 'eyeBlinkLeft', 'eyeBlinkRight'].map((n) => `${n} ${range(n).toFixed(3)}`).join(', ');
   console.log(`ranges over the clip: ${report}`);
@@ -62,6 +73,21 @@ test('pause holds the pose, resume goes on', async () => {
   await s.page.click('#camera-pause');
   await s.page.waitForFunction((n) => window.blendface.trackerStats().frames > n + 3, n0);
   assert.match(await s.page.locator('#camera-readout').textContent(), /fps · latency \d+ ms/);
+});
+
+test('the fast landmark model tracks too, with gaze held at 0; back to the detailed one', async () => {
+  await s.page.selectOption('#camera-model', 'mesh');
+  await s.page.waitForFunction(() => window.blendface.trackerModel() === 'mesh' && window.blendface.trackerStats().found > 3, null, { timeout: 20_000 });
+  const frames = (await s.page.evaluate(() => window.blendface.collectTracking(3000))).filter((f) => f.found);
+  assert.ok(frames.length >= 5, `${frames.length} frames`);
+  for (const f of frames) {
+    assert.equal(f.n, 468);
+    for (const n of Object.keys(f.w).filter((k) => k.startsWith('eyeLook'))) assert.equal(f.w[n], 0, n);
+  }
+  const moving = Object.keys(frames[0].w).filter((n) => { const v = frames.map((f) => f.w[n]); return Math.max(...v) - Math.min(...v) > 0.05; });
+  assert.ok(moving.length > 0, 'still tracking expressions');
+  await s.page.selectOption('#camera-model', 'attention');
+  await s.page.waitForFunction(() => window.blendface.trackerModel() === 'attention' && window.blendface.trackerStats().found > 3, null, { timeout: 20_000 });
 });
 
 test('no request left the origin', () => {

@@ -150,6 +150,15 @@ export class Tracker {
 
   get active() { return this.running; }
 
+  /** Stops the camera, ends the worker and frees the fit. */
+  dispose() {
+    this.stop();
+    this.worker?.terminate();
+    this.worker = null;
+    this.ready = null;
+    this.fit.dispose();
+  }
+
   private loop() {
     if (!this.running) return;
     const v = this.video as HTMLVideoElement & { requestVideoFrameCallback?: (cb: () => void) => void };

@@ -1,6 +1,7 @@
 /**
- * The camera panel: start/stop the webcam, pause, calibrate neutral, a mirrored preview with the
- * landmarks drawn over it, fps and latency, and the loaded rig's targets the tracker cannot drive.
+ * The camera panel: start/stop the webcam, pause, calibrate neutral, the landmark model (detailed:
+ * refined lips and eyes, irises for gaze; or fast), a mirrored preview with the landmarks (irises
+ * in blue) drawn over it, fps and latency, and the loaded rig's targets the tracker cannot drive.
  */
 import type { TrackFrame } from '../track/tracker';
 
@@ -9,6 +10,8 @@ export interface CameraActions {
   stop(): void;
   setPaused(p: boolean): void;
   calibrate(): void;
+  /** Switch the landmark model (the tracker restarts if it was running). */
+  setModel(m: 'attention' | 'mesh'): Promise<void>;
 }
 
 export class CameraPanel {
@@ -19,10 +22,11 @@ export class CameraPanel {
   private startBtn = document.createElement('button');
   private pauseBtn = document.createElement('button');
   private calibBtn = document.createElement('button');
+  readonly modelSel = document.createElement('select');
   private on = false;
   private paused = false;
 
-  constructor(container: HTMLElement, private video: HTMLVideoElement, private a: CameraActions) {
+  constructor(container: HTMLElement, private video: HTMLVideoElement, private a: CameraActions, model: 'attention' | 'mesh' = 'attention') {
     this.root.className = 'camera-panel';
     this.root.id = 'camera-panel';
     this.preview.width = 240; this.preview.height = 180;
@@ -45,9 +49,21 @@ export class CameraPanel {
     });
     this.pauseBtn.addEventListener('click', () => { this.paused = !this.paused; a.setPaused(this.paused); this.pauseBtn.textContent = this.paused ? 'Resume' : 'Pause'; });
     this.calibBtn.addEventListener('click', () => a.calibrate());
+    this.modelSel.id = 'camera-model';
+    this.modelSel.title = 'Which face-landmark network tracks you';
+    for (const [v, label] of [['attention', 'Detailed: lips, eyes, gaze'], ['mesh', 'Fast: no gaze']]) {
+      const o = document.createElement('option');
+      o.value = v; o.textContent = label;
+      this.modelSel.append(o);
+    }
+    this.modelSel.value = model;
+    this.modelSel.addEventListener('change', async () => {
+      this.modelSel.disabled = true;
+      try { await a.setModel(this.modelSel.value as 'attention' | 'mesh'); } finally { this.modelSel.disabled = false; }
+    });
     const row = document.createElement('div');
     row.className = 'camera-buttons';
-    row.append(this.startBtn, this.pauseBtn, this.calibBtn);
+    row.append(this.startBtn, this.pauseBtn, this.calibBtn, this.modelSel);
     this.root.append(row, this.preview, this.readout, this.unmatchedEl);
     container.append(this.root);
     this.setOn(false);
@@ -61,6 +77,9 @@ export class CameraPanel {
     this.preview.hidden = !on;
     if (!on) this.readout.textContent = 'Webcam puppeteering: your face drives the rig. Nothing leaves this machine.';
   }
+
+  /** The video the preview shows (a new tracker has its own). */
+  setVideo(v: HTMLVideoElement) { this.video = v; }
 
   setUnmatched(names: string[]) {
     this.unmatchedEl.textContent = names.length ? `Not driven by the camera: ${names.join(', ')}` : '';
@@ -77,6 +96,9 @@ export class CameraPanel {
       const sx = w / f.width, sy = h / f.height;
       g.fillStyle = '#7ee787';
       for (let i = 0; i < 468; i++) g.fillRect(f.landmarks[i * 3] * sx - 0.75, f.landmarks[i * 3 + 1] * sy - 0.75, 1.5, 1.5);
+      // the irises (attention model): centre and rim
+      g.fillStyle = '#58a6ff';
+      for (let i = 468; i < f.landmarks.length / 3; i++) g.fillRect(f.landmarks[i * 3] * sx - 1, f.landmarks[i * 3 + 1] * sy - 1, 2, 2);
     }
     g.restore();
     this.readout.textContent = f.found
