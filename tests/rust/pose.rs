@@ -70,3 +70,29 @@ fn landmark_fit_recovers_weights_and_pose_of_a_synthetic_face() {
     assert_ne!(fit.fit(&bad).status, 0);
     assert_eq!(fit.w, before);
 }
+
+#[test]
+fn per_row_weights_let_a_landmark_count_in_x_y_only() {
+    // the depth of one landmark is garbage (as an iris's is): weighted 0 on that row, the fit is
+    // exact; weighted 1 (per-landmark weights), it is pulled off
+    let mut r = Rng::new(5);
+    let (n_lm, n_t) = (60, 4);
+    let neutral: Vec<f32> = (0..n_lm * 3).map(|_| r.normal() as f32 * 5.0).collect();
+    let basis: Vec<f32> = (0..n_t * n_lm * 3).map(|_| r.normal() as f32).collect();
+    let ids: Vec<u32> = (0..20).collect();
+    let opt = FitOptions { l2: 1e-8, l1: 0.0, temporal: 0.0, alternations: 6, depth_weight: 1.0 };
+    let w_true = [0.2, 0.5, 0.0, 0.7];
+    let mut obs: Vec<f32> = (0..n_lm * 3).map(|r| neutral[r] + (0..n_t).map(|k| basis[k * n_lm * 3 + r] * w_true[k] as f32).sum::<f32>()).collect();
+    obs[(n_lm - 1) * 3 + 2] += 40.0;
+    let mut rows = vec![1.0f32; n_lm * 3];
+    rows[(n_lm - 1) * 3 + 2] = 0.0;
+    let mut per_row = LandmarkFitter::new(&neutral, &basis, n_t, &rows, &ids, &vec![1.0; 20], &vec![0.0; n_t], &vec![1.0; n_t], opt);
+    let mut per_landmark = LandmarkFitter::new(&neutral, &basis, n_t, &vec![1.0; n_lm], &ids, &vec![1.0; 20], &vec![0.0; n_t], &vec![1.0; n_t], opt);
+    for _ in 0..4 {
+        per_row.fit(&obs);
+        per_landmark.fit(&obs);
+    }
+    let err = |f: &LandmarkFitter| (0..n_t).map(|k| (f.w[k] - w_true[k]).abs()).fold(0.0, f64::max);
+    assert!(err(&per_row) < 1e-3, "per-row weights: {:?}", per_row.w);
+    assert!(err(&per_landmark) > 10.0 * err(&per_row).max(1e-4), "the bad depth matters when weighted: {:?}", per_landmark.w);
+}
