@@ -29,8 +29,12 @@ export interface ClosedLoopOptions {
   pitchRollDeg?: number;
   seed?: number;
   size?: [number, number];
+  /** Frames the last pose is held still at the end, to measure jitter (default 30). */
+  jitterFrames?: number;
   /** Diagnostics: render these expressions (held still) and return them with the network's landmarks (red) over the true ones (green). */
   snapshots?: { weights: Record<string, number>; yaw?: number }[];
+  /** The landmark network (default the tracker's: attention). */
+  model?: 'attention' | 'mesh';
   /** Fit terms to try (defaults: the tracker's own). */
   fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number };
   /**
@@ -57,6 +61,12 @@ export interface ClosedLoopResult {
   /** Per frame: true and fitted weights of the quality targets (diagnostics). */
   trace: { truth: number[]; got: number[]; yaw: number }[];
   snapshots?: { got: Record<string, number>; png: string }[];
+  /** Mean error of frames with |yaw| ≤ 15° and > 15°. */
+  maeFrontal: number;
+  maeSide: number;
+  /** Held still for a second (after settling): mean standard deviation of the weights, largest head wobble (°). */
+  jitter: number;
+  jitterHeadDeg: number;
 }
 
 const deg = Math.PI / 180;
@@ -72,7 +82,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const { gltf } = await loadGltfUrl(`${base}canonical-face.glb`);
   const procrustes = await (await fetch(`${base}procrustes-basis.json`)).json();
   const trackPose = new Pose();
-  const tracker = new Tracker(trackPose, faceBasisFromGltf(gltf), procrustes, opt.fit);
+  const tracker = new Tracker(trackPose, faceBasisFromGltf(gltf), procrustes, { ...opt.fit, model: opt.model });
   trackPose.reset(tracker.basis.names.map((name) => ({ name, lo: 0, hi: 1 })));
   tracker.remap();
 
@@ -195,7 +205,26 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   }
   const mean = (v: number[]) => (v.length ? v.reduce((s, x) => s + x, 0) / v.length : NaN);
   const mae = Object.fromEntries(targets.map((n, k) => [n, mean(err[k])]));
+  // away from frontal: the mean error of the frames turned more than 15°, and of the others
+  const side = (far: boolean) => mean(trace.filter((t) => Math.abs(t.yaw) > 15 === far).flatMap((t) => t.truth.map((x, k) => Math.abs(t.got[k] - x))));
+  // jitter: the last key pose held still for a second; how much do weights and head move?
+  const held: number[][] = [], heldHead: number[] = [];
+  const qHeld = new THREE.Quaternion();
+  for (let f = 0; f < (opt.jitterFrames ?? 30); f++) {
+    w.fill(0);
+    idx.forEach((i, k) => { w[i] = b.w[k]; });
+    const r = await render(w, b.yaw, b.pitch, b.roll);
+    if (!r.found) continue;
+    const got = tracker.weightsByName();
+    held.push(targets.map((n) => got[n]));
+    qEst.fromArray(trackPose.rotation);
+    if (f === 10) qHeld.copy(qEst);
+    if (f > 10) heldHead.push(qHeld.angleTo(qEst) / deg);
+  }
+  const settled = held.slice(10);
+  const sd = (v: number[]) => { const m = mean(v); return Math.sqrt(mean(v.map((x) => (x - m) ** 2))); };
+  const jitter = mean(targets.map((_, k) => sd(settled.map((h) => h[k]))));
   face.dispose();
   const landmarkPx = Object.fromEntries(Object.entries(lmErr).map(([k, e]) => [k, mean(e)]));
-  return { mae, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps };
+  return { mae, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead) };
 }

@@ -34,6 +34,10 @@ const results: Line[] = [];
     ['quality.mae_mean', r.maeMean, 'weight'],
     ['quality.head_deg', r.headDeg, 'degrees'],
     ['quality.tracked_fraction', r.tracked / r.frames, 'of frames'],
+    ['quality.mae_frontal', r.maeFrontal, 'weight (|yaw| ≤ 15°)'],
+    ['quality.mae_side', r.maeSide, 'weight (|yaw| > 15°)'],
+    ['quality.jitter', r.jitter, 'weight (std. dev. over a held pose)'],
+    ['quality.jitter_head_deg', r.jitterHeadDeg, 'degrees (largest wobble over a held pose)'],
     ['quality.gaze_mae', g.maeMean, 'weight (eyeLook*, the rig\'s eyes turning, head ±30°)'],
     ['quality.gaze_head_deg', g.headDeg, 'degrees'],
   ];
