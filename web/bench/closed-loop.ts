@@ -33,6 +33,8 @@ export interface ClosedLoopOptions {
   jitterFrames?: number;
   /** Diagnostics: render these expressions (held still) and return them with the network's landmarks (red) over the true ones (green). */
   snapshots?: { weights: Record<string, number>; yaw?: number }[];
+  /** How many of the fitted weights a snapshot lists (default 6). */
+  snapshotTop?: number;
   /** The landmark network (default the tracker's: attention). */
   model?: 'attention' | 'mesh';
   /** Fit terms to try (defaults: the tracker's own). */
@@ -143,7 +145,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
       for (const [n, x] of Object.entries(sn.weights)) w[names.indexOf(n)] = x;
       let r: { found: boolean; landmarks?: Float32Array | null } = { found: false };
       for (let f = 0; f < 6; f++) r = await render(w, (sn.yaw ?? 0) * deg, 0, 0);
-      const got = Object.entries(tracker.weightsByName()).filter(([, x]) => x > 0.05).sort((x, y) => y[1] - x[1]).slice(0, 6);
+      const got = Object.entries(tracker.weightsByName()).filter(([, x]) => x > 0.05).sort((x, y) => y[1] - x[1]).slice(0, opt.snapshotTop ?? 6);
       const c2 = document.createElement('canvas');
       c2.width = W; c2.height = H;
       const g = c2.getContext('2d')!;
