@@ -27,69 +27,51 @@ def _op(c, op, inputs, **attrs):
 
 
 def landmarks_to_transform_matrix(c, lm, out, o):
-    """lm: [1, 468, 3] (x, y, z); out: [1, 4, 4]."""
+    """lm: [1, 468, 3] (x, y, z); out: [1, 4, 4]. Few nodes (each costs dispatch time in onnxruntime-web)."""
     subset = np.array(o["subset_idxs"], np.int64)
     ow, oh = float(o["output_width"]), float(o["output_height"])
     if abs(float(o.get("target_rotation_radians", 0.0))) > 0:
         raise NotImplementedError("target_rotation_radians ≠ 0")
-    xy = _op(c, "Slice", [lm, _const(c, "b", [0], np.int64), _const(c, "e", [2], np.int64), _const(c, "ax", [2], np.int64)])  # [1,468,2]
-    def point(i):  # [1,2]
-        return _op(c, "Reshape", [_op(c, "Gather", [xy, _const(c, "idx", [i], np.int64)], axis=1), _const(c, "shape", [1, 2], np.int64)])
-    left, right = point(o["left_rotation_idx"]), point(o["right_rotation_idx"])
-    d = _op(c, "Sub", [right, left])                                                          # [1,2] (dx, dy)
-    length = _op(c, "Sqrt", [_op(c, "ReduceSum", [_op(c, "Mul", [d, d]), _const(c, "ax", [1], np.int64)], keepdims=1)])
-    u = _op(c, "Div", [d, length])                                                            # (cos θ, sin θ)
-    cos = _op(c, "Slice", [u, _const(c, "b", [0], np.int64), _const(c, "e", [1], np.int64), _const(c, "ax", [1], np.int64)])  # [1,1]
-    sin = _op(c, "Slice", [u, _const(c, "b", [1], np.int64), _const(c, "e", [2], np.int64), _const(c, "ax", [1], np.int64)])
-    pts = _op(c, "Gather", [xy, _const(c, "subset", subset, np.int64)], axis=1)               # [1,S,2]
-    px = _op(c, "Slice", [pts, _const(c, "b", [0], np.int64), _const(c, "e", [1], np.int64), _const(c, "ax", [2], np.int64)])  # [1,S,1]
-    py = _op(c, "Slice", [pts, _const(c, "b", [1], np.int64), _const(c, "e", [2], np.int64), _const(c, "ax", [2], np.int64)])
-    cos3 = _op(c, "Unsqueeze", [cos, _const(c, "ax", [2], np.int64)])                         # [1,1,1]
-    sin3 = _op(c, "Unsqueeze", [sin, _const(c, "ax", [2], np.int64)])
-    # rotate by −θ: x' = c x + s y, y' = −s x + c y
-    rx = _op(c, "Add", [_op(c, "Mul", [px, cos3]), _op(c, "Mul", [py, sin3])])
-    ry = _op(c, "Sub", [_op(c, "Mul", [py, cos3]), _op(c, "Mul", [px, sin3])])
-    r = _op(c, "Concat", [rx, ry], axis=2)                                                    # [1,S,2]
-    lo = _op(c, "ReduceMin", [r], axes=[1], keepdims=0)                                       # [1,2]
-    hi = _op(c, "ReduceMax", [r], axes=[1], keepdims=0)
-    size = _op(c, "Sub", [hi, lo])                                                            # (w, h)
-    mid = _op(c, "Mul", [_op(c, "Add", [hi, lo]), _const(c, "half", [0.5])])                  # rotated centre
-    mx = _op(c, "Slice", [mid, _const(c, "b", [0], np.int64), _const(c, "e", [1], np.int64), _const(c, "ax", [1], np.int64)])
-    my = _op(c, "Slice", [mid, _const(c, "b", [1], np.int64), _const(c, "e", [2], np.int64), _const(c, "ax", [1], np.int64)])
-    # back by +θ: X = c x − s y, Y = s x + c y
-    cx = _op(c, "Sub", [_op(c, "Mul", [mx, cos]), _op(c, "Mul", [my, sin])])
-    cy = _op(c, "Add", [_op(c, "Mul", [mx, sin]), _op(c, "Mul", [my, cos])])
-    sxy = _op(c, "Mul", [size, _const(c, "scale", [float(o["scale_x"]) / ow, float(o["scale_y"]) / oh])])
-    sx = _op(c, "Slice", [sxy, _const(c, "b", [0], np.int64), _const(c, "e", [1], np.int64), _const(c, "ax", [1], np.int64)])
-    sy = _op(c, "Slice", [sxy, _const(c, "b", [1], np.int64), _const(c, "e", [2], np.int64), _const(c, "ax", [1], np.int64)])
-    a00 = _op(c, "Mul", [cos, sx])
-    a01 = _op(c, "Neg", [_op(c, "Mul", [sin, sy])])
-    a10 = _op(c, "Mul", [sin, sx])
-    a11 = _op(c, "Mul", [cos, sy])
-    # t = centre − A · (out/2)
-    tx = _op(c, "Sub", [cx, _op(c, "Add", [_op(c, "Mul", [a00, _const(c, "hw", [ow / 2])]), _op(c, "Mul", [a01, _const(c, "hh", [oh / 2])])])])
-    ty = _op(c, "Sub", [cy, _op(c, "Add", [_op(c, "Mul", [a10, _const(c, "hw", [ow / 2])]), _op(c, "Mul", [a11, _const(c, "hh", [oh / 2])])])])
-    zero = _const(c, "zero", [[0.0]])
-    one = _const(c, "one", [[1.0]])
-    flat = _op(c, "Concat", [a00, a01, zero, tx, a10, a11, zero, ty, zero, zero, one, zero, zero, zero, zero, one], axis=1)  # [1,16]
-    c.node("Reshape", [flat, _const(c, "shape", [1, 4, 4], np.int64)], [out])
+    n = 468
+    # d = right − left and the subset's points, both as one product with a constant selector
+    sel = np.zeros((n, subset.size + 1), np.float32)
+    sel[subset, np.arange(subset.size)] = 1.0
+    sel[o["right_rotation_idx"], subset.size] += 1.0
+    sel[o["left_rotation_idx"], subset.size] -= 1.0
+    xy_t = _op(c, "Transpose", [_op(c, "Slice", [lm, _const(c, "b", [0], np.int64), _const(c, "e", [2], np.int64), _const(c, "ax", [2], np.int64)])], perm=[0, 2, 1])  # [1,2,468]
+    picked = _op(c, "Transpose", [_op(c, "MatMul", [xy_t, _const(c, "select", sel)])], perm=[0, 2, 1])   # [1,S+1,2]
+    pts = _op(c, "Slice", [picked, _const(c, "b", [0], np.int64), _const(c, "e", [subset.size], np.int64), _const(c, "ax", [1], np.int64)])  # [1,S,2]
+    d = _op(c, "Slice", [picked, _const(c, "b", [subset.size], np.int64), _const(c, "e", [subset.size + 1], np.int64), _const(c, "ax", [1], np.int64)])  # [1,1,2]
+    u = _op(c, "Div", [d, _op(c, "ReduceL2", [d], axes=[2], keepdims=1)])                       # (cos θ, sin θ)
+    # R(θ) = [[c, −s], [s, c]] from u by a constant product; points rotated by −θ are p·R(θ)
+    rot = _op(c, "Reshape", [_op(c, "MatMul", [u, _const(c, "k", [[1, 0, 0, 1], [0, -1, 1, 0]])]), _const(c, "shape", [1, 2, 2], np.int64)])
+    r = _op(c, "MatMul", [pts, rot])                                                             # [1,S,2]
+    lo = _op(c, "ReduceMin", [r], axes=[1], keepdims=1)                                          # [1,1,2]
+    hi = _op(c, "ReduceMax", [r], axes=[1], keepdims=1)
+    mid = _op(c, "Mul", [_op(c, "Add", [hi, lo]), _const(c, "half", [0.5])])
+    centre = _op(c, "MatMul", [mid, _op(c, "Transpose", [rot], perm=[0, 2, 1])])                # back by +θ: [1,1,2]
+    # A = R(θ)·diag(scale·size/out), t = centre − A·(out/2)
+    scale = _op(c, "Mul", [_op(c, "Sub", [hi, lo]), _const(c, "scale", [float(o["scale_x"]) / ow, float(o["scale_y"]) / oh])])  # [1,1,2]
+    a = _op(c, "Mul", [rot, scale])                                                              # column j × scale_j
+    t = _op(c, "Sub", [_op(c, "Transpose", [centre], perm=[0, 2, 1]), _op(c, "MatMul", [a, _const(c, "halfout", [[ow / 2], [oh / 2]])])])  # [1,2,1]
+    top = _op(c, "Concat", [a, _const(c, "zeros", np.zeros((1, 2, 1))), t], axis=2)             # [1,2,4]
+    c.node("Concat", [top, _const(c, "rows", [[[0, 0, 1, 0], [0, 0, 0, 1]]])], [out], axis=1)
 
 
 def transform_tensor_bilinear(c, feat, m, out, h, w, o):
     """feat: NCHW [1, C, h, w]; m: [1, 4, 4]; out: NCHW [1, C, oh, ow]."""
     ow, oh = int(o["output_width"]), int(o["output_height"])
     gx, gy = np.meshgrid(np.arange(ow, dtype=np.float32) + 0.5, np.arange(oh, dtype=np.float32) + 0.5)
-    ones = np.ones_like(gx)
-    grid = np.stack([gx, gy, np.zeros_like(gx), ones], axis=-1).reshape(1, oh * ow, 4)      # (out + ½, 0, 1)
+    grid = np.stack([gx, gy, np.zeros_like(gx), np.ones_like(gx)], axis=-1).reshape(1, oh * ow, 4)  # (out + ½, 0, 1)
     rows = _op(c, "Slice", [m, _const(c, "b", [0], np.int64), _const(c, "e", [2], np.int64), _const(c, "ax", [1], np.int64)])  # [1,2,4]
-    tc = _op(c, "MatMul", [_const(c, "grid", grid), _op(c, "Transpose", [rows], perm=[0, 2, 1])])  # [1,P,2]
-    tc = _op(c, "Sub", [tc, _const(c, "half", [0.5])])                                          # input pixel coordinates
-    # in bounds: 0 ≤ x ≤ w−1 and 0 ≤ y ≤ h−1, else the sample is 0
-    lim = _const(c, "lim", [w - 1, h - 1])
-    inside = _op(c, "And", [_op(c, "Not", [_op(c, "Less", [tc, _const(c, "zero", [0.0])])]), _op(c, "Not", [_op(c, "Greater", [tc, lim])])])
-    ok = _op(c, "ReduceMin", [_op(c, "Cast", [inside], to=1)], axes=[2], keepdims=0)            # [1,P]
+    tc = _op(c, "MatMul", [_const(c, "grid", grid), _op(c, "Transpose", [rows], perm=[0, 2, 1])])  # [1,P,2]: input pixel + ½
+    # in bounds (0 ≤ x − ½ ≤ w−1, same for y), else the sample is 0: x equals itself clipped
+    lim = _const(c, "lim", [w - 0.5, h - 0.5])
+    clipped = _op(c, "Min", [_op(c, "Max", [tc, _const(c, "lo", [0.5])]), lim])
+    ok = _op(c, "ReduceMin", [_op(c, "Cast", [_op(c, "Equal", [tc, clipped])], to=1)], axes=[2], keepdims=0)  # [1,P]
     # GridSample with align_corners: −1 ↔ pixel 0, +1 ↔ pixel w−1
-    norm = _op(c, "Sub", [_op(c, "Mul", [tc, _const(c, "k", [2.0 / (w - 1), 2.0 / (h - 1)])]), _const(c, "one", [1.0])])
+    k = np.array([2.0 / (w - 1), 2.0 / (h - 1)], np.float32)
+    norm = _op(c, "Sub", [_op(c, "Mul", [tc, _const(c, "k", k)]), _const(c, "off", 0.5 * k + 1.0)])
     g4 = _op(c, "Reshape", [norm, _const(c, "gshape", [1, oh, ow, 2], np.int64)])
     sampled = _op(c, "GridSample", [feat, g4], align_corners=1, mode="bilinear", padding_mode="zeros")  # [1,C,oh,ow]
     mask = _op(c, "Reshape", [ok, _const(c, "mshape", [1, 1, oh, ow], np.int64)])
@@ -98,10 +80,10 @@ def transform_tensor_bilinear(c, feat, m, out, h, w, o):
 
 def transform_landmarks(c, pts, m, out):
     """pts: [1, N, 2]; m: [1, 4, 4]; out: [1, N, 2] = A·p + t (A: m's upper-left 2×2, t: m[0:2, 3])."""
-    a = _op(c, "Slice", [m, _const(c, "b", [0, 0], np.int64), _const(c, "e", [2, 2], np.int64), _const(c, "ax", [1, 2], np.int64)])  # [1,2,2]
-    t = _op(c, "Slice", [m, _const(c, "b", [0, 3], np.int64), _const(c, "e", [2, 4], np.int64), _const(c, "ax", [1, 2], np.int64)])  # [1,2,1]
-    ap = _op(c, "MatMul", [pts, _op(c, "Transpose", [a], perm=[0, 2, 1])])
-    c.node("Add", [ap, _op(c, "Transpose", [t], perm=[0, 2, 1])], [out])
+    hom = _op(c, "Pad", [pts, _const(c, "pads", [0, 0, 0, 0, 0, 2], np.int64), _const(c, "one", 1.0)])  # (x, y, 1, 1)
+    # (x, y, 1, 1)·Mᵀ would add m[:, 2] too: that column is (0, 0, 1, 0), so rows 0–1 only get t
+    prod = _op(c, "MatMul", [hom, _op(c, "Transpose", [m], perm=[0, 2, 1])])                 # [1,N,4]
+    c.node("Slice", [prod, _const(c, "b", [0], np.int64), _const(c, "e", [2], np.int64), _const(c, "ax", [2], np.int64)], [out])
 
 
 # --- numpy references (the C++ loops, written plainly), for the tests

@@ -44,6 +44,7 @@ class Converter:
         self.g = self.m.Subgraphs(0)
         self.nodes, self.inits, self.consts = [], [], {}
         self.layout = {}  # tensor index -> 'nchw' | 'plain'
+        self.nhwc_names = {}  # tensor index -> its NHWC copy
         self.counter = 0
 
     def tensor(self, i):
@@ -90,12 +91,19 @@ class Converter:
         raise NotImplementedError(f"fused activation {fused}")
 
     def nhwc(self, i):
-        """Name of tensor i in NHWC (transposing an NCHW tensor on the way)."""
-        if self.layout.get(i) == "nchw":
+        """Name of tensor i in NHWC (transposing an NCHW tensor on the way, once per tensor; a
+        1×1 map only needs its shape changed)."""
+        if self.layout.get(i) != "nchw":
+            return self.name(i)
+        if i not in self.nhwc_names:
             out = self.fresh(self.name(i) + "_nhwc")
-            self.node("Transpose", [self.name(i)], [out], perm=[0, 2, 3, 1])
-            return out
-        return self.name(i)
+            shape = self.shape(i)
+            if shape[1] == 1 and shape[2] == 1:
+                self.node("Reshape", [self.name(i), self.init("shape", np.array(shape, np.int64))], [out])
+            else:
+                self.node("Transpose", [self.name(i)], [out], perm=[0, 2, 3, 1])
+            self.nhwc_names[i] = out
+        return self.nhwc_names[i]
 
     def convert(self, expose=()):
         """The ONNX model; `expose`: names of inner TFLite tensors to add as outputs (NHWC), for tests."""
