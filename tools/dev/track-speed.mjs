@@ -12,5 +12,5 @@ const page = ctx.pages()[0];
 page.on('pageerror', (e) => console.log('[pageerror]', e.message));
 await page.goto('http://localhost:4173/bench.html?suite=none');
 await page.waitForFunction(() => window.runTrack);
-for (const [id, v, u] of await page.evaluate(([u, m]) => window.runTrack(u, m), [urls, process.argv[2] ?? 'attention'])) console.log(`BENCH ${id} ${v.toFixed(3)} ${u}`);
+for (const [id, v, u] of await page.evaluate(([u, m, t]) => window.runTrack(u, m, t), [urls, process.argv[2] ?? 'attention', process.argv[3] ? Number(process.argv[3]) : undefined])) console.log(`BENCH ${id} ${v.toFixed(3)} ${u}`);
 await ctx.close();

@@ -48,11 +48,11 @@ const results: Line[] = [];
   return runClosedLoop(url, opt);
 };
 // tracker benchmark on frames of a real clip the runner passes in (as JPEG data URLs)
-(window as unknown as { runTrack: (urls: string[], only?: 'attention' | 'mesh') => Promise<Line[]> }).runTrack = async (urls: string[], only?: 'attention' | 'mesh') => {
+(window as unknown as { runTrack: (urls: string[], only?: 'attention' | 'mesh', threads?: number) => Promise<Line[]> }).runTrack = async (urls: string[], only?: 'attention' | 'mesh', threads?: number) => {
   const { trackBench } = await import('./track-bench');
   await initCore();
   const frames = await Promise.all(urls.map(async (u) => { const i = new Image(); i.src = u; await i.decode(); return createImageBitmap(i); }));
-  if (only) return trackBench(frames, undefined, only); // one model alone (development)
+  if (only) return trackBench(frames, threads, only); // one model alone (development)
   const ours = await trackBench(frames);
   const single = await trackBench(frames.slice(0, 80), 1);
   ours.push(['track.landmarks_1thread_ms', single.find((l) => l[0] === 'track.landmarks_ms')![1], 'ms (same network, one ort thread)']);
