@@ -38,7 +38,7 @@ export interface ClosedLoopOptions {
   /** The landmark network (default the tracker's: attention). */
   model?: 'attention' | 'mesh';
   /** Fit terms to try (defaults: the tracker's own). */
-  fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number };
+  fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number; depthWeight?: number };
   /**
    * Gaze instead: the rendered face shows the rig's eyeballs, which look around (both eyes
    * together, up to `gazeMax`, default 0.8) while the head turns; errors are of GAZE_TARGETS.
@@ -61,7 +61,7 @@ export interface ClosedLoopResult {
   /** Mean distance (px) of the network's landmarks from the rendered landmark vertices, by region. */
   landmarkPx: Record<string, number>;
   /** Per frame: true and fitted weights of the quality targets (diagnostics). */
-  trace: { truth: number[]; got: number[]; yaw: number }[];
+  trace: { truth: number[]; got: number[]; yaw: number; headErr?: number[]; pose?: number[] }[];
   snapshots?: { got: Record<string, number>; png: string }[];
   /** Mean error of frames with |yaw| ≤ 15° and > 15°. */
   maeFrontal: number;
@@ -204,6 +204,12 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     qTrue.setFromEuler(new THREE.Euler(pitch, yaw, roll, 'YXZ'));
     qEst.fromArray(trackPose.rotation);
     headErr.push(qTrue.angleTo(qEst) / deg);
+    const qe = qEst.clone().invert().multiply(qTrue);
+    if (qe.w < 0) qe.set(-qe.x, -qe.y, -qe.z, -qe.w);
+    const sa = Math.sqrt(1 - Math.min(1, qe.w * qe.w)), ang = 2 * Math.acos(Math.min(1, qe.w));
+    // the head error as a rotation vector (degrees, head frame) and the true pose, for diagnostics
+    trace[trace.length - 1].headErr = sa > 1e-9 ? [qe.x / sa * ang / deg, qe.y / sa * ang / deg, qe.z / sa * ang / deg] : [0, 0, 0];
+    trace[trace.length - 1].pose = [yaw / deg, pitch / deg, roll / deg];
   }
   const mean = (v: number[]) => (v.length ? v.reduce((s, x) => s + x, 0) / v.length : NaN);
   const mae = Object.fromEntries(targets.map((n, k) => [n, mean(err[k])]));

@@ -38,6 +38,8 @@ export interface TrackerOptions {
   l1?: number;
   temporal?: number;
   contourWeight?: number;
+  /** Weight of the depth rows relative to x, y (default ¼: the network's z is noisy). */
+  depthWeight?: number;
 }
 
 interface WorkerResult { type: string; id: number; found: boolean; presence: number; landmarks: Float32Array | null; width: number; height: number; time: number; timings: { stepMs: number; inferMs?: number }; message?: string }
@@ -83,7 +85,7 @@ export class Tracker {
     this.basis = basis;
     this.fit = new FaceFit(basis, {
       ...options,
-      landmarkWeights: landmarkWeights(options.contourWeight, { iris }),
+      landmarkWeights: landmarkWeights(options.contourWeight, { iris, depth: options.depthWeight }),
       poseIds: Uint32Array.from(procrustes.map((p) => p.id)),
       poseWeights: Float32Array.from(procrustes.map((p) => p.weight)),
     });
