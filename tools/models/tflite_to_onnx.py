@@ -189,21 +189,28 @@ class Converter:
         self.node("Relu", [self.name(ins[0])], [self.name(outs[0])])
         self.layout[outs[0]] = self.layout.get(ins[0], "nchw")
 
-    def op_ADD(self, op, ins, outs):
-        o = options(op, tflite.AddOptions)
+    def elementwise(self, onnx_op, opts_cls, op, ins, outs, default_layout):
+        """ADD / MUL: constant operands become initialisers (NCHW when 4-D), fused activation after."""
+        o = options(op, opts_cls)
         names = []
         for i in ins:
             c = self.const(i) if i not in self.layout else None
             if c is not None:
                 c = c.astype(np.float32)
-                names.append(self.init("addc", c.transpose(0, 3, 1, 2) if c.ndim == 4 else c))
+                names.append(self.init(onnx_op.lower() + "c", c.transpose(0, 3, 1, 2) if c.ndim == 4 else c))
             else:
                 names.append(self.name(i))
         out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction())
-        self.node("Add", names, [out])
+        self.node(onnx_op, names, [out])
         if act:
             self.node(act[0], act[1], act[2], **act[3])
-        self.layout[outs[0]] = self.layout.get(ins[0], "nchw")
+        self.layout[outs[0]] = self.layout.get(ins[0], default_layout)
+
+    def op_ADD(self, op, ins, outs):
+        self.elementwise("Add", tflite.AddOptions, op, ins, outs, "nchw")
+
+    def op_MUL(self, op, ins, outs):
+        self.elementwise("Mul", tflite.MulOptions, op, ins, outs, "plain")
 
     def op_MAX_POOL_2D(self, op, ins, outs):
         o = options(op, tflite.Pool2DOptions)
@@ -228,18 +235,6 @@ class Converter:
         shape = np.array(self.shape(outs[0]), np.int64)
         self.node("Reshape", [self.nhwc(ins[0]), self.init("shape", shape)], [self.name(outs[0])])
         self.layout[outs[0]] = "plain"
-
-    def op_MUL(self, op, ins, outs):
-        o = options(op, tflite.MulOptions)
-        names = []
-        for i in ins:
-            c = self.const(i) if i not in self.layout else None
-            names.append(self.init("mulc", c.astype(np.float32).transpose(0, 3, 1, 2) if c is not None and c.ndim == 4 else c.astype(np.float32)) if c is not None else self.name(i))
-        out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction())
-        self.node("Mul", names, [out])
-        if act:
-            self.node(act[0], act[1], act[2], **act[3])
-        self.layout[outs[0]] = self.layout.get(ins[0], "plain")
 
     def op_STRIDED_SLICE(self, op, ins, outs):
         begin, end, strides = (self.const(i) for i in ins[1:4])
