@@ -215,8 +215,6 @@ export class Tracker {
     return new Promise((r) => (this.calibrated = r));
   }
 
-  resetWorker() { this.worker?.postMessage({ type: 'reset' }); }
-
   private result(m: WorkerResult, frameTimeMs = m.time): TrackFrame {
     this.busy = false;
     const now = performance.now();
@@ -235,8 +233,9 @@ export class Tracker {
   }
 
   /**
-   * Fits and applies one frame of landmarks (468, or the attention model's 478 with irises) in image pixels (x right, y down, z away from the
-   * camera in x's scale, relative to the face) from a `width`×`height` image; returns the fit's ms.
+   * Fits and applies one frame of landmarks (468, or the attention model's 478 with irises) in
+   * image pixels (x right, y down, z away from the camera in x's scale, relative to the face) from
+   * a `width`×`height` image; returns the fit's ms.
    *
    * Perspective: the network reports where each point projects plus its relative depth z; a point
    * z further away than the face's centre projects (f + z)/f times closer to the principal point
