@@ -68,7 +68,7 @@ def transform_tensor_bilinear(c, feat, m, out, h, w, o):
     # in bounds (0 ≤ x − ½ ≤ w−1, same for y), else the sample is 0: x equals itself clipped
     lim = _const(c, "lim", [w - 0.5, h - 0.5])
     clipped = _op(c, "Min", [_op(c, "Max", [tc, _const(c, "lo", [0.5])]), lim])
-    ok = _op(c, "ReduceMin", [_op(c, "Cast", [_op(c, "Equal", [tc, clipped])], to=1)], axes=[2], keepdims=0)  # [1,P]
+    ok = _op(c, "ReduceMin", [_op(c, "Where", [_op(c, "Equal", [tc, clipped]), _const(c, "one", 1.0), _const(c, "zero", 0.0)])], axes=[2], keepdims=0)  # [1,P]
     # GridSample with align_corners: −1 ↔ pixel 0, +1 ↔ pixel w−1
     k = np.array([2.0 / (w - 1), 2.0 / (h - 1)], np.float32)
     norm = _op(c, "Sub", [_op(c, "Mul", [tc, _const(c, "k", k)]), _const(c, "off", 0.5 * k + 1.0)])
