@@ -13,7 +13,7 @@ import { loadGltfUrl } from '../io/load-gltf';
 import { Pose } from '../state/pose';
 import { Tracker } from '../track/tracker';
 import { faceBasisFromGltf } from '../track/face-basis';
-import { FaceRender } from '../track/face-render';
+import { FaceRender, type FaceRenderOptions } from '../track/face-render';
 import * as L from '../rig/default-face/landmarks';
 
 /** Gaze targets, measured with `gaze: true` (the rig's own eyeballs, turning). */
@@ -35,6 +35,8 @@ export interface ClosedLoopOptions {
   snapshots?: { weights: Record<string, number>; yaw?: number }[];
   /** How many of the fitted weights a snapshot lists (default 6). */
   snapshotTop?: number;
+  /** Render settings to try (diagnostics; defaults: FaceRender's). */
+  render?: FaceRenderOptions;
   /** The landmark network (default the tracker's: attention). */
   model?: 'attention' | 'mesh';
   /** Fit terms to try (defaults: the tracker's own). */
@@ -94,7 +96,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   await img.decode();
   const found = await tracker.landmarksOf(img);
   if (!found.found || !found.landmarks) throw new Error('no face found in the photo');
-  const face = await FaceRender.load(img, found.landmarks, img.width, img.height, { size: [W, H], eyes: opt.gaze ? 'rig' : 'photo' });
+  const face = await FaceRender.load(img, found.landmarks, img.width, img.height, { size: [W, H], eyes: opt.gaze ? 'rig' : 'photo', ...opt.render });
   const canvas = face.canvas;
   const names = face.names;
   const targets: readonly string[] = opt.gaze ? GAZE_TARGETS : QUALITY_TARGETS;
