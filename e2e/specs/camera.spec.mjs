@@ -90,6 +90,21 @@ test('the fast landmark model tracks too, with gaze held at 0; back to the detai
   await s.page.waitForFunction(() => window.blendface.trackerModel() === 'attention' && window.blendface.trackerStats().found > 3, null, { timeout: 20_000 });
 });
 
+test('Calibrate neutral takes the resting face as the zero: the readout says so, and offsets shrink', async () => {
+  assert.match(await s.page.locator('#camera-readout').textContent(), /Not calibrated/);
+  const means = (frames) => { const f = frames.filter((x) => x.found); return Object.fromEntries(Object.keys(f[0].w).map((n) => [n, f.reduce((t, x) => t + x.w[n], 0) / f.length])); };
+  const mean = (frames) => Object.values(means(frames)).reduce((a, b) => a + b, 0);
+  const before = mean(await s.page.evaluate(() => window.blendface.collectTracking(3000)));
+  await s.page.click('#camera-calibrate');
+  await s.page.waitForFunction(() => /Neutral calibrated from \d+ frames/.test(window.blendface.message()), null, { timeout: 30_000 });
+  const afterFrames = await s.page.evaluate(() => window.blendface.collectTracking(6000));
+  const after = mean(afterFrames);
+  const range = (n) => { const v = afterFrames.filter((f) => f.found).map((f) => f.w[n]); return Math.max(...v) - Math.min(...v); };
+  console.log(`sum of mean weights: ${before.toFixed(2)} before, ${after.toFixed(2)} after calibrating; blink ranges after: ${range('eyeBlinkLeft').toFixed(2)} ${range('eyeBlinkRight').toFixed(2)}`);
+  assert.ok(after < before, `${after} vs ${before}`);
+  await s.page.waitForFunction(() => !/Not calibrated/.test(document.querySelector('#camera-readout').textContent));
+});
+
 test('no request left the origin', () => {
   assert.deepEqual(s.offOrigin(), []);
   assert.deepEqual(s.errors, []);

@@ -5,7 +5,7 @@ const ctx = await chromium.launchPersistentContext(mkdtempSync('/tmp/pw-'), { ex
   args: ['--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream', '--use-file-for-fake-video-capture=/tmp/face.y4m'] });
 const page = ctx.pages()[0];
 page.on('pageerror', (e) => console.log('[pageerror]', e.message));
-await page.goto('http://localhost:4173/');
+await page.goto(process.env.URL ?? 'http://localhost:4173/');
 await page.waitForFunction(() => window.blendface && window.blendface.ready, null, { timeout: 20000 });
 await page.evaluate(() => window.blendface.ready);
 await page.evaluate(() => window.blendface.trackerReady());

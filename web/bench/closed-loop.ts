@@ -47,8 +47,10 @@ export interface ClosedLoopOptions {
    */
   gaze?: boolean;
   gazeMax?: number;
-  /** Diagnostics: fit the rendered landmark vertices themselves (projected), not the network's. */
+  /** Diagnostics: fit the rendered landmark vertices themselves (projected), not the network's… */
   oracle?: boolean;
+  /** …with this much Gaussian noise on each coordinate (px, default 0). */
+  noisePx?: number;
   /** Tell the tracker the camera's focal length (default true; false: `focalPx` or its default guess). */
   knownFocal?: boolean;
   focalPx?: number;
@@ -68,6 +70,8 @@ export interface ClosedLoopResult {
   /** Mean error of frames with |yaw| ≤ 15° and > 15°. */
   maeFrontal: number;
   maeSide: number;
+  /** Mean over frames of the summed weights of all targets the frames do not use (false activations). */
+  spurious: number;
   /** Held still for a second (after settling): mean standard deviation of the weights, largest head wobble (°). */
   jitter: number;
   jitterHeadDeg: number;
@@ -80,6 +84,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const [W, H] = opt.size ?? [640, 480];
   let seed = opt.seed ?? 7;
   const rnd = () => ((seed = (seed * 16807) % 2147483647) / 2147483647);
+  const gauss = () => Math.sqrt(-2 * Math.log(rnd() + 1e-12)) * Math.cos(2 * Math.PI * rnd());
 
   // the tracker, on its own pose
   const base = `${import.meta.env.BASE_URL}generated/`;
@@ -119,6 +124,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     face.project(truthLm);
     clock += 1000 / 30;
     if (opt.oracle) {
+      if (opt.noisePx) for (let i = 0; i < truthLm.length; i++) truthLm[i] += opt.noisePx * gauss();
       tracker.fitLandmarks(truthLm, W, H, clock);
       return { found: true };
     }
@@ -187,6 +193,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   let a = { w: idx.map(() => 0), yaw: 0, pitch: 0, roll: 0 }, b = keyPose();
   const err: number[][] = targets.map(() => []);
   const headErr: number[] = [];
+  const spurious: number[] = [];
   const trace: ClosedLoopResult['trace'] = [];
   let tracked = 0;
   const qTrue = new THREE.Quaternion(), qEst = new THREE.Quaternion();
@@ -202,6 +209,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     tracked++;
     const got = tracker.weightsByName();
     targets.forEach((n, k) => err[k].push(Math.abs(got[n] - w[idx[k]])));
+    spurious.push(Object.entries(got).reduce((acc, [n, v]) => acc + (targets.includes(n) ? 0 : v), 0));
     trace.push({ truth: idx.map((i) => w[i]), got: targets.map((n) => got[n]), yaw: yaw / deg });
     qTrue.setFromEuler(new THREE.Euler(pitch, yaw, roll, 'YXZ'));
     qEst.fromArray(trackPose.rotation);
@@ -236,5 +244,5 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const jitter = mean(targets.map((_, k) => sd(settled.map((h) => h[k]))));
   face.dispose();
   const landmarkPx = Object.fromEntries(Object.entries(lmErr).map(([k, e]) => [k, mean(e)]));
-  return { mae, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead) };
+  return { mae, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead), spurious: mean(spurious) };
 }

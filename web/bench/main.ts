@@ -29,6 +29,9 @@ const results: Line[] = [];
   await initCore();
   const r = await runClosedLoop(url, { frames, fit });
   const g = await runClosedLoop(url, { frames, fit, gaze: true });
+  // the fit alone: the true landmarks, and the same with 1 px of noise on every coordinate
+  const o = await runClosedLoop(url, { frames, fit, oracle: true });
+  const on = await runClosedLoop(url, { frames, fit, oracle: true, noisePx: 1 });
   return [
     ...Object.entries(r.mae).map(([k, v]) => [`quality.mae_${k}`, v, 'weight'] as Line),
     ['quality.mae_mean', r.maeMean, 'weight'],
@@ -38,6 +41,11 @@ const results: Line[] = [];
     ['quality.mae_side', r.maeSide, 'weight (|yaw| > 15°)'],
     ['quality.jitter', r.jitter, 'weight (std. dev. over a held pose)'],
     ['quality.jitter_head_deg', r.jitterHeadDeg, 'degrees (largest wobble over a held pose)'],
+    ['quality.spurious', r.spurious, 'summed weight of the targets the frames do not use'],
+    ['quality.oracle_mae_mean', o.maeMean, 'weight (fit on the true landmarks)'],
+    ['quality.oracle_head_deg', o.headDeg, 'degrees (fit on the true landmarks)'],
+    ['quality.oracle_noise1px_mae_mean', on.maeMean, 'weight (true landmarks + 1 px noise)'],
+    ['quality.oracle_noise1px_spurious', on.spurious, 'summed weight of unused targets (true landmarks + 1 px noise)'],
     ['quality.gaze_mae', g.maeMean, 'weight (eyeLook*, the rig\'s eyes turning, head ±30°)'],
     ['quality.gaze_head_deg', g.headDeg, 'degrees'],
   ];

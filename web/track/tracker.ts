@@ -26,6 +26,8 @@ export interface TrackFrame {
   latencyMs: number;
   stepMs: number;
   fitMs: number;
+  /** Whether a neutral calibration is in use. */
+  calibrated: boolean;
 }
 
 export class CameraError extends Error {}
@@ -227,7 +229,7 @@ export class Tracker {
     const inferMs = m.timings?.inferMs;
     if (inferMs) { this.lastInferTimes.push(inferMs); if (this.lastInferTimes.length > 200) this.lastInferTimes.shift(); }
     if (m.found) { this.stats.found++; if (!this.stats.firstFaceAt) this.stats.firstFaceAt = now; }
-    const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs };
+    const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs, calibrated: this.rest !== null };
     this.onFrame(frame);
     return frame;
   }

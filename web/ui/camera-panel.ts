@@ -102,7 +102,8 @@ export class CameraPanel {
     }
     g.restore();
     this.readout.textContent = f.found
-      ? `${f.fps.toFixed(0)} fps · latency ${f.latencyMs.toFixed(0)} ms (step ${f.stepMs.toFixed(1)} ms, fit ${f.fitMs.toFixed(2)} ms)`
+      ? `${f.fps.toFixed(0)} fps · latency ${f.latencyMs.toFixed(0)} ms (step ${f.stepMs.toFixed(1)} ms, fit ${f.fitMs.toFixed(2)} ms)` +
+        (f.calibrated ? '' : ' · Not calibrated: relax your face, look at the camera and press Calibrate neutral.')
       : 'No face in view — look at the camera. The rig holds its last pose.';
     this.readout.dataset.found = String(f.found);
   }
