@@ -292,7 +292,6 @@ async function setUpTracker(gltf: GLTF) {
     },
     setModel: async (model) => {
       const wasOn = tracker!.active;
-      tracker!.stop();
       tracker!.dispose();
       tracker = make(model);
       camera!.setVideo(tracker.video);

@@ -7,6 +7,7 @@ import { computeMorphedAttributes } from 'three/examples/jsm/utils/BufferGeometr
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 import { mapColumns } from './record/take';
+import { IRIS_CENTRES } from './track/face-basis';
 import type { RigModel } from './rig/rig-model';
 import type { Pose } from './state/pose';
 import type { History } from './state/history';
@@ -183,8 +184,8 @@ export function exposeTestApi(s: Studio) {
           bbox = [x0, y0, x1, y1];
         }
         const lm = f.landmarks;
-        // iris centres (attention model: landmarks 468 and 473)
-        const irises = lm && lm.length >= 478 * 3 ? [lm[468 * 3], lm[468 * 3 + 1], lm[473 * 3], lm[473 * 3 + 1]] : null;
+        // iris centres (attention model only)
+        const irises = lm && lm.length > IRIS_CENTRES[1] * 3 ? IRIS_CENTRES.flatMap((i) => [lm[i * 3], lm[i * 3 + 1]]) : null;
         frames.push({ found: f.found, w: t.weightsByName(), nose: lm ? [lm[3], lm[4]] : null, bbox, width: f.width, height: f.height, n: lm ? lm.length / 3 : 0, irises });
       };
       setTimeout(() => { t.onFrame = prev; resolve(frames); }, ms);

@@ -65,7 +65,7 @@ export interface ClosedLoopResult {
   /** Mean distance (px) of the network's landmarks from the rendered landmark vertices, by region. */
   landmarkPx: Record<string, number>;
   /** Per frame: true and fitted weights of the quality targets (diagnostics). */
-  trace: { truth: number[]; got: number[]; yaw: number; headErr?: number[]; pose?: number[] }[];
+  trace: { truth: number[]; got: number[]; yaw: number; headErr: number[]; pose: number[] }[];
   snapshots?: { got: Record<string, number>; png: string }[];
   /** Mean error of frames with |yaw| ≤ 15° and > 15°. */
   maeFrontal: number;
@@ -88,6 +88,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
 
   // the tracker, on its own pose
   const base = `${import.meta.env.BASE_URL}generated/`;
+  // one copy of the built-in rig: the tracker copies its basis out before the render takes it over
   const { gltf } = await loadGltfUrl(`${base}canonical-face.glb`);
   const procrustes = await (await fetch(`${base}procrustes-basis.json`)).json();
   const trackPose = new Pose();
@@ -101,10 +102,11 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   await img.decode();
   const found = await tracker.landmarksOf(img);
   if (!found.found || !found.landmarks) throw new Error('no face found in the photo');
-  const face = await FaceRender.load(img, found.landmarks, img.width, img.height, { size: [W, H], eyes: opt.gaze ? 'rig' : 'photo', ...opt.render });
+  const face = FaceRender.fromGltf(gltf, img, found.landmarks, img.width, img.height, { size: [W, H], eyes: opt.gaze ? 'rig' : 'photo', ...opt.render });
   const canvas = face.canvas;
   const names = face.names;
   const targets: readonly string[] = opt.gaze ? GAZE_TARGETS : QUALITY_TARGETS;
+  const measured = new Set(targets);
   const idx = targets.map((n) => names.indexOf(n));
   const w = new Float32Array(names.length);
   const truthLm = new Float32Array(468 * 3);
@@ -128,7 +130,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
       tracker.fitLandmarks(truthLm, W, H, clock);
       return { found: true };
     }
-    const r = await tracker.trackImage(await createImageBitmap(canvas), clock);
+    const r = await tracker.trackImage(canvas, clock);
     if (r.found && r.landmarks) {
       for (const [k, ids] of Object.entries(regions)) {
         let s = 0;
@@ -196,7 +198,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const spurious: number[] = [];
   const trace: ClosedLoopResult['trace'] = [];
   let tracked = 0;
-  const qTrue = new THREE.Quaternion(), qEst = new THREE.Quaternion();
+  const qTrue = new THREE.Quaternion(), qEst = new THREE.Quaternion(), qErr = new THREE.Quaternion();
   for (let f = 0; f < frames; f++) {
     const u = (f % 12) / 12, e = u * u * (3 - 2 * u);
     if (f % 12 === 0 && f > 0) { a = b; b = keyPose(); }
@@ -209,17 +211,15 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     tracked++;
     const got = tracker.weightsByName();
     targets.forEach((n, k) => err[k].push(Math.abs(got[n] - w[idx[k]])));
-    spurious.push(Object.entries(got).reduce((acc, [n, v]) => acc + (targets.includes(n) ? 0 : v), 0));
-    trace.push({ truth: idx.map((i) => w[i]), got: targets.map((n) => got[n]), yaw: yaw / deg });
+    spurious.push(Object.entries(got).reduce((acc, [n, v]) => acc + (measured.has(n) ? 0 : v), 0));
     qTrue.setFromEuler(new THREE.Euler(pitch, yaw, roll, 'YXZ'));
     qEst.fromArray(trackPose.rotation);
-    headErr.push(qTrue.angleTo(qEst) / deg);
-    const qe = qEst.clone().invert().multiply(qTrue);
-    if (qe.w < 0) qe.set(-qe.x, -qe.y, -qe.z, -qe.w);
-    const sa = Math.sqrt(1 - Math.min(1, qe.w * qe.w)), ang = 2 * Math.acos(Math.min(1, qe.w));
-    // the head error as a rotation vector (degrees, head frame) and the true pose, for diagnostics
-    trace[trace.length - 1].headErr = sa > 1e-9 ? [qe.x / sa * ang / deg, qe.y / sa * ang / deg, qe.z / sa * ang / deg] : [0, 0, 0];
-    trace[trace.length - 1].pose = [yaw / deg, pitch / deg, roll / deg];
+    const angle = qTrue.angleTo(qEst) / deg;
+    headErr.push(angle);
+    // the head error as a rotation vector (degrees, head frame), for diagnostics
+    qErr.copy(qEst).invert().multiply(qTrue);
+    const axis = new THREE.Vector3(qErr.x, qErr.y, qErr.z).multiplyScalar(Math.sign(qErr.w) || 1).normalize();
+    trace.push({ truth: idx.map((i) => w[i]), got: targets.map((n) => got[n]), yaw: yaw / deg, headErr: axis.multiplyScalar(angle).toArray(), pose: [yaw / deg, pitch / deg, roll / deg] });
   }
   const mean = (v: number[]) => (v.length ? v.reduce((s, x) => s + x, 0) / v.length : NaN);
   const mae = Object.fromEntries(targets.map((n, k) => [n, mean(err[k])]));
@@ -243,6 +243,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const sd = (v: number[]) => { const m = mean(v); return Math.sqrt(mean(v.map((x) => (x - m) ** 2))); };
   const jitter = mean(targets.map((_, k) => sd(settled.map((h) => h[k]))));
   face.dispose();
+  tracker.dispose();
   const landmarkPx = Object.fromEntries(Object.entries(lmErr).map(([k, e]) => [k, mean(e)]));
   return { mae, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead), spurious: mean(spurious) };
 }

@@ -9,9 +9,7 @@ import { exportTakes } from '../io/export-gltf';
 import { loadGltfUrl } from '../io/load-gltf';
 import { RigModel } from '../rig/rig-model';
 import { createTake } from '../record/take';
-import type { Line } from './timing';
-
-const median = (a: number[]) => a.sort((x, y) => x - y)[a.length >> 1];
+import { median, type Line } from './timing';
 
 export async function exportBench(): Promise<Line[]> {
   const { gltf, source } = await loadGltfUrl(`${import.meta.env.BASE_URL}generated/canonical-face.glb`);

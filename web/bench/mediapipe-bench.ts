@@ -4,7 +4,7 @@
  * API times a whole `send()` (detection/tracking, crop, inference), so that one figure is used for
  * both its landmark and its step time.
  */
-import type { Line } from './timing';
+import { median, type Line } from './timing';
 
 interface FaceMeshApi {
   setOptions(o: Record<string, unknown>): void;
@@ -14,18 +14,19 @@ interface FaceMeshApi {
   close(): Promise<void>;
 }
 
-const median = (a: number[]) => { const s = [...a].sort((x, y) => x - y); return s[s.length >> 1]; };
+let script: Promise<void> | null = null;
 
 /** `refine`: run its attention model (refineLandmarks), the network the studio uses by default. */
 export async function mediapipeBench(frames: ImageBitmap[], refine = true): Promise<Line[]> {
   const base = `${import.meta.env.BASE_URL}generated/mediapipe/`;
-  await new Promise<void>((resolve, reject) => {
+  script ??= new Promise<void>((resolve, reject) => {
     const s = document.createElement('script');
     s.src = `${base}face_mesh.js`;
     s.onload = () => resolve();
     s.onerror = () => reject(new Error('face_mesh.js did not load'));
     document.head.append(s);
   });
+  await script;
   const FaceMesh = (window as unknown as { FaceMesh: new (o: { locateFile: (f: string) => string }) => FaceMeshApi }).FaceMesh;
   const fm = new FaceMesh({ locateFile: (f) => `${base}${f}` });
   fm.setOptions({ maxNumFaces: 1, refineLandmarks: refine, useCpuInference: true });

@@ -7,8 +7,13 @@ export function timeMedian(fn: () => void, reps: number, batches = 15): number {
     for (let i = 0; i < reps; i++) fn();
     t.push((performance.now() - t0) / reps);
   }
-  t.sort((a, b) => a - b);
-  return t[t.length >> 1];
+  return median(t);
+}
+
+/** The median of `a` (not modified). */
+export function median(a: number[]): number {
+  const s = [...a].sort((x, y) => x - y);
+  return s[s.length >> 1];
 }
 
 export type Line = [id: string, value: number, unit: string];

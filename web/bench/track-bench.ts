@@ -7,33 +7,42 @@ import { loadGltfUrl } from '../io/load-gltf';
 import { Pose } from '../state/pose';
 import { Tracker } from '../track/tracker';
 import { faceBasisFromGltf } from '../track/face-basis';
-import type { Line } from './timing';
+import { median, type Line } from './timing';
+import type { FaceFitBasis } from '../core';
 
-const median = (a: number[]) => { const s = [...a].sort((x, y) => x - y); return s[s.length >> 1]; };
+let rig: Promise<[FaceFitBasis, { id: number; weight: number }[]]> | null = null;
+/** The tracking basis and rigid basis, loaded once for all runs. */
+function trackingRig() {
+  const base = `${import.meta.env.BASE_URL}generated/`;
+  rig ??= Promise.all([
+    loadGltfUrl(`${base}canonical-face.glb`).then(({ gltf }) => faceBasisFromGltf(gltf)),
+    fetch(`${base}procrustes-basis.json`).then((r) => r.json()),
+  ]);
+  return rig;
+}
 
 /** `model`: the landmark network (default the attention model, as the studio runs it). */
 export async function trackBench(frames: ImageBitmap[], threads?: number, model: 'attention' | 'mesh' = 'attention'): Promise<Line[]> {
-  const base = `${import.meta.env.BASE_URL}generated/`;
-  const gltf = (await loadGltfUrl(`${base}canonical-face.glb`)).gltf;
-  const procrustes = await (await fetch(`${base}procrustes-basis.json`)).json();
+  const [basis, procrustes] = await trackingRig();
   const pose = new Pose();
-  const tracker = new Tracker(pose, faceBasisFromGltf(gltf), procrustes, { model });
+  const tracker = new Tracker(pose, basis, procrustes, { model });
   pose.reset(tracker.basis.names.map((name) => ({ name, lo: 0, hi: 1 })));
   tracker.remap();
   const used = await tracker.warmUp(threads);
   // warm-up pass, then timed passes
   for (const f of frames.slice(0, 10)) await tracker.trackImage(f);
-  const infer: number[] = [], step: number[] = [], fit: number[] = [];
+  const step: number[] = [], fit: number[] = [];
   let found = 0;
   const t0 = performance.now();
   for (const f of frames) {
     const r = await tracker.trackImage(f);
     step.push(r.stepMs);
     fit.push(r.fitMs);
-    infer.push((r as unknown as { inferMs?: number }).inferMs ?? NaN);
     if (r.found) found++;
   }
   const wall = performance.now() - t0;
+  // its worker would go on competing for the cores with whatever runs next
+  tracker.dispose();
   return [
     ['track.landmarks_ms', median(tracker.lastInferTimes), 'ms'],
     ['track.step_ms', median(step), 'ms'],

@@ -19,8 +19,11 @@ export const IRIS_CENTRES = [468, 473];
 const GAZE = /^eyeLook/;
 /** Targets the landmarks cannot see (no tongue landmarks): held at 0 by the fit. */
 export const UNTRACKED = /^tongueOut/;
-/** …and without irises (the plain mesh model) the gaze targets too. */
-export const UNTRACKED_WITHOUT_IRIS = /^(eyeLook|tongueOut)/;
+
+/** The basis with the gaze targets held at 0 too, for landmarks without irises (the plain mesh model). */
+export function withoutGaze(b: FaceFitBasis): FaceFitBasis {
+  return { ...b, hi: Float32Array.from(b.names, (n, k) => (GAZE.test(n) ? 0 : b.hi[k])) };
+}
 
 interface Source { mesh: THREE.Mesh; ids: number[] }
 
@@ -70,10 +73,10 @@ export function faceBasisFromGltf(gltf: GLTF, options: { iris?: boolean } = {}):
       if (j !== undefined) basis.set(centroid(s, j), (k * n + 468 + e) * 3);
     });
   });
-  const held = options.iris === false || pupils.length < 2 ? UNTRACKED_WITHOUT_IRIS : UNTRACKED;
   const lo = new Float32Array(names.length);
-  const hi = Float32Array.from(names, (nm) => (held.test(nm) ? 0 : 1));
-  return { neutral, basis, names, lo, hi };
+  const hi = Float32Array.from(names, (nm) => (UNTRACKED.test(nm) ? 0 : 1));
+  const b = { neutral, basis, names, lo, hi };
+  return options.iris === false || pupils.length < 2 ? withoutGaze(b) : b;
 }
 
 /**

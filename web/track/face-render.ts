@@ -11,6 +11,7 @@
  * face.project(out);                                      // where its 468 landmark vertices are
  */
 import * as THREE from 'three';
+import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { loadGltfUrl } from '../io/load-gltf';
 import { RigModel } from '../rig/rig-model';
 import * as L from '../rig/default-face/landmarks';
@@ -80,6 +81,11 @@ export class FaceRender {
    */
   static async load(photo: TexImageSource, landmarks: Float32Array, photoWidth: number, photoHeight: number, o: FaceRenderOptions = {}): Promise<FaceRender> {
     const { gltf } = await loadGltfUrl(`${import.meta.env.BASE_URL}generated/canonical-face.glb`);
+    return FaceRender.fromGltf(gltf, photo, landmarks, photoWidth, photoHeight, o);
+  }
+
+  /** As `load`, on a loaded copy of the built-in face, which it takes over (its skin is retextured). */
+  static fromGltf(gltf: GLTF, photo: TexImageSource, landmarks: Float32Array, photoWidth: number, photoHeight: number, o: FaceRenderOptions = {}): FaceRender {
     const model = RigModel.fromObject(gltf.scene, 'face render');
     const texture = new THREE.Texture(photo as HTMLImageElement);
     texture.flipY = false;

@@ -31,6 +31,12 @@ const cropCtx = crop.getContext('2d', { willReadFrequently: true })!;
 const det = new OffscreenCanvas(DET, DET);
 const detCtx = det.getContext('2d', { willReadFrequently: true })!;
 const lmInput = new Float32Array(LM * LM * 3);
+const raw = new Float32Array(LANDMARKS * 3);
+
+/** A usable result: a face present, every coordinate finite. */
+function accepted(r: { presence: number; lm: Float32Array } | null): r is { presence: number; lm: Float32Array; inferMs: number } {
+  return !!r && r.presence >= 0.5 && r.lm.every(Number.isFinite);
+}
 const detInput = new Float32Array(DET * DET * 3);
 
 function toTensor(ctx: OffscreenCanvasRenderingContext2D, n: number, out: Float32Array, lo: number, hi: number) {
@@ -75,7 +81,6 @@ async function landmarks(bitmap: ImageBitmap, r: Roi) {
   const out = await landmarker!.run({ input: new ort.Tensor('float32', lmInput, [1, LM, LM, 3]) });
   const inferMs = performance.now() - t0;
   // crop pixels: the mesh (x, y, z), refined in place where the attention model refines it, then the irises
-  const raw = new Float32Array(LANDMARKS * 3);
   let logit: number;
   if (refinements) {
     raw.set(out.output_mesh_identity.data as Float32Array);
@@ -123,15 +128,15 @@ self.onmessage = async (ev: MessageEvent) => {
         ort.InferenceSession.create(`${msg.base}generated/models/face_detection_short_range.onnx`, opts),
         ort.InferenceSession.create(`${msg.base}generated/models/${model}.onnx`, opts),
       ]);
-      refinements = msg.model === 'mesh' ? null : (await (await fetch(`${msg.base}generated/models/${model}.json`)).json()).refinements;
+      refinements = model === 'face_landmark' ? null : (await (await fetch(`${msg.base}generated/models/${model}.json`)).json()).refinements;
       self.postMessage({ type: 'ready', threads: ort.env.wasm.numThreads });
     } else if (msg.type === 'probe') {
       const bitmap: ImageBitmap = msg.bitmap;
       const r: Roi | null = msg.roi ?? (await detect(bitmap));
       const result = r ? await landmarks(bitmap, r) : null;
       bitmap.close();
-      const found = !!result && result.presence >= 0.5 && result.lm.every(Number.isFinite);
-      (self as unknown as Worker).postMessage({ type: 'probe', id: msg.id, found, landmarks: found ? result!.lm : null, roi: found ? roiFromLandmarks(result!.lm, 1.5) : null }, found ? [result!.lm.buffer] : []);
+      const found = accepted(result);
+      (self as unknown as Worker).postMessage({ type: 'probe', id: msg.id, found, landmarks: found ? result.lm : null, roi: found ? roiFromLandmarks(result.lm, 1.5) : null }, found ? [result.lm.buffer] : []);
     } else if (msg.type === 'reset') {
       roi = null;
     } else if (msg.type === 'frame') {
@@ -148,15 +153,14 @@ self.onmessage = async (ev: MessageEvent) => {
           if (!result || result.presence < 0.5) { roi = null; }
         }
       }
-      const found = !!result && result.presence >= 0.5 && result.lm.every(Number.isFinite);
+      const ok = accepted(result) ? result : null, found = ok !== null;
       const usedRoi = roi;
-      if (found) roi = roiFromLandmarks(result!.lm, 1.5);
-      else roi = null;
+      roi = ok ? roiFromLandmarks(ok.lm, 1.5) : null;
       const w = bitmap.width, h = bitmap.height;
       bitmap.close();
       const reply = { type: 'result', id: msg.id, time: msg.time, found, presence: result?.presence ?? 0, width: w, height: h,
-        landmarks: found ? result!.lm : null, roi: usedRoi, timings: { stepMs: performance.now() - t0, inferMs: result?.inferMs ?? 0, detected } };
-      (self as unknown as Worker).postMessage(reply, found ? [result!.lm.buffer] : []);
+        landmarks: ok?.lm ?? null, roi: usedRoi, timings: { stepMs: performance.now() - t0, inferMs: result?.inferMs ?? 0, detected } };
+      (self as unknown as Worker).postMessage(reply, ok ? [ok.lm.buffer] : []);
     }
   } catch (e) {
     self.postMessage({ type: 'error', message: (e as Error).message ?? String(e), id: msg.id });

@@ -12,7 +12,7 @@ import { Matrix4, Quaternion } from 'three';
 import { FaceFit, type FaceFitBasis } from '../core';
 import type { Pose } from '../state/pose';
 import { mapColumns } from '../record/take';
-import { FIT_LANDMARKS, IRIS_CENTRES, UNTRACKED_WITHOUT_IRIS, landmarkWeights } from './face-basis';
+import { FIT_LANDMARKS, IRIS_CENTRES, landmarkWeights, withoutGaze } from './face-basis';
 import { OneEuro } from './one-euro';
 import type { Roi } from './roi';
 
@@ -83,7 +83,7 @@ export class Tracker {
   constructor(private pose: Pose, readonly basis: FaceFitBasis, procrustes: { id: number; weight: number }[], options: TrackerOptions = {}) {
     this.model = options.model ?? 'attention';
     const iris = this.model === 'attention';
-    if (!iris) basis = { ...basis, hi: Float32Array.from(basis.names, (n, k) => (UNTRACKED_WITHOUT_IRIS.test(n) ? 0 : basis.hi[k])) };
+    if (!iris) basis = withoutGaze(basis);
     this.basis = basis;
     this.fit = new FaceFit(basis, {
       ...options,
