@@ -102,9 +102,14 @@ export class CameraPanel {
     }
     g.restore();
     this.readout.textContent = f.found
-      ? `${f.fps.toFixed(0)} fps · latency ${f.latencyMs.toFixed(0)} ms (step ${f.stepMs.toFixed(1)} ms, fit ${f.fitMs.toFixed(2)} ms)` +
-        (f.calibrated ? '' : ' · Not calibrated: relax your face, look at the camera and press Calibrate neutral.')
+      ? `${f.fps.toFixed(0)} fps · latency ${f.latencyMs.toFixed(0)} ms (step ${f.stepMs.toFixed(1)} ms, fit ${f.fitMs.toFixed(2)} ms)`
       : 'No face in view — look at the camera. The rig holds its last pose.';
+    if (f.found && !f.calibrated) {
+      const hint = document.createElement('div');
+      hint.className = 'camera-hint';
+      hint.textContent = 'Not calibrated: relax your face, look at the camera and press Calibrate neutral.';
+      this.readout.append(hint);
+    }
     this.readout.dataset.found = String(f.found);
   }
 }
