@@ -2,6 +2,7 @@
 import os
 from pathlib import Path
 import numpy as np
+from onnx import numpy_helper
 import pytest
 from PIL import Image
 
@@ -140,3 +141,24 @@ def test_twin_eye_heads_run_as_one_with_the_same_results():
         assert diff <= 1e-3, k  # crop pixels: ≤ 1e-3 px, as against TFLite
     # each eye still gets its own head: the two eyes' outputs differ
     assert np.abs(b["output_left_eye"] - b["output_right_eye"]).max() > 1.0
+
+
+@pytest.mark.parametrize("name", ["face_landmark", "face_landmark_with_attention"])
+def test_dense_heads_run_as_gemm_with_the_same_results(name):
+    import copy
+    import sys
+    import onnxruntime as ort
+    sys.path.insert(0, str(ROOT / "tools" / "models"))
+    from tflite_to_onnx import Converter
+    from dense_heads import dense_heads_as_gemm
+    conv = Converter((ROOT / ".cache" / "models" / f"{name}.tflite").read_bytes()).convert()
+    gemm = dense_heads_as_gemm(copy.deepcopy(conv))
+    widths = sorted(int(numpy_helper.to_array(t).shape[0]) for t in gemm.graph.initializer if t.name.endswith("_gemm_w"))
+    print(f"{name}: Gemm heads of {widths} outputs")
+    assert 1404 in widths  # the mesh head
+    x = photo(192, 0.0, 1.0, (150, 30, 330, 210))
+    run = lambda m: dict(zip([o.name for o in m.graph.output], ort.InferenceSession(m.SerializeToString(), providers=["CPUExecutionProvider"]).run(None, {"input": x})))
+    a, b = run(conv), run(gemm)
+    assert set(a) == set(b)
+    for k in a:
+        assert np.abs(a[k] - b[k]).max() <= 1e-4, k

@@ -8,7 +8,8 @@ MediaPipe custom ops of face_landmark_with_attention (version 2 semantics, writt
 ops; see `custom_ops.py`). The ONNX graph keeps the TFLite input layout (NHWC) and output shapes;
 inside, 4-D tensors are NCHW. TF "SAME" padding is asymmetric (the extra pixel goes at the end),
 so every padding is written out explicitly. Twin heads (the attention model's two eyes) are then
-run as one on grouped convolutions (`merge_branches.py`): the same arithmetic, half the nodes.
+run as one on grouped convolutions (`merge_branches.py`): the same arithmetic, half the nodes;
+dense heads (a kernel over the whole map) become Gemm, whose weights are packed once (`dense_heads.py`).
 
 Usage: python tools/models/tflite_to_onnx.py IN.tflite OUT.onnx
 (for the attention model also OUT.json: which mesh landmarks each refined output refines)
@@ -22,6 +23,7 @@ from flatbuffers import flexbuffers
 
 import custom_ops
 from merge_branches import merge_twin_branches
+from dense_heads import dense_heads_as_gemm
 
 OPS = {v: k for k, v in tflite.BuiltinOperator.__dict__.items() if not k.startswith("_")}
 DTYPES = {tflite.TensorType.FLOAT32: np.float32, tflite.TensorType.FLOAT16: np.float16, tflite.TensorType.INT32: np.int32, tflite.TensorType.INT64: np.int64}
@@ -304,9 +306,10 @@ def refinements(tflite_bytes: bytes) -> dict:
 
 
 def convert(tflite_bytes: bytes, expose=(), merge=True) -> onnx.ModelProto:
-    """The ONNX model; `merge` (default on): twin heads run as one (see merge_branches.py)."""
+    """The ONNX model; `merge` (default on): twin heads run as one (see merge_branches.py); dense
+    heads run as Gemm (see dense_heads.py)."""
     model = Converter(tflite_bytes).convert(expose)
-    return merge_twin_branches(model) if merge else model
+    return dense_heads_as_gemm(merge_twin_branches(model) if merge else model)
 
 
 if __name__ == "__main__":
