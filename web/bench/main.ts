@@ -3,7 +3,7 @@ import { initCore } from '../core';
 import { evalBench } from './eval-bench';
 import { solveBench } from './solve-bench';
 import { exportBench } from './export-bench';
-import type { Line } from './timing';
+import { median, type Line } from './timing';
 
 const out = document.getElementById('out')!;
 const results: Line[] = [];
@@ -68,23 +68,35 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   await initCore();
   const frames = await decodeFrames(urls);
   if (only) return trackBench(frames, threads, only); // one model alone (development)
-  const ours = await trackBench(frames);
-  const single = await trackBench(frames.slice(0, 80), 1);
-  ours.push(['track.landmarks_1thread_ms', single.find((l) => l[0] === 'track.landmarks_ms')![1], 'ms (same network, one ort thread)']);
-  // the plain 468-point mesh model, for comparison (no irises, no refined lips/eyes)
-  const mesh = await trackBench(frames, undefined, 'mesh');
-  for (const id of ['track.landmarks_ms', 'track.step_ms', 'track.fps']) ours.push([id.replace('track.', 'track.mesh_'), mesh.find((l) => l[0] === id)![1], `${mesh.find((l) => l[0] === id)![2]} (plain mesh model)`]);
   const { mediapipeBench } = await import('./mediapipe-bench');
-  const theirs: Line[] = [];
-  try {
-    theirs.push(...(await mediapipeBench(frames, true)));
-    const plain = await mediapipeBench(frames, false);
-    theirs.push(['track.mediapipe_mesh_step_ms', plain.find((l) => l[0] === 'track.mediapipe_step_ms')![1], 'ms (refineLandmarks off)']);
-  } catch (e) { theirs.push(['track.mediapipe_error', NaN, String(e)]); }
-  const get = (l: Line[], id: string) => l.find((x) => x[0] === id)?.[1] ?? NaN;
-  return [...ours, ...theirs,
-    ['track.step_vs_mediapipe', get(ours, 'track.step_ms') / get(theirs, 'track.mediapipe_step_ms'), 'x (attention model, both; lower is faster)'],
-    ['track.mesh_step_vs_mediapipe', get(ours, 'track.mesh_step_ms') / get(theirs, 'track.mediapipe_mesh_step_ms'), 'x (plain mesh model, both)']];
+  // ours and MediaPipe's alternate, ROUNDS times: each round's ratio compares runs made side by
+  // side (this machine's speed drifts between minutes); each figure is the median over rounds
+  const ROUNDS = 3;
+  const rounds: Line[][] = [];
+  for (let r = 0; r < ROUNDS; r++) {
+    const ours = await trackBench(frames);
+    if (r === 0) {
+      const single = await trackBench(frames.slice(0, 80), 1);
+      ours.push(['track.landmarks_1thread_ms', single.find((l) => l[0] === 'track.landmarks_ms')![1], 'ms (same network, one ort thread)']);
+    }
+    // the plain 468-point mesh model, for comparison (no irises, no refined lips/eyes)
+    const mesh = await trackBench(frames, undefined, 'mesh');
+    for (const id of ['track.landmarks_ms', 'track.step_ms', 'track.fps']) ours.push([id.replace('track.', 'track.mesh_'), mesh.find((l) => l[0] === id)![1], `${mesh.find((l) => l[0] === id)![2]} (plain mesh model)`]);
+    const theirs: Line[] = [];
+    try {
+      theirs.push(...(await mediapipeBench(frames, true)));
+      const plain = await mediapipeBench(frames, false);
+      theirs.push(['track.mediapipe_mesh_step_ms', plain.find((l) => l[0] === 'track.mediapipe_step_ms')![1], 'ms (refineLandmarks off)']);
+    } catch (e) { return [...ours, ['track.mediapipe_error', NaN, String(e)]]; }
+    const get = (l: Line[], id: string) => l.find((x) => x[0] === id)?.[1] ?? NaN;
+    rounds.push([...ours, ...theirs,
+      ['track.step_vs_mediapipe', get(ours, 'track.step_ms') / get(theirs, 'track.mediapipe_step_ms'), `x (attention model, both; lower is faster; median of ${ROUNDS} side-by-side rounds)`],
+      ['track.mesh_step_vs_mediapipe', get(ours, 'track.mesh_step_ms') / get(theirs, 'track.mediapipe_mesh_step_ms'), `x (plain mesh model, both; median of ${ROUNDS} rounds)`]]);
+  }
+  const across = (id: string) => rounds.map((l) => l.find((x) => x[0] === id)?.[1]).filter((v): v is number => v !== undefined);
+  const ratios = across('track.step_vs_mediapipe');
+  return [...rounds[0].map(([id, , unit]) => [id, median(across(id)), unit] as Line),
+    ['track.step_vs_mediapipe_lo', Math.min(...ratios), 'x (best round)'], ['track.step_vs_mediapipe_hi', Math.max(...ratios), 'x (worst round)']];
 };
 // development: the webcam clip through the tracker (calibrated on its first second): each target's
 // range (5th–95th percentile) and how much antagonist pairs are on together
