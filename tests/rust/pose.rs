@@ -168,3 +168,26 @@ fn a_personal_target_shape_replaces_the_rigs_and_can_be_undone() {
     fit.set_target_shape(k, Some(&bad));
     assert!((settle(&mut fit)[k] - 0.5).abs() < 1e-3);
 }
+
+#[test]
+fn per_target_sparsity_shrinks_only_the_targets_it_is_set_for() {
+    // two targets in play at 0.5: a heavy L1 on one pulls it towards 0, the other stays exact
+    let mut r = Rng::new(31);
+    let (n_lm, n_t) = (80, 4);
+    let (neutral, basis) = synthetic_face(&mut r, n_lm, n_t, 0.5);
+    let ids: Vec<u32> = (0..30).collect();
+    let opt = FitOptions { l2: 1e-8, l1: 0.0, temporal: 0.0, alternations: 6, depth_weight: 1.0, pose_depth: 1.0 };
+    let mut fit = LandmarkFitter::new(&neutral, &basis, n_t, &vec![1.0; n_lm], &ids, &vec![1.0; 30], &vec![0.0; n_t], &vec![1.0; n_t], opt);
+    let w_true = [0.5, 0.0, 0.5, 0.0];
+    let obs = observe(&neutral, &basis, &w_true, &rot(&mut r), 1.0, [0.0; 3], || 0.0);
+    let settle = |fit: &mut LandmarkFitter| { for _ in 0..4 { fit.fit(&obs); } fit.w.clone() };
+    let plain = settle(&mut fit);
+    assert!((plain[0] - 0.5).abs() < 1e-3 && (plain[2] - 0.5).abs() < 1e-3, "{plain:?}");
+    // the L1 on target 0 as large as its own data term at 0.5: it gives way; a bad entry is ignored
+    let g00: f64 = (0..n_lm * 3).map(|i| (basis[i] as f64).powi(2)).sum();
+    fit.set_l1(&[g00 as f32, -1.0, f32::NAN]);
+    let sparse = settle(&mut fit);
+    assert!(sparse[0] < 0.45, "target 0 shrinks: {sparse:?}");
+    assert!((sparse[2] - 0.5).abs() < 0.05, "target 2 keeps its weight: {sparse:?}");
+    assert!(sparse.iter().all(|w| w.is_finite() && (0.0..=1.0).contains(w)));
+}

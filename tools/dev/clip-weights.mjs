@@ -8,4 +8,6 @@ const f = (o) => Object.entries(o).filter(([, v]) => v > 0.02).map(([k, v]) => `
 console.log(process.argv[2] ?? '{}', `frames=${r.frames} summed=${r.summed.toFixed(2)}`);
 console.log('  range', f(r.range));
 console.log('  coactive', f(r.coactive));
+console.log('  blink follows lid gap', `left=${r.blinkFollows.left.toFixed(2)} right=${r.blinkFollows.right.toFixed(2)}`);
+if (process.env.OUT) (await import('node:fs')).writeFileSync(process.env.OUT, JSON.stringify({ open: r.open, blinks: r.blinks }));
 await close();

@@ -256,6 +256,11 @@ impl FaceFitCore {
     pub fn reset_pose(&mut self) {
         self.fit.reset_pose();
     }
+    /// Per-target sparsity penalties, one per target, replacing the uniform `l1` (negative or
+    /// non-finite entries leave that target's as it was).
+    pub fn set_l1(&mut self, l1: &[f32]) {
+        self.fit.set_l1(l1);
+    }
     /// Target `k`'s landmark shape replaced by a personal one (3 per landmark, rig frame).
     pub fn set_target_shape(&mut self, k: usize, shape: &[f32]) {
         self.fit.set_target_shape(k, Some(shape));

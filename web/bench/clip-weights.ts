@@ -1,10 +1,12 @@
 /**
  * Development figures on a real clip (no ground truth): after calibrating on its first 30 frames,
  * each target's range over the rest (5th–95th percentile), the mean summed weight, and for
- * antagonist pairs the mean of the smaller of the two (both on at once is what a face cannot do).
+ * antagonist pairs the mean of the smaller of the two (both on at once is what a face cannot do),
+ * and how closely each blink follows its eye's lid gap as the network sees it (correlation with
+ * the gap's closing: a blink that rises while the eyes widen is a false one).
  *
  * @example
- * const r = await clipWeights(frames, { poseDepth: 0.5 }); r.range.eyeBlinkLeft; r.coactive['eyeWideLeft/eyeSquintLeft'];
+ * const r = await clipWeights(frames, { poseDepth: 0.5 }); r.range.eyeBlinkLeft; r.coactive['eyeWideLeft/eyeSquintLeft']; r.blinkFollows.left;
  */
 import type { TrackerOptions } from '../track/tracker';
 import { benchTracker } from './bench-tracker';
@@ -16,15 +18,24 @@ export async function clipWeights(frames: ImageBitmap[], fit: TrackerOptions = {
   const done = tracker.calibrate(30);
   let t = 0;
   const rows: Record<string, number>[] = [];
+  /** Each eye's opening as the network sees it (lid gap over eye width), per kept frame. */
+  const open: { left: number; right: number }[] = [];
+  const gap = (lm: Float32Array, up: number, lo: number, a: number, b: number) => Math.hypot(lm[up * 3] - lm[lo * 3], lm[up * 3 + 1] - lm[lo * 3 + 1]) / Math.hypot(lm[a * 3] - lm[b * 3], lm[a * 3 + 1] - lm[b * 3 + 1]);
   for (const [i, f] of frames.entries()) {
     const r = await tracker.trackImage(f, (t += 1000 / 30));
     if (i === 30) await done;
-    if (i >= 30 && r.found) rows.push(tracker.weightsByName());
+    if (i >= 30 && r.found && r.landmarks) {
+      rows.push(tracker.weightsByName());
+      open.push({ left: gap(r.landmarks, 386, 374, 263, 362), right: gap(r.landmarks, 159, 145, 33, 133) });
+    }
   }
   tracker.dispose();
   const pct = (v: number[], p: number) => { const s = [...v].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.floor(p * s.length))]; };
   const range = Object.fromEntries(tracker.basis.names.map((n) => { const v = rows.map((r) => r[n]); return [n, pct(v, 0.95) - pct(v, 0.05)]; }));
   const mean = (v: number[]) => v.reduce((s, x) => s + x, 0) / v.length;
   const coactive = Object.fromEntries(PAIRS.map(([a, b]) => [`${a}/${b}`, mean(rows.map((r) => Math.min(r[a], r[b])))]));
-  return { frames: rows.length, range, coactive, summed: mean(rows.map((r) => Object.values(r).reduce((s, x) => s + x, 0))) };
+  // how closely each blink follows its eye's closing (correlation with minus the lid gap)
+  const corr = (x: number[], y: number[]) => { const mx = mean(x), my = mean(y); let sxy = 0, sxx = 0, syy = 0; x.forEach((v, i) => { sxy += (v - mx) * (y[i] - my); sxx += (v - mx) ** 2; syy += (y[i] - my) ** 2; }); return sxy / Math.sqrt(sxx * syy || 1); };
+  const blinkFollows = { left: corr(rows.map((r) => r.eyeBlinkLeft), open.map((o) => -o.left)), right: corr(rows.map((r) => r.eyeBlinkRight), open.map((o) => -o.right)) };
+  return { frames: rows.length, range, coactive, blinkFollows, open, blinks: rows.map((r) => [r.eyeBlinkLeft, r.eyeBlinkRight, r.jawOpen]), summed: mean(rows.map((r) => Object.values(r).reduce((s, x) => s + x, 0))) };
 }

@@ -33,13 +33,16 @@ export interface FaceFitOptions {
  * fit.fit(landmarks); fit.weights; fit.rotation; // row-major 3×3
  */
 export class FaceFit {
+  /** The defaults of `l2` and `l1`. */
+  static readonly DEFAULT_L2 = 2e-3;
+  static readonly DEFAULT_L1 = 1e-3;
   private raw: FaceFitCore;
   private out: HeapView<Float32Array>;
   readonly n: number;
   constructor(b: FaceFitBasis, o: FaceFitOptions) {
     const nl = b.neutral.length / 3;
     this.n = b.names.length;
-    this.raw = new FaceFitCore(b.neutral, b.basis, this.n, o.landmarkWeights ?? new Float32Array(nl).fill(1), o.poseIds, o.poseWeights, b.lo, b.hi, o.l2 ?? 2e-3, o.l1 ?? 1e-3, o.temporal ?? 0.05, o.poseDepth ?? 1);
+    this.raw = new FaceFitCore(b.neutral, b.basis, this.n, o.landmarkWeights ?? new Float32Array(nl).fill(1), o.poseIds, o.poseWeights, b.lo, b.hi, o.l2 ?? FaceFit.DEFAULT_L2, o.l1 ?? FaceFit.DEFAULT_L1, o.temporal ?? 0.05, o.poseDepth ?? 1);
     const raw = this.raw;
     this.out = new HeapView(Float32Array, () => raw.out_ptr(), () => raw.out_len());
   }
@@ -55,6 +58,8 @@ export class FaceFit {
   setTargetShape(k: number, shape: Float32Array | null) { if (shape) this.raw.set_target_shape(k, shape); else this.raw.reset_target_shape(k); }
   /** Forgets the last head pose (the face was lost): the next fit starts afresh. */
   resetPose() { this.raw.reset_pose(); }
+  /** Per-target sparsity penalties (one per target), replacing the uniform `l1`. */
+  setL1(l1: Float32Array) { this.raw.set_l1(l1); }
   calibrate(obs: Float32Array) { this.raw.calibrate(obs); }
   finishCalibration(): number { return this.raw.finish_calibration(); }
   resetCalibration() { this.raw.reset_calibration(); }

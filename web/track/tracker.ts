@@ -54,11 +54,26 @@ export const GUIDED_EXPRESSIONS: readonly { prompt: string; targets: string[] }[
   { prompt: 'Now open your mouth as wide as you comfortably can, and hold it…', targets: ['jawOpen'] },
 ];
 
+/**
+ * The tracker's sparsity penalty on expression targets: 300× FaceFit's default. The network's
+ * landmarks move with more than one target's shape, and a light penalty lets many targets share
+ * each motion. Measured on the webcam clip: with the light one, a widening of the eyes read as
+ * blinks, and the blinks followed the lids' closing at r = 0.17 / 0.13 (left / right); with 0.3,
+ * r = 0.57 / 0.64, and the clip's two real blinks read as before (0.97 / 0.76 and 0.65 / 0.49).
+ * On the closed loop, the weights on targets not in play fall from 5.7 to 4.0 and the weight
+ * error from 0.175 to 0.170.
+ */
+export const TRACK_L1 = 0.3;
+
 export interface TrackerOptions {
   /** The landmark network: 'attention' (default: refined lips and eyes, irises for gaze) or the plain 468-point 'mesh'. */
   model?: 'attention' | 'mesh';
-  /** Fit terms (defaults: FaceFit's) and the weight of the expressive contours (default 10). */
+  /** Fit terms (defaults: FaceFit's, but `l1`) and the weight of the expressive contours (default 10). */
   l2?: number;
+  /**
+   * Sparsity of the expression targets (default TRACK_L1). Gaze (eyeLook*), read from the irises,
+   * keeps FaceFit's light default.
+   */
   l1?: number;
   temporal?: number;
   contourWeight?: number;
@@ -119,13 +134,17 @@ export class Tracker {
     if (!iris) basis = withoutGaze(basis);
     this.basis = basis;
     this.rowWeights = landmarkWeights(options.contourWeight, { iris, depth: options.depthWeight });
+    const l1 = options.l1 ?? TRACK_L1;
     this.fit = new FaceFit(basis, {
       ...options,
+      l1,
       poseDepth: options.poseDepth ?? 0.25,
       landmarkWeights: this.rowWeights,
       poseIds: Uint32Array.from(procrustes.map((p) => p.id)),
       poseWeights: Float32Array.from(procrustes.map((p) => p.weight)),
     });
+    // gaze keeps the light default: the irises are a clean signal of their own
+    this.fit.setL1(Float32Array.from(basis.names, (n) => (/^eyeLook/.test(n) ? FaceFit.DEFAULT_L1 : l1)));
     this.video.muted = true;
     this.video.playsInline = true;
     this.remap();

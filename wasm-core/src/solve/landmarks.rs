@@ -276,6 +276,16 @@ impl LandmarkFitter {
         self.posed = false;
     }
 
+    /// Per-target sparsity penalties replacing the options' uniform `l1`: entries that are
+    /// negative or not finite, and any past the target count, are ignored.
+    pub fn set_l1(&mut self, l1: &[f32]) {
+        for (k, &v) in l1.iter().enumerate().take(self.n_t) {
+            if v.is_finite() && v >= 0.0 {
+                self.solver.l1[k] = v as f64;
+            }
+        }
+    }
+
     pub fn reset_calibration(&mut self) {
         self.offset.iter_mut().for_each(|v| *v = 0.0);
     }
