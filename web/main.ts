@@ -292,16 +292,18 @@ async function setUpTracker(gltf: GLTF) {
     },
     calibrateExpressions: async () => {
       const t = tracker!;
+      // by step: what was learnt, and what moved too little (a step's weak targets named when only some were)
       const learnt: string[] = [], weak: string[] = [];
       for (const step of GUIDED_EXPRESSIONS) {
-        if (!t.active) { messages.error('The camera stopped: Calibrate eyes & jaw did not finish (the rig\'s own shapes are kept for what was not captured).'); return; }
+        if (!t.active) { messages.error('The camera stopped: Calibrate expressions did not finish (the rig\'s own shapes are kept for what was not captured).'); return; }
         messages.info(step.prompt);
-        const r = await t.calibrateExpression(step.targets, 3500);
-        learnt.push(...r.learnt);
-        weak.push(...r.weak);
+        const r = await t.calibrateExpression(step.targets, 3500, step.learn);
+        if (!r.weak.length) learnt.push(step.label);
+        else if (!r.learnt.length) weak.push(step.label);
+        else { weak.push(`${step.label} (${r.weak.join(', ')})`); learnt.push(`${step.label} (${r.learnt.join(', ')})`); }
       }
-      if (weak.length) messages.error(`Too little movement for ${weak.join(', ')}: ${learnt.length ? `kept ${learnt.join(', ')}; ` : ''}press Calibrate eyes & jaw to try again (close your eyes fully, open your mouth wide).`);
-      else messages.info(`Eyes and jaw calibrated: ${learnt.join(', ')} now follow your own.`);
+      if (weak.length) messages.error(`Too little movement for: ${weak.join('; ')}.${learnt.length ? ` Learnt: ${learnt.join('; ')}.` : ''} Press Calibrate expressions to try again, making each expression fully.`);
+      else messages.info(`Expressions calibrated: ${learnt.join(', ')}. The rig now follows your own.`);
     },
     setModel: async (model) => {
       const wasOn = tracker!.active;

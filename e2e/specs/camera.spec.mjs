@@ -109,26 +109,35 @@ test('Calibrate neutral takes the resting face as the zero: the readout says so,
   await s.page.waitForFunction(() => !/Not calibrated/.test(document.querySelector('#camera-readout').textContent));
 });
 
-test("Calibrate eyes & jaw: guided by messages; the clip's face never closes its eyes for long, so the rig's eye shapes stay and the studio says so", async () => {
+test("Calibrate expressions: guided by messages; the clip's face never closes its eyes for long, so the rig's eye shapes stay and the studio says so", async () => {
   // the clip's face blinks and talks but never closes its eyes for seconds; whether its talking
-  // opens the mouth enough while asked depends on where the looping clip is, so the jaw may go
-  // either way, but the message must say which. The button waits for the neutral calibration
-  // (done above)
-  await s.page.waitForFunction(() => /Calibrate eyes & jaw/.test(document.querySelector('#camera-readout').textContent));
+  // opens the mouth, or shows a smile or raised brows, enough while asked depends on where the
+  // looping clip is, so those may go either way, but the message must say which. The button
+  // waits for the neutral calibration (done above)
+  await s.page.waitForFunction(() => /Calibrate expressions/.test(document.querySelector('#camera-readout').textContent));
   assert.equal(await s.page.locator('#camera-expressions').isDisabled(), false);
   assert.deepEqual(await s.page.evaluate(() => window.blendface.trackerPersonal()), []);
   await s.page.click('#camera-expressions');
-  await s.page.waitForFunction(() => /Close your eyes/.test(window.blendface.message()), null, { timeout: 5_000 });
-  await s.page.waitForFunction(() => /open your mouth/i.test(window.blendface.message()), null, { timeout: 15_000 });
-  await s.page.waitForFunction(() => /Too little movement for|calibrated:/.test(window.blendface.message()), null, { timeout: 15_000 });
+  // each step in turn, each with its own prompt
+  for (const prompt of [/Close your eyes/, /open your mouth/i, /smile/i, /raise your eyebrows/i]) {
+    await s.page.waitForFunction((p) => new RegExp(p, 'i').test(window.blendface.message()), prompt.source, { timeout: 6_000 });
+  }
+  await s.page.waitForFunction(() => /Too little movement for|calibrated:/.test(window.blendface.message()), null, { timeout: 6_000 });
   const msg = await s.page.evaluate(() => window.blendface.message());
   console.log(msg);
-  assert.match(msg, /Too little movement for eyeBlinkLeft, eyeBlinkRight\b/);
+  // by step: "Too little movement for: eyes closed; smile. Learnt: mouth open; raised brows (browInnerUp). Press…"
+  const list = (re) => (re.exec(msg)?.[1] ?? '').split('; ').filter(Boolean);
+  const refused = list(/Too little movement for: ([^.]*)\./), learnt = list(/Learnt: ([^.]*)\./);
+  assert.ok(refused.includes('eyes closed'), msg);
   const personal = await s.page.evaluate(() => window.blendface.trackerPersonal());
   assert.ok(!personal.includes('eyeBlinkLeft') && !personal.includes('eyeBlinkRight'), `learnt ${personal}`);
-  // the jaw: learnt exactly when the message says it was kept
-  assert.equal(personal.includes('jawOpen'), /kept jawOpen/.test(msg), `${msg} / learnt ${personal}`);
-  assert.equal(/Too little movement for [^:]*jawOpen/.test(msg), !personal.includes('jawOpen'), msg);
+  // every other step: its targets learnt exactly as the message says
+  for (const [label, targets] of [['mouth open', ['jawOpen']], ['smile', ['mouthSmileLeft', 'mouthSmileRight']], ['raised brows', ['browInnerUp', 'browOuterUpLeft', 'browOuterUpRight']]]) {
+    const said = learnt.find((l) => l === label || l.startsWith(`${label} (`));
+    const named = said === label ? targets : said ? said.slice(label.length + 2, -1).split(', ') : [];
+    for (const n of targets) assert.equal(personal.includes(n), named.includes(n), `${n}: ${msg} / learnt ${personal}`);
+    assert.equal(refused.some((l) => l === label || l.startsWith(`${label} (`)), !targets.every((n) => personal.includes(n)), `${label}: ${msg}`);
+  }
   // tracking goes on, weights finite and in range
   const frames = (await s.page.evaluate(() => window.blendface.collectTracking(3000))).filter((f) => f.found);
   assert.ok(frames.length > 5);

@@ -24,14 +24,16 @@ test('the tracker recovers head pose and weights from rendered frames of a photo
   assert.ok(r['quality.gaze_mae'] < 0.2, `gaze MAE ${r['quality.gaze_mae']}`);
 });
 
-test('after the guided expression calibration (eyes closed, mouth wide open) jaw and blinks read better', async () => {
+test('after the guided expression calibration (eyes closed, mouth wide open, a smile, raised brows) those targets read better', async () => {
   // 240 frames: shorter runs have too few blinks and jaw openings to compare
   const photo = `data:image/png;base64,${readFileSync(join(DATA, 'images/astronaut.png')).toString('base64')}`;
   const plain = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0 }), photo);
   const personal = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0, expressions: true }), photo);
-  const eyesJaw = (r) => (r.mae.jawOpen + r.mae.eyeBlinkLeft + r.mae.eyeBlinkRight) / 3;
-  console.log(`jaw and blinks: ${eyesJaw(plain).toFixed(3)} plain, ${eyesJaw(personal).toFixed(3)} after; all eight: ${plain.maeMean.toFixed(3)} → ${personal.maeMean.toFixed(3)}`);
-  assert.ok(eyesJaw(personal) < 0.9 * eyesJaw(plain), 'the personal shapes help');
+  const mean = (r, names) => names.reduce((t, n) => t + r.mae[n], 0) / names.length;
+  const eyesJaw = ['jawOpen', 'eyeBlinkLeft', 'eyeBlinkRight'], smileBrows = ['mouthSmileLeft', 'mouthSmileRight', 'browInnerUp'];
+  console.log(`jaw and blinks: ${mean(plain, eyesJaw).toFixed(3)} plain, ${mean(personal, eyesJaw).toFixed(3)} after; smile and brows: ${mean(plain, smileBrows).toFixed(3)} → ${mean(personal, smileBrows).toFixed(3)}; all eight: ${plain.maeMean.toFixed(3)} → ${personal.maeMean.toFixed(3)}`);
+  assert.ok(mean(personal, eyesJaw) < 0.9 * mean(plain, eyesJaw), 'the personal shapes help');
+  assert.ok(mean(personal, smileBrows) < 0.95 * mean(plain, smileBrows), 'the personal gains help');
   assert.ok(personal.maeMean < plain.maeMean, 'and the other targets do not pay for it');
 });
 

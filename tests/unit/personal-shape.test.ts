@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { personalShapes } from '../../web/track/personal-shape';
+import { personalShapes, scaledShapes } from '../../web/track/personal-shape';
 
 // a toy tracking basis: 6 landmarks; target 0 moves landmarks 0–1 ("left eye"), target 1 moves
 // landmarks 2–3 ("right eye"), target 2 moves landmark 5 only
@@ -40,5 +40,20 @@ describe('personalShapes', () => {
     const { shapes, gains } = personalShapes([frame(1)], basis, rows, [2]);
     expect(gains[0]).toBeCloseTo(0, 5);
     expect(shapes[0].every((v) => Math.abs(v) < 1e-6)).toBe(true);
+  });
+});
+
+describe('scaledShapes', () => {
+  it("is the rig's own shape at the captured gain: its direction kept, noise in the capture left out", () => {
+    const frames = [...Array(6)].map(() => frame(0.4, 0.05));
+    const { gains, shapes } = personalShapes(frames, basis, rows, [0, 1]);
+    const scaled = scaledShapes(basis, rows, [0, 1], gains);
+    for (const [j, k] of [0, 1].entries()) {
+      for (let r = 0; r < rows; r++) expect(scaled[j][r]).toBeCloseTo(gains[j] * basis[k * rows + r], 6);
+    }
+    // the captured shape carries the capture's noise off the rig's motion; the scaled one none
+    const off = (s: Float32Array) => s.reduce((t, x, r) => t + (basis[r] === 0 ? Math.abs(x) : 0), 0);
+    expect(off(shapes[0])).toBeGreaterThan(0.01);
+    expect(off(scaled[0])).toBe(0);
   });
 });

@@ -56,7 +56,7 @@ export interface ClosedLoopOptions {
   oracle?: boolean;
   /**
    * After the neutral calibration, the face makes each of these expressions (true: the studio's
-   * GUIDED_EXPRESSIONS) (the group's targets
+   * GUIDED_EXPRESSIONS, each learnt its way; groups given here learn shapes) (the group's targets
    * at 1, facing the camera) as a user would when asked, and the tracker learns them
    * (`Tracker.calibrateExpression`).
    */
@@ -165,11 +165,12 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   for (let f = 0; f < 20; f++) await render(w, 0, 0, 0);
   await done;
 
-  for (const group of opt.expressions === true ? GUIDED_EXPRESSIONS.map((e) => e.targets) : opt.expressions ?? []) {
+  const steps = opt.expressions === true ? GUIDED_EXPRESSIONS : (opt.expressions ?? []).map((targets) => ({ targets, learn: 'shape' as const }));
+  for (const { targets: group, learn } of steps) {
     w.fill(0);
     for (const n of group) w[names.indexOf(n)] = 1;
     for (let f = 0; f < 5; f++) await render(w, 0, 0, 0);
-    const learnt = tracker.calibrateExpression(group, 300);
+    const learnt = tracker.calibrateExpression(group, 300, learn);
     for (let f = 0; f < 11; f++) await render(w, 0, 0, 0);
     const got = await learnt;
     if (got.weak.length) throw new Error(`the rendered expression moved too little for ${got.weak.join(', ')}`);

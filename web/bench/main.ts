@@ -48,9 +48,9 @@ const results: Line[] = [];
     ['quality.oracle_head_deg', o.headDeg, 'degrees (fit on the true landmarks)'],
     ['quality.oracle_noise1px_mae_mean', on.maeMean, 'weight (true landmarks + 1 px noise)'],
     ['quality.oracle_noise1px_spurious', on.spurious, 'summed weight of unused targets (true landmarks + 1 px noise)'],
-    ...Object.entries(p.mae).map(([k, v]) => [`quality.personal_mae_${k}`, v, 'weight (after Calibrate eyes & jaw)'] as Line),
-    ['quality.personal_mae_mean', p.maeMean, 'weight (after Calibrate eyes & jaw)'],
-    ['quality.personal_head_deg', p.headDeg, 'degrees (after Calibrate eyes & jaw)'],
+    ...Object.entries(p.mae).map(([k, v]) => [`quality.personal_mae_${k}`, v, 'weight (after Calibrate expressions)'] as Line),
+    ['quality.personal_mae_mean', p.maeMean, 'weight (after Calibrate expressions)'],
+    ['quality.personal_head_deg', p.headDeg, 'degrees (after Calibrate expressions)'],
     ['quality.gaze_mae', g.maeMean, 'weight (eyeLook*, the rig\'s eyes turning, head ±30°)'],
     ['quality.gaze_head_deg', g.headDeg, 'degrees'],
   ];

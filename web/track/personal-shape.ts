@@ -38,3 +38,17 @@ export function personalShapes(deltas: Float32Array[], basis: Float32Array, rows
   });
   return { shapes, gains, frames: kept.length };
 }
+
+/**
+ * The rig's own shapes for `targets`, scaled by the gains a capture measured (see
+ * `personalShapes`): for expressions the network reads weakly but in the rig's direction (a
+ * smile, raised brows), the face's captured motion is noisier than the rig's shape, so only how
+ * strongly this face shows the expression is learnt.
+ *
+ * @example
+ * const { gains } = personalShapes(deltas, basis.basis, rows, [kL, kR]);
+ * const [l, r] = scaledShapes(basis.basis, rows, [kL, kR], gains);
+ */
+export function scaledShapes(basis: Float32Array, rows: number, targets: number[], gains: number[]): Float32Array[] {
+  return targets.map((k, j) => Float32Array.from(basis.subarray(k * rows, (k + 1) * rows), (x) => x * gains[j]));
+}

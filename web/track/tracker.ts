@@ -14,7 +14,7 @@ import type { Pose } from '../state/pose';
 import { mapColumns } from '../record/take';
 import { FIT_LANDMARKS, IRIS_CENTRES, landmarkWeights, withoutGaze } from './face-basis';
 import { OneEuro } from './one-euro';
-import { personalShapes } from './personal-shape';
+import { personalShapes, scaledShapes } from './personal-shape';
 import type { Roi } from './roi';
 
 export interface TrackFrame {
@@ -29,7 +29,7 @@ export interface TrackFrame {
   fitMs: number;
   /** Whether a neutral calibration is in use. */
   calibrated: boolean;
-  /** How many targets follow the face's own captured shapes (Calibrate eyes & jaw). */
+  /** How many targets follow the face's own captured shapes or gains (Calibrate expressions). */
   personal: number;
   /** A calibration (neutral or an expression) is recording. */
   capturing: boolean;
@@ -44,14 +44,27 @@ export class CameraError extends Error {}
 export const MIN_SHAPE_GAIN = 0.25;
 
 /**
- * The guided expression calibration (`Tracker.calibrateExpression`, one step each): what the studio
- * asks for, and which targets learn the face's own shape from it. Only eyes and jaw: on the closed
- * loop, learning the smile, brows, pucker or puff the same way made them worse (the captured smile,
- * for one, also fires on other mouth motion: it read 0.33 with no smile).
+ * How a guided expression is learnt: 'shape', the face's own captured motion replaces the rig's
+ * shape (the blinks, the jaw: the network reports them in a shape of its own); 'gain', the rig's
+ * shape is kept and scaled by how strongly the face showed it (the smile and the brows: the
+ * network reads them in the rig's direction, but weakly, and their captured motion also fires on
+ * other mouth motion: a captured smile read 0.33 with no smile).
  */
-export const GUIDED_EXPRESSIONS: readonly { prompt: string; targets: string[] }[] = [
-  { prompt: 'Close your eyes for a moment (about two seconds), then open them…', targets: ['eyeBlinkLeft', 'eyeBlinkRight'] },
-  { prompt: 'Now open your mouth as wide as you comfortably can, and hold it…', targets: ['jawOpen'] },
+export type ExpressionLearning = 'shape' | 'gain';
+
+/**
+ * The guided expression calibration (`Tracker.calibrateExpression`, one step each): what the studio
+ * asks for, which targets learn from it, and how. On the closed loop (seed 7; seeds 3 and 11 in
+ * brackets) eyes and jaw take the mean weight error from 0.170 to 0.156; the smile and brows
+ * steps, to 0.147 (0.128, 0.144, from 0.132 and 0.149). Pucker and cheek puff are not asked
+ * for: the network shows them at 0.08–0.22 of the rig's motion, and scaling up that little made
+ * them worse.
+ */
+export const GUIDED_EXPRESSIONS: readonly { label: string; prompt: string; targets: string[]; learn: ExpressionLearning }[] = [
+  { label: 'eyes closed', prompt: 'Close your eyes for a moment (about two seconds), then open them…', targets: ['eyeBlinkLeft', 'eyeBlinkRight'], learn: 'shape' },
+  { label: 'mouth open', prompt: 'Now open your mouth as wide as you comfortably can, and hold it…', targets: ['jawOpen'], learn: 'shape' },
+  { label: 'smile', prompt: 'Now smile as broadly as you can, and hold it…', targets: ['mouthSmileLeft', 'mouthSmileRight'], learn: 'gain' },
+  { label: 'raised brows', prompt: 'Now raise your eyebrows as high as you can, and hold them…', targets: ['browInnerUp', 'browOuterUpLeft', 'browOuterUpRight'], learn: 'gain' },
 ];
 
 /**
@@ -102,7 +115,7 @@ export class Tracker {
   private calibrating = 0;
   private calibrated: ((n: number) => void) | null = null;
   private rest: Float32Array | null = null;
-  private capture: { ks: number[]; until: number; durationMs: number; frames: Float32Array[]; done: (r: { frames: number; learnt: string[]; weak: string[] }) => void } | null = null;
+  private capture: { ks: number[]; learn: ExpressionLearning; until: number; durationMs: number; frames: Float32Array[]; done: (r: { frames: number; learnt: string[]; weak: string[] }) => void } | null = null;
   /** Per personal target (fitted with the face's own captured shape): that shape's share of the rig's own motion (projection; 1 = as much). */
   readonly shapeGains = new Map<string, number>();
   private cols: Int32Array = new Int32Array(0);
@@ -277,18 +290,20 @@ export class Tracker {
    * makes the expression made of `targets` (both blinks, for "close your eyes"; after Calibrate
    * neutral), keeps the third of the frames that moved most the way the rig's targets do (so the
    * timing of the face need not be exact), and from then on fits those targets with the face's
-   * own motion instead of the rig's. The motion is shared among the targets by where each moves the
-   * rig (the left blink gets the left eye). A target whose captured motion is under
-   * `MIN_SHAPE_GAIN` of the rig's own (the eyes did not close, the mouth stayed shut) keeps the
-   * rig's shape and is reported as `weak`. Resolves with how many frames were averaged.
+   * own motion instead of the rig's (`learn` 'shape', the default), or with the rig's shapes scaled
+   * to how strongly the face showed them ('gain'; see ExpressionLearning). The motion is shared
+   * among the targets by where each moves the rig (the left blink gets the left eye). A target whose
+   * captured motion is under `MIN_SHAPE_GAIN` of the rig's own (the eyes did not close, the mouth
+   * stayed shut) keeps the rig's shape and is reported as `weak`. Resolves with how many frames
+   * were averaged.
    */
-  calibrateExpression(targets: string[], durationMs = 3000): Promise<{ frames: number; learnt: string[]; weak: string[] }> {
+  calibrateExpression(targets: string[], durationMs = 3000, learn: ExpressionLearning = 'shape'): Promise<{ frames: number; learnt: string[]; weak: string[] }> {
     const ks = targets.map((n) => this.basis.names.indexOf(n)).filter((k) => k >= 0);
     if (!ks.length) return Promise.resolve({ frames: 0, learnt: [], weak: [] });
-    return new Promise((done) => { this.capture = { ks, until: -1, durationMs, frames: [], done }; });
+    return new Promise((done) => { this.capture = { ks, learn, until: -1, durationMs, frames: [], done }; });
   }
 
-  /** Targets fitted with the face's own captured motion. */
+  /** Targets fitted with the face's own captured motion or gain. */
   get personalTargets(): string[] { return [...this.shapeGains.keys()]; }
 
   /** Ends the expression capture with the frames it has (none: every target is weak). */
@@ -296,7 +311,10 @@ export class Tracker {
     const c = this.capture;
     if (!c) return;
     this.capture = null;
-    const { shapes, gains, frames } = personalShapes(c.frames, this.basis.basis, FIT_LANDMARKS * 3, c.ks);
+    const rows = FIT_LANDMARKS * 3;
+    const captured = personalShapes(c.frames, this.basis.basis, rows, c.ks);
+    const { gains, frames } = captured;
+    const shapes = c.learn === 'gain' ? scaledShapes(this.basis.basis, rows, c.ks, gains) : captured.shapes;
     const learnt: string[] = [], weak: string[] = [];
     c.ks.forEach((k, j) => {
       const name = this.basis.names[k];

@@ -1,5 +1,5 @@
 /**
- * The camera panel: start/stop the webcam, pause, calibrate neutral and then eyes & jaw, the landmark model (detailed:
+ * The camera panel: start/stop the webcam, pause, calibrate neutral and then expressions, the landmark model (detailed:
  * refined lips and eyes, irises for gaze; or fast), a mirrored preview with the landmarks (irises
  * in blue) drawn over it, fps and latency, and the loaded rig's targets the tracker cannot drive.
  */
@@ -45,7 +45,7 @@ export class CameraPanel {
     this.calibBtn.textContent = 'Calibrate neutral';
     this.calibBtn.title = 'Relax your face and look at the camera for two seconds';
     this.exprBtn.id = 'camera-expressions';
-    this.exprBtn.textContent = 'Calibrate eyes & jaw';
+    this.exprBtn.textContent = 'Calibrate expressions';
     this.exprBtn.title = 'After Calibrate neutral: close your eyes when asked, then open your mouth wide, so the rig follows your own blinks and jaw';
     this.startBtn.addEventListener('click', async () => {
       if (this.on) { a.stop(); this.setOn(false); return; }
@@ -114,7 +114,7 @@ export class CameraPanel {
       : 'No face in view — look at the camera. The rig holds its last pose.';
     this.exprBtn.disabled = !f.calibrated;
     const tip = !f.found || f.capturing ? '' : !f.calibrated ? 'Not calibrated: relax your face, look at the camera and press Calibrate neutral.'
-      : f.personal === 0 ? 'Tip: Calibrate eyes & jaw, so your blinks close the rig\'s eyes and your jaw opens it fully.' : '';
+      : f.personal === 0 ? 'Tip: Calibrate expressions, so your blinks close the rig\'s eyes and your jaw, smile and brows move it fully.' : '';
     if (tip) {
       const hint = document.createElement('div');
       hint.className = 'camera-hint';
