@@ -8,6 +8,7 @@ import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 import { mapColumns } from './record/take';
 import { IRIS_CENTRES } from './track/face-basis';
+import { lidGaps } from './track/lid-gap';
 import type { RigModel } from './rig/rig-model';
 import type { Pose } from './state/pose';
 import type { History } from './state/history';
@@ -173,7 +174,7 @@ export function exposeTestApi(s: Studio) {
     /** Collects the tracker's frames for `ms` milliseconds: weights, landmark nose tips, found flags. */
     collectTracking: (ms: number) => new Promise((resolve) => {
       const t = s.tracker!;
-      const frames: { found: boolean; w: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number; n: number; irises: number[] | null }[] = [];
+      const frames: { found: boolean; w: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number; n: number; irises: number[] | null; lids: { left: number; right: number } | null }[] = [];
       const prev = t.onFrame;
       t.onFrame = (f) => {
         prev(f);
@@ -186,7 +187,7 @@ export function exposeTestApi(s: Studio) {
         const lm = f.landmarks;
         // iris centres (attention model only)
         const irises = lm && lm.length > IRIS_CENTRES[1] * 3 ? IRIS_CENTRES.flatMap((i) => [lm[i * 3], lm[i * 3 + 1]]) : null;
-        frames.push({ found: f.found, w: t.weightsByName(), nose: lm ? [lm[3], lm[4]] : null, bbox, width: f.width, height: f.height, n: lm ? lm.length / 3 : 0, irises });
+        frames.push({ found: f.found, w: t.weightsByName(), nose: lm ? [lm[3], lm[4]] : null, bbox, width: f.width, height: f.height, n: lm ? lm.length / 3 : 0, irises, lids: lm ? lidGaps(lm) : null });
       };
       setTimeout(() => { t.onFrame = prev; resolve(frames); }, ms);
     }),

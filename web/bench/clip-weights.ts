@@ -10,6 +10,7 @@
  */
 import type { TrackerOptions } from '../track/tracker';
 import { benchTracker } from './bench-tracker';
+import { lidGaps } from '../track/lid-gap';
 
 const PAIRS = [['eyeWideLeft', 'eyeSquintLeft'], ['eyeWideRight', 'eyeSquintRight'], ['eyeWideLeft', 'eyeBlinkLeft'], ['mouthRollLower', 'mouthShrugLower'], ['mouthRollUpper', 'mouthShrugUpper'], ['mouthLeft', 'mouthRight'], ['mouthSmileLeft', 'mouthFrownLeft'], ['browDownLeft', 'browInnerUp'], ['mouthPucker', 'mouthStretchLeft'], ['jawLeft', 'jawRight']];
 
@@ -20,13 +21,12 @@ export async function clipWeights(frames: ImageBitmap[], fit: TrackerOptions = {
   const rows: Record<string, number>[] = [];
   /** Each eye's opening as the network sees it (lid gap over eye width), per kept frame. */
   const open: { left: number; right: number }[] = [];
-  const gap = (lm: Float32Array, up: number, lo: number, a: number, b: number) => Math.hypot(lm[up * 3] - lm[lo * 3], lm[up * 3 + 1] - lm[lo * 3 + 1]) / Math.hypot(lm[a * 3] - lm[b * 3], lm[a * 3 + 1] - lm[b * 3 + 1]);
   for (const [i, f] of frames.entries()) {
     const r = await tracker.trackImage(f, (t += 1000 / 30));
     if (i === 30) await done;
     if (i >= 30 && r.found && r.landmarks) {
       rows.push(tracker.weightsByName());
-      open.push({ left: gap(r.landmarks, 386, 374, 263, 362), right: gap(r.landmarks, 159, 145, 33, 133) });
+      open.push(lidGaps(r.landmarks));
     }
   }
   tracker.dispose();
