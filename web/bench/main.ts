@@ -98,6 +98,12 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   return [...rounds[0].map(([id, , unit]) => [id, median(across(id)), unit] as Line),
     ['track.step_vs_mediapipe_lo', Math.min(...ratios), 'x (best round)'], ['track.step_vs_mediapipe_hi', Math.max(...ratios), 'x (worst round)']];
 };
+// e2e: the clip through the tracker one frame at a time and streamed, compared
+(window as unknown as { runStreamCheck: unknown }).runStreamCheck = async (urls: string[]) => {
+  const { streamCheck } = await import('./track-bench');
+  await initCore();
+  return streamCheck(await decodeFrames(urls));
+};
 // development: the webcam clip through the tracker (calibrated on its first second): each target's
 // range (5th–95th percentile) and how much antagonist pairs are on together
 (window as unknown as { runClip: unknown }).runClip = async (urls: string[], fit: object = {}) => {

@@ -253,12 +253,41 @@ export class Tracker {
    */
   async trackImage(source: ImageBitmapSource, frameTimeMs?: number): Promise<TrackFrame> {
     await this.warmUp();
+    return this.applied(await this.post(await createImageBitmap(source)), frameTimeMs);
+  }
+
+  /**
+   * Tracks a sequence of images as fast as the tracker can (a decoded clip, benchmarks): the next
+   * `ahead` frames (default 1) are queued in the worker while one is fitted here, so the worker
+   * never waits for the fit. Results come in order, each applied as `trackImage` would;
+   * `frameTimesMs[i]` is frame i's capture time (default: when it is sent).
+   *
+   * @example
+   * const frames = await tracker.trackSequence(bitmaps, bitmaps.map((_, i) => (i * 1000) / 30));
+   */
+  async trackSequence(sources: ImageBitmapSource[], frameTimesMs?: number[], ahead = 1): Promise<TrackFrame[]> {
+    await this.warmUp();
+    const queue: Promise<WorkerResult | null>[] = [];
+    const out: TrackFrame[] = [];
+    for (const source of sources) {
+      // bitmaps made one after another, so the worker gets the frames in order
+      queue.push(this.post(await createImageBitmap(source)));
+      if (queue.length > ahead) out.push(this.applied(await queue.shift()!, frameTimesMs?.[out.length]));
+    }
+    while (queue.length) out.push(this.applied(await queue.shift()!, frameTimesMs?.[out.length]));
+    return out;
+  }
+
+  /** Sends one frame to the worker; resolves with its result (null: the worker failed on it). */
+  private post(bitmap: ImageBitmap): Promise<WorkerResult | null> {
     const id = this.nextId++, time = performance.now();
-    const bitmap = await createImageBitmap(source);
-    const d = await new Promise<WorkerResult | null>((resolve) => {
+    return new Promise((resolve) => {
       this.pending.set(id, resolve as (d: unknown) => void);
       this.worker!.postMessage({ type: 'frame', id, bitmap, time }, [bitmap]);
     });
+  }
+
+  private applied(d: WorkerResult | null, frameTimeMs?: number): TrackFrame {
     if (!d) throw new Error('the tracker could not process the frame');
     return this.result(d, frameTimeMs);
   }
