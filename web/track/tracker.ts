@@ -116,7 +116,7 @@ export class Tracker {
   private calibrated: ((n: number) => void) | null = null;
   private rest: Float32Array | null = null;
   private capture: { ks: number[]; learn: ExpressionLearning; until: number; durationMs: number; frames: Float32Array[]; done: (r: { frames: number; learnt: string[]; weak: string[] }) => void } | null = null;
-  /** Per personal target (fitted with the face's own captured shape): that shape's share of the rig's own motion (projection; 1 = as much). */
+  /** Per personal target (fitted with the face's own captured shape, or the rig's scaled to it): the capture's share of the rig's own motion (projection; 1 = as much). */
   readonly shapeGains = new Map<string, number>();
   private cols: Int32Array = new Int32Array(0);
   private out = new Float32Array(0);
