@@ -31,6 +31,13 @@ fn observe(neutral: &[f32], basis: &[f32], w: &[f64], rr: &[f64; 9], s: f64, t: 
     }).collect()
 }
 
+/// A fitter on a synthetic face: every landmark weighted 1, the first `n_pose` landmarks the rigid
+/// basis (weight 1 each), every target bounded to 0–1.
+fn plain_fitter(neutral: &[f32], basis: &[f32], n_lm: usize, n_t: usize, n_pose: u32, opt: FitOptions) -> LandmarkFitter {
+    let ids: Vec<u32> = (0..n_pose).collect();
+    LandmarkFitter::new(neutral, basis, n_t, &vec![1.0; n_lm], &ids, &vec![1.0; n_pose as usize], &vec![0.0; n_t], &vec![1.0; n_t], opt)
+}
+
 #[test]
 fn similarity_procrustes_recovers_random_transforms() {
     let mut r = Rng::new(21);
@@ -62,9 +69,8 @@ fn landmark_fit_recovers_weights_and_pose_of_a_synthetic_face() {
     let mut r = Rng::new(22);
     let (n_lm, n_t) = (120, 10);
     let (neutral, basis) = synthetic_face(&mut r, n_lm, n_t, 0.3);
-    let ids: Vec<u32> = (0..30).collect();
     let opt = FitOptions { l2: 1e-6, l1: 0.0, temporal: 0.0, alternations: 6, depth_weight: 1.0, pose_depth: 1.0 };
-    let mut fit = LandmarkFitter::new(&neutral, &basis, n_t, &vec![1.0; n_lm], &ids, &vec![1.0; 30], &vec![0.0; n_t], &vec![1.0; n_t], opt);
+    let mut fit = plain_fitter(&neutral, &basis, n_lm, n_t, 30, opt);
     let w_true: Vec<f64> = (0..n_t).map(|k| if k % 3 == 0 { 0.0 } else { r.range(0.1, 0.9) }).collect();
     let (rr, s, t) = (rot(&mut r), 30.0, [100.0, 50.0, 10.0]);
     let obs = observe(&neutral, &basis, &w_true, &rr, s, t, || 0.0);
@@ -99,7 +105,7 @@ fn per_row_weights_let_a_landmark_count_in_x_y_only() {
     let mut rows = vec![1.0f32; n_lm * 3];
     rows[(n_lm - 1) * 3 + 2] = 0.0;
     let mut per_row = LandmarkFitter::new(&neutral, &basis, n_t, &rows, &ids, &vec![1.0; 20], &vec![0.0; n_t], &vec![1.0; n_t], opt);
-    let mut per_landmark = LandmarkFitter::new(&neutral, &basis, n_t, &vec![1.0; n_lm], &ids, &vec![1.0; 20], &vec![0.0; n_t], &vec![1.0; n_t], opt);
+    let mut per_landmark = plain_fitter(&neutral, &basis, n_lm, n_t, 20, opt);
     for _ in 0..4 {
         per_row.fit(&obs);
         per_landmark.fit(&obs);
@@ -116,7 +122,6 @@ fn depth_is_discounted_along_the_cameras_view_axis_whatever_the_heads_turn() {
     let mut r = Rng::new(9);
     let (n_lm, n_t) = (120, 8);
     let (neutral, basis) = synthetic_face(&mut r, n_lm, n_t, 0.4);
-    let ids: Vec<u32> = (0..40).collect();
     let w_true: Vec<f64> = (0..n_t).map(|k| if k % 3 == 0 { 0.0 } else { r.range(0.1, 0.9) }).collect();
     let (c, s_) = (50f64.to_radians().cos(), 50f64.to_radians().sin());
     let rr = [c, 0.0, s_, 0.0, 1.0, 0.0, -s_, 0.0, c];
@@ -124,7 +129,7 @@ fn depth_is_discounted_along_the_cameras_view_axis_whatever_the_heads_turn() {
     let obs = observe(&neutral, &basis, &w_true, &rr, s, t, || 40.0 * r.normal());
     let run = |depth_weight: f64, pose_depth: f64| {
         let opt = FitOptions { l2: 1e-8, l1: 0.0, temporal: 0.0, alternations: 6, depth_weight, pose_depth };
-        let mut fit = LandmarkFitter::new(&neutral, &basis, n_t, &vec![1.0; n_lm], &ids, &vec![1.0; 40], &vec![0.0; n_t], &vec![1.0; n_t], opt);
+        let mut fit = plain_fitter(&neutral, &basis, n_lm, n_t, 40, opt);
         for _ in 0..40 {
             fit.fit(&obs);
         }
@@ -144,9 +149,8 @@ fn a_personal_target_shape_replaces_the_rigs_and_can_be_undone() {
     let mut r = Rng::new(13);
     let (n_lm, n_t) = (80, 5);
     let (neutral, basis) = synthetic_face(&mut r, n_lm, n_t, 0.5);
-    let ids: Vec<u32> = (0..30).collect();
     let opt = FitOptions { l2: 1e-8, l1: 0.0, temporal: 0.0, alternations: 6, depth_weight: 0.25, pose_depth: 1.0 };
-    let mut fit = LandmarkFitter::new(&neutral, &basis, n_t, &vec![1.0; n_lm], &ids, &vec![1.0; 30], &vec![0.0; n_t], &vec![1.0; n_t], opt);
+    let mut fit = plain_fitter(&neutral, &basis, n_lm, n_t, 30, opt);
     let k = 2;
     let own: Vec<f32> = (0..n_lm * 3).map(|i| 0.5 * basis[k * n_lm * 3 + i]).collect();
     let obs: Vec<f32> = (0..n_lm * 3).map(|i| neutral[i] + own[i]).collect();
@@ -175,9 +179,8 @@ fn per_target_sparsity_shrinks_only_the_targets_it_is_set_for() {
     let mut r = Rng::new(31);
     let (n_lm, n_t) = (80, 4);
     let (neutral, basis) = synthetic_face(&mut r, n_lm, n_t, 0.5);
-    let ids: Vec<u32> = (0..30).collect();
     let opt = FitOptions { l2: 1e-8, l1: 0.0, temporal: 0.0, alternations: 6, depth_weight: 1.0, pose_depth: 1.0 };
-    let mut fit = LandmarkFitter::new(&neutral, &basis, n_t, &vec![1.0; n_lm], &ids, &vec![1.0; 30], &vec![0.0; n_t], &vec![1.0; n_t], opt);
+    let mut fit = plain_fitter(&neutral, &basis, n_lm, n_t, 30, opt);
     let w_true = [0.5, 0.0, 0.5, 0.0];
     let obs = observe(&neutral, &basis, &w_true, &rot(&mut r), 1.0, [0.0; 3], || 0.0);
     let settle = |fit: &mut LandmarkFitter| { for _ in 0..4 { fit.fit(&obs); } fit.w.clone() };

@@ -9,5 +9,4 @@ console.log(process.argv[2] ?? '{}', `frames=${r.frames} summed=${r.summed.toFix
 console.log('  range', f(r.range));
 console.log('  coactive', f(r.coactive));
 console.log('  blink follows lid gap', `left=${r.blinkFollows.left.toFixed(2)} right=${r.blinkFollows.right.toFixed(2)}`);
-if (process.env.OUT) (await import('node:fs')).writeFileSync(process.env.OUT, JSON.stringify({ open: r.open, blinks: r.blinks }));
 await close();

@@ -150,13 +150,13 @@ export class Tracker {
     const l1 = options.l1 ?? TRACK_L1;
     this.fit = new FaceFit(basis, {
       ...options,
-      l1,
       poseDepth: options.poseDepth ?? 0.25,
       landmarkWeights: this.rowWeights,
       poseIds: Uint32Array.from(procrustes.map((p) => p.id)),
       poseWeights: Float32Array.from(procrustes.map((p) => p.weight)),
     });
-    // gaze keeps the light default: the irises are a clean signal of their own
+    // every target's L1 (this replaces FaceFit's uniform one); gaze keeps the light default: the
+    // irises are a clean signal of their own
     this.fit.setL1(Float32Array.from(basis.names, (n) => (/^eyeLook/.test(n) ? FaceFit.DEFAULT_L1 : l1)));
     this.video.muted = true;
     this.video.playsInline = true;
