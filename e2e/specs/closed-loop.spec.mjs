@@ -22,6 +22,13 @@ test('the tracker recovers head pose and weights from rendered frames of a photo
   assert.ok(r['quality.mae_mean'] < 0.3, `mean MAE ${r['quality.mae_mean']}`);
   // gaze: the rig's own eyes turning, read from the irises
   assert.ok(r['quality.gaze_mae'] < 0.2, `gaze MAE ${r['quality.gaze_mae']}`);
+  // eye widening, which MediaPipe's own head reads at ≤ 0.05, comes back (seen 0.22–0.68 per eye)
+  const wide = (r['quality.fault_slope_eyeWideLeft'] + r['quality.fault_slope_eyeWideRight']) / 2;
+  assert.ok(wide > 0.1, `eyeWide slope ${wide}`);
+  // one eye closing at a time: the right eye may read smaller, but not by half (seen 0.74)
+  assert.ok(r['quality.blink_right_vs_left'] > 0.5 && r['quality.blink_right_vs_left'] < 2, `right/left ${r['quality.blink_right_vs_left']}`);
+  // where the error is: with the true x, y (and the network's depth) it falls to a fraction (seen 0.04 vs 0.17)
+  assert.ok(r['quality.network_depth_mae_mean'] < 0.5 * r['quality.mae_mean'], `true x, y: ${r['quality.network_depth_mae_mean']} vs ${r['quality.mae_mean']}`);
 });
 
 test('after the guided expression calibration (eyes closed, mouth wide open, a smile, raised brows) those targets read better', async () => {

@@ -10,6 +10,7 @@ const r = await page.evaluate(([u, o]) => window.runClosedLoop(u, o), [url, opt]
 const f = (o) => Object.entries(o).map(([k, v]) => `${k}=${v.toFixed(3)}`).join(' ');
 console.log(JSON.stringify(opt), `mean=${r.maeMean.toFixed(3)} head=${r.headDeg.toFixed(2)} tracked=${r.tracked}/${r.frames}`);
 console.log('  mae', f(r.mae));
+console.log('  slope', f(r.slope));
 console.log(`  frontal=${r.maeFrontal.toFixed(3)} side=${r.maeSide.toFixed(3)} jitter=${r.jitter.toFixed(4)} jitterHead=${r.jitterHeadDeg.toFixed(3)} spurious=${r.spurious.toFixed(3)}`);
 console.log('  px ', f(r.landmarkPx));
 r.snapshots?.forEach((sn, i) => { writeFileSync(`/tmp/snap${i}.png`, Buffer.from(sn.png.split(',')[1], 'base64')); console.log(`  /tmp/snap${i}.png`, f(sn.got)); });

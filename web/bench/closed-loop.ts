@@ -18,6 +18,9 @@ import * as L from '../rig/default-face/landmarks';
 /** Gaze targets, measured with `gaze: true` (the rig's own eyeballs, turning). */
 export const GAZE_TARGETS = ['eyeLookInLeft', 'eyeLookOutLeft', 'eyeLookUpLeft', 'eyeLookDownLeft', 'eyeLookInRight', 'eyeLookOutRight', 'eyeLookUpRight', 'eyeLookDownRight'] as const;
 
+/** Targets MediaPipe's own blendshape head barely reads (cheekPuff ≈ 0, eyeWide and noseSneer ≤ 0.05): measured with `targets`. */
+export const FAULT_TARGETS = ['eyeWideLeft', 'eyeWideRight', 'noseSneerLeft', 'noseSneerRight', 'cheekPuff'] as const;
+
 export const QUALITY_TARGETS = ['jawOpen', 'eyeBlinkLeft', 'eyeBlinkRight', 'mouthSmileLeft', 'mouthSmileRight', 'browInnerUp', 'mouthPucker', 'cheekPuff'] as const;
 
 export interface ClosedLoopOptions {
@@ -52,8 +55,12 @@ export interface ClosedLoopOptions {
    */
   allTargets?: boolean;
   activeP?: number;
+  /** These targets move instead of QUALITY_TARGETS (each key pose switches one on with probability `activeP`, default 0.5). */
+  targets?: string[];
   /** Diagnostics: fit the rendered landmark vertices themselves (projected), not the network's… */
   oracle?: boolean;
+  /** Diagnostics: the network's x, y with the true depth ('xy'), the true x, y with the network's depth ('z'), or the network alone ('net'), each frame detected afresh. */
+  hybrid?: 'xy' | 'z' | 'net';
   /**
    * After the neutral calibration, the face makes each of these expressions (true: the studio's
    * GUIDED_EXPRESSIONS, each learnt its way; groups given here learn shapes) (the group's targets
@@ -73,6 +80,8 @@ export interface ClosedLoopOptions {
 export interface ClosedLoopResult {
   mae: Record<string, number>;
   maeMean: number;
+  /** Per measured target: the slope of the fitted weight on the true one over all frames (1: it reports the whole motion; 0: none of it). */
+  slope: Record<string, number>;
   headDeg: number;
   tracked: number;
   frames: number;
@@ -80,7 +89,8 @@ export interface ClosedLoopResult {
   landmarkPx: Record<string, number>;
   /** Per frame: true and fitted weights of the measured targets, and every fitted weight in the basis order (diagnostics). */
   trace: { truth: number[]; got: number[]; all: number[]; delta?: string; yaw: number; headErr: number[]; pose: number[] }[];
-  snapshots?: { got: Record<string, number>; png: string }[];
+  /** With `deltas`, each snapshot also carries what the fit explained (`delta`), the network's landmarks (`lm`) and the true ones (`truth`), base64 float32. */
+  snapshots?: { got: Record<string, number>; png: string; delta?: string; lm?: string; truth?: string }[];
   /** With `deltas`: the tracking basis (base64 float32, per target 3 per landmark), its row weights and names. */
   rig?: { basis: string; rowWeights: string; names: string[] };
   /** Mean error of frames with |yaw| ≤ 15° and > 15°. */
@@ -123,8 +133,10 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const face = FaceRender.fromGltf(gltf, img, found.landmarks, img.width, img.height, { size: [W, H], eyes: opt.gaze ? 'rig' : 'photo', ...opt.render });
   const canvas = face.canvas;
   const names = face.names;
-  const targets: readonly string[] = opt.gaze ? GAZE_TARGETS : opt.allTargets ? names.filter((n) => !/^eyeLook|^tongueOut$/.test(n)) : QUALITY_TARGETS;
-  const activeP = opt.allTargets ? opt.activeP ?? 0.12 : 0.5;
+  const targets: readonly string[] = opt.gaze ? GAZE_TARGETS : opt.allTargets ? names.filter((n) => !/^eyeLook|^tongueOut$/.test(n)) : opt.targets ?? QUALITY_TARGETS;
+  const missing = targets.filter((n) => !names.includes(n));
+  if (missing.length) throw new Error(`the built-in face has no target ${missing.join(', ')}`);
+  const activeP = opt.activeP ?? (opt.allTargets ? 0.12 : 0.5);
   const measured = new Set(targets);
   const idx = targets.map((n) => names.indexOf(n));
   const w = new Float32Array(names.length);
@@ -144,6 +156,14 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     face.render(weights, yaw, pitch, roll);
     face.project(truthLm);
     clock += 1000 / 30;
+    if (opt.hybrid) {
+      const p = await tracker.landmarksOf(canvas);
+      if (!p.found || !p.landmarks) return { found: false };
+      const m = truthLm.slice();
+      for (let i = 0; i < 468; i++) for (let a = 0; a < 3; a++) if ((a < 2) === (opt.hybrid === 'xy')) m[i * 3 + a] = p.landmarks[i * 3 + a];
+      tracker.fitLandmarks(opt.hybrid === 'net' ? p.landmarks : m, W, H, clock);
+      return { found: true, landmarks: p.landmarks };
+    }
     if (opt.oracle) {
       if (opt.noisePx) for (let i = 0; i < truthLm.length; i++) truthLm[i] += opt.noisePx * gauss();
       tracker.fitLandmarks(truthLm, W, H, clock);
@@ -207,7 +227,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
         got.push(['imageGain', num / den]);
       }
       if (!neutralNet && r.landmarks) { neutralNet = r.landmarks.slice(); neutralTrue = truthLm.slice(); }
-      snaps.push({ got: Object.fromEntries(got), png: c2.toDataURL() });
+      snaps.push({ got: Object.fromEntries(got), png: c2.toDataURL(), delta: opt.deltas ? b64(tracker.residualDelta()) : undefined, lm: opt.deltas && r.landmarks ? b64(r.landmarks.slice()) : undefined, truth: opt.deltas ? b64(truthLm.slice()) : undefined });
       w.fill(0);
       for (let f = 0; f < 4; f++) await render(w, 0, 0, 0);
     }
@@ -255,6 +275,11 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   }
   const mean = (v: number[]) => (v.length ? v.reduce((s, x) => s + x, 0) / v.length : NaN);
   const mae = Object.fromEntries(targets.map((n, k) => [n, mean(err[k])]));
+  const slope = Object.fromEntries(targets.map((n, k) => {
+    const x = trace.map((t) => t.truth[k]), y = trace.map((t) => t.got[k]), mx = mean(x), my = mean(y);
+    const sxx = x.reduce((a, v) => a + (v - mx) ** 2, 0);
+    return [n, sxx > 0 ? x.reduce((a, v, i) => a + (v - mx) * (y[i] - my), 0) / sxx : NaN];
+  }));
   // away from frontal: the mean error of the frames turned more than 15°, and of the others
   const side = (far: boolean) => mean(trace.filter((t) => Math.abs(t.yaw) > 15 === far).flatMap((t) => t.truth.map((x, k) => Math.abs(t.got[k] - x))));
   // jitter: the last key pose held still for a second; how much do weights and head move?
@@ -278,5 +303,5 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   tracker.dispose();
   const rig = opt.deltas ? { basis: b64(tracker.basis.basis), rowWeights: b64(tracker.rowWeights), names: tracker.basis.names } : undefined;
   const landmarkPx = Object.fromEntries(Object.entries(lmErr).map(([k, e]) => [k, mean(e)]));
-  return { rig, mae, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead), spurious: mean(spurious) };
+  return { rig, mae, slope, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead), spurious: mean(spurious) };
 }

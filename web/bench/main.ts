@@ -25,7 +25,7 @@ const results: Line[] = [];
 // the closed-loop quality harness needs a photo the bench page cannot fetch (test data is outside
 // public/): the runner passes it in
 (window as unknown as { runQuality: (url: string, frames: number, fit?: object) => Promise<Line[]> }).runQuality = async (url: string, frames: number, fit?: object) => {
-  const { runClosedLoop } = await import('./closed-loop');
+  const { runClosedLoop, FAULT_TARGETS } = await import('./closed-loop');
   await initCore();
   const r = await runClosedLoop(url, { frames, fit });
   const g = await runClosedLoop(url, { frames, fit, gaze: true });
@@ -34,6 +34,17 @@ const results: Line[] = [];
   const on = await runClosedLoop(url, { frames, fit, oracle: true, noisePx: 1 });
   // after the guided expression calibration too (eyes closed, mouth wide open: the face's own shapes)
   const p = await runClosedLoop(url, { frames, fit, expressions: true });
+  // MediaPipe's known faults (issue: cheekPuff ≈ 0, eyeWide and noseSneer ≤ 0.05): how much of
+  // those targets' motion comes back
+  const x = await runClosedLoop(url, { frames, fit, targets: [...FAULT_TARGETS] });
+  // where the error comes from: the network's x, y with the true depth, and the true x, y with the network's depth
+  const hxy = await runClosedLoop(url, { frames, fit, hybrid: 'xy' });
+  const hz = await runClosedLoop(url, { frames, fit, hybrid: 'z' });
+  // one eye at a time, each at the same levels and head turns: does the right eye read smaller?
+  const probes: { weights: Record<string, number>; yaw: number }[] = [];
+  for (const v of [0.25, 0.5, 0.75, 1]) for (const yaw of [-20, 0, 20]) for (const n of ['eyeBlinkLeft', 'eyeBlinkRight']) probes.push({ weights: { [n]: v }, yaw });
+  const eyes = (await runClosedLoop(url, { frames: 0, jitterFrames: 0, fit, snapshots: probes, snapshotTop: 60 })).snapshots!;
+  const read = (n: string) => eyes.reduce((t, sn, i) => t + (n in probes[i].weights ? sn.got[n] ?? 0 : 0), 0);
   return [
     ...Object.entries(r.mae).map(([k, v]) => [`quality.mae_${k}`, v, 'weight'] as Line),
     ['quality.mae_mean', r.maeMean, 'weight'],
@@ -51,6 +62,11 @@ const results: Line[] = [];
     ...Object.entries(p.mae).map(([k, v]) => [`quality.personal_mae_${k}`, v, 'weight (after Calibrate expressions)'] as Line),
     ['quality.personal_mae_mean', p.maeMean, 'weight (after Calibrate expressions)'],
     ['quality.personal_head_deg', p.headDeg, 'degrees (after Calibrate expressions)'],
+    ...Object.entries(r.slope).map(([k, v]) => [`quality.slope_${k}`, v, 'fitted per true weight'] as Line),
+    ...Object.entries(x.slope).map(([k, v]) => [`quality.fault_slope_${k}`, v, 'fitted per true weight (MediaPipe\'s own head reads these ≤ 0.05)'] as Line),
+    ['quality.blink_right_vs_left', read('eyeBlinkRight') / read('eyeBlinkLeft'), 'ratio (one eye closing at a time, 0.25–1, head 0 and ±20°; 1: the eyes read alike)'],
+    ['quality.network_xy_mae_mean', hxy.maeMean, 'weight (the network\'s x, y, true depth)'],
+    ['quality.network_depth_mae_mean', hz.maeMean, 'weight (true x, y, the network\'s depth)'],
     ['quality.gaze_mae', g.maeMean, 'weight (eyeLook*, the rig\'s eyes turning, head ±30°)'],
     ['quality.gaze_head_deg', g.headDeg, 'degrees'],
   ];
