@@ -120,28 +120,28 @@ test('Calibrate neutral takes the resting face as the zero: the readout says so,
 
 test("Calibrate expressions: guided by messages; the clip's face never closes its eyes for long, so the rig's eye shapes stay and the studio says so", async () => {
   // the clip's face blinks and talks but never closes its eyes for seconds; whether its talking
-  // opens the mouth, or shows a smile or raised brows, enough while asked depends on where the
-  // looping clip is, so those may go either way, but the message must say which. The button
+  // opens the mouth enough while asked depends on where the looping clip is, so that may go
+  // either way, but the message must say which. The button
   // waits for the neutral calibration (done above)
   await s.page.waitForFunction(() => /Calibrate expressions/.test(document.querySelector('#camera-readout').textContent));
   assert.equal(await s.page.locator('#camera-expressions').isDisabled(), false);
   assert.deepEqual(await s.page.evaluate(() => window.blendface.trackerPersonal()), []);
   await s.page.click('#camera-expressions');
   // each step in turn, each with its own prompt
-  for (const prompt of [/Close your eyes/, /open your mouth/i, /smile/i, /raise your eyebrows/i]) {
+  for (const prompt of [/Close your eyes/, /open your mouth/i]) {
     await s.page.waitForFunction((p) => new RegExp(p, 'i').test(window.blendface.message()), prompt.source, { timeout: 6_000 });
   }
   await s.page.waitForFunction(() => /Too little movement for|calibrated:/.test(window.blendface.message()), null, { timeout: 6_000 });
   const msg = await s.page.evaluate(() => window.blendface.message());
   console.log(msg);
-  // by step: "Too little movement for: eyes closed; smile. Learnt: mouth open; raised brows (browInnerUp). Press…"
+  // by step: "Too little movement for: eyes closed. Learnt: mouth open. Press…"
   const list = (re) => (re.exec(msg)?.[1] ?? '').split('; ').filter(Boolean);
   const refused = list(/Too little movement for: ([^.]*)\./), learnt = list(/Learnt: ([^.]*)\./);
   assert.ok(refused.includes('eyes closed'), msg);
   const personal = await s.page.evaluate(() => window.blendface.trackerPersonal());
   assert.ok(!personal.includes('eyeBlinkLeft') && !personal.includes('eyeBlinkRight'), `learnt ${personal}`);
   // every other step: its targets learnt exactly as the message says
-  for (const [label, targets] of [['mouth open', ['jawOpen']], ['smile', ['mouthSmileLeft', 'mouthSmileRight']], ['raised brows', ['browInnerUp', 'browOuterUpLeft', 'browOuterUpRight']]]) {
+  for (const [label, targets] of [['mouth open', ['jawOpen']]]) {
     const said = learnt.find((l) => l === label || l.startsWith(`${label} (`));
     const named = said === label ? targets : said ? said.slice(label.length + 2, -1).split(', ') : [];
     for (const n of targets) assert.equal(personal.includes(n), named.includes(n), `${n}: ${msg} / learnt ${personal}`);

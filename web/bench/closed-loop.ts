@@ -42,7 +42,7 @@ export interface ClosedLoopOptions {
   /** The landmark network (default the tracker's: attention). */
   model?: 'attention' | 'mesh';
   /** Fit terms to try (defaults: the tracker's own). */
-  fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number; depthWeight?: number; poseDepth?: number };
+  fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number; depthWeight?: number; poseDepth?: number; networkResponse?: null };
   /**
    * Gaze instead: the rendered face shows the rig's eyeballs, which look around (both eyes
    * together, up to `gazeMax`, default 0.8) while the head turns; errors are of GAZE_TARGETS.
@@ -78,6 +78,8 @@ export interface ClosedLoopOptions {
 }
 
 export interface ClosedLoopResult {
+  /** The targets that moved (the order of each trace frame's truth and got). */
+  targets: string[];
   mae: Record<string, number>;
   maeMean: number;
   /** Per measured target: the slope of the fitted weight on the true one over all frames (1: it reports the whole motion; 0: none of it). */
@@ -122,7 +124,9 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const base = `${import.meta.env.BASE_URL}generated/`;
   // one copy of the built-in rig: the tracker copies its basis out before the render takes it over
   const { gltf } = await loadGltfUrl(`${base}canonical-face.glb`);
-  const { tracker, pose: trackPose } = await benchTracker({ ...opt.fit, model: opt.model }, gltf);
+  // the true landmarks (oracle, or the true x, y) are fitted with the rig's own shapes: the network's response is the network's
+  const truthXY = opt.oracle || opt.hybrid === 'z';
+  const { tracker, pose: trackPose } = await benchTracker({ ...(truthXY ? { networkResponse: null } : {}), ...opt.fit, model: opt.model }, gltf);
 
   // the rendered face: the built-in rig skinned with the photo (its landmarks become the UVs)
   const img = new Image();
@@ -303,5 +307,5 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   tracker.dispose();
   const rig = opt.deltas ? { basis: b64(tracker.basis.basis), rowWeights: b64(tracker.rowWeights), names: tracker.basis.names } : undefined;
   const landmarkPx = Object.fromEntries(Object.entries(lmErr).map(([k, e]) => [k, mean(e)]));
-  return { rig, mae, slope, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead), spurious: mean(spurious) };
+  return { targets: [...targets], rig, mae, slope, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead), spurious: mean(spurious) };
 }

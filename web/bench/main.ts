@@ -71,6 +71,12 @@ const results: Line[] = [];
     ['quality.gaze_head_deg', g.headDeg, 'degrees'],
   ];
 };
+(window as unknown as { learnResponse: unknown }).learnResponse = async (urls: string[], opt: object) => {
+  const { learnResponse } = await import('./learn-response');
+  await initCore();
+  const r = await learnResponse(urls, opt);
+  return { gains: Array.from(r.gains), frames: r.frames };
+};
 (window as unknown as { runClosedLoop: unknown }).runClosedLoop = async (url: string, opt: object) => {
   const { runClosedLoop } = await import('./closed-loop');
   await initCore();

@@ -13,6 +13,7 @@ import { FaceFit, type FaceFitBasis } from '../core';
 import type { Pose } from '../state/pose';
 import { mapColumns } from '../record/take';
 import { FIT_LANDMARKS, IRIS_CENTRES, landmarkWeights, withoutGaze } from './face-basis';
+import { NETWORK_RESPONSE, withNetworkResponse } from './network-response';
 import { OneEuro } from './one-euro';
 import { personalShapes, scaledShapes } from './personal-shape';
 import type { Roi } from './roi';
@@ -46,25 +47,25 @@ export const MIN_SHAPE_GAIN = 0.25;
 /**
  * How a guided expression is learnt: 'shape', the face's own captured motion replaces the rig's
  * shape (the blinks, the jaw: the network reports them in a shape of its own); 'gain', the rig's
- * shape is kept and scaled by how strongly the face showed it (the smile and the brows: the
- * network reads them in the rig's direction, but weakly, and their captured motion also fires on
- * other mouth motion: a captured smile read 0.33 with no smile).
+ * shape is kept and scaled by how strongly the face showed it (for expressions the network reads
+ * in the rig's direction but not at the strength the tracking shapes expect; a captured smile
+ * shape also fired on other mouth motion, reading 0.33 with no smile).
  */
 export type ExpressionLearning = 'shape' | 'gain';
 
 /**
  * The guided expression calibration (`Tracker.calibrateExpression`, one step each): what the studio
- * asks for, which targets learn from it, and how. On the closed loop (seed 7; seeds 3 and 11 in
- * brackets) eyes and jaw take the mean weight error from 0.170 to 0.156; the smile and brows
- * steps, to 0.147 (0.128, 0.144, from 0.132 and 0.149). Pucker and cheek puff are not asked
- * for: the network shows them at 0.08–0.22 of the rig's motion, and scaling up that little made
- * them worse.
+ * asks for, which targets learn from it, and how. The eyes and the jaw learn the face's own
+ * captured shapes. The smile and the brows are no longer asked for: with the network's response
+ * (network-response.ts) the strength they measured is already in the tracking shapes (gains on
+ * the closed loop's face 0.73–1.15 with it, 0.50–0.70 without), and learning it from one held
+ * expression made the mean weight error worse (0.147 → 0.155); with these two steps it is 0.147
+ * (seeds 3 and 11: 0.141, 0.147; without calibration 0.147, 0.141, 0.142). Pucker and cheek puff
+ * are not asked for either: scaling up the little the network shows of them made them worse.
  */
 export const GUIDED_EXPRESSIONS: readonly { label: string; prompt: string; targets: string[]; learn: ExpressionLearning }[] = [
   { label: 'eyes closed', prompt: 'Close your eyes for a moment (about two seconds), then open them…', targets: ['eyeBlinkLeft', 'eyeBlinkRight'], learn: 'shape' },
   { label: 'mouth open', prompt: 'Now open your mouth as wide as you comfortably can, and hold it…', targets: ['jawOpen'], learn: 'shape' },
-  { label: 'smile', prompt: 'Now smile as broadly as you can, and hold it…', targets: ['mouthSmileLeft', 'mouthSmileRight'], learn: 'gain' },
-  { label: 'raised brows', prompt: 'Now raise your eyebrows as high as you can, and hold them…', targets: ['browInnerUp', 'browOuterUpLeft', 'browOuterUpRight'], learn: 'gain' },
 ];
 
 /**
@@ -98,6 +99,11 @@ export interface TrackerOptions {
    * falls from 3.1° to 2.4° at an unchanged weight error).
    */
   poseDepth?: number;
+  /**
+   * Gains per landmark for how much of its motion the landmark network reports (see
+   * network-response.ts; default the ones learnt for `model`; null: the rig's shapes as they are).
+   */
+  networkResponse?: ArrayLike<number> | null;
 }
 
 interface WorkerResult { type: string; id: number; found: boolean; presence: number; landmarks: Float32Array | null; width: number; height: number; time: number; timings: { stepMs: number; inferMs?: number }; message?: string }
@@ -145,6 +151,8 @@ export class Tracker {
     this.model = options.model ?? 'attention';
     const iris = this.model === 'attention';
     if (!iris) basis = withoutGaze(basis);
+    const response = options.networkResponse === undefined ? NETWORK_RESPONSE[this.model] : options.networkResponse;
+    if (response) basis = withNetworkResponse(basis, response);
     this.basis = basis;
     this.rowWeights = landmarkWeights(options.contourWeight, { iris, depth: options.depthWeight });
     const l1 = options.l1 ?? TRACK_L1;

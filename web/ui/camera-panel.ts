@@ -114,7 +114,7 @@ export class CameraPanel {
       : 'No face in view — look at the camera. The rig holds its last pose.';
     this.exprBtn.disabled = !f.calibrated;
     const tip = !f.found || f.capturing ? '' : !f.calibrated ? 'Not calibrated: relax your face, look at the camera and press Calibrate neutral.'
-      : f.personal === 0 ? 'Tip: Calibrate expressions, so your blinks close the rig\'s eyes and your jaw, smile and brows move it fully.' : '';
+      : f.personal === 0 ? 'Tip: Calibrate expressions, so your blinks close the rig\'s eyes and your jaw opens it fully.' : '';
     if (tip) {
       const hint = document.createElement('div');
       hint.className = 'camera-hint';
