@@ -39,8 +39,9 @@ export interface TrackFrame {
 export class CameraError extends Error {}
 
 /**
- * The least share of the rig's own motion a captured expression must show to be used (the network
- * reports 0.4–0.8 of a rendered blink or jaw opening; a face that did not do as asked, 0.05–0.16).
+ * The least share of the tracking shape's motion a captured expression must show to be used (a
+ * rendered blink or jaw opening shows 0.9–1.1 of it, the shapes being the network's response; the
+ * webcam clip's face, which never closes its eyes for long, far less while asked to).
  */
 export const MIN_SHAPE_GAIN = 0.25;
 
@@ -59,8 +60,8 @@ export type ExpressionLearning = 'shape' | 'gain';
  * captured shapes. The smile and the brows are no longer asked for: with the network's response
  * (network-response.ts) the strength they measured is already in the tracking shapes (gains on
  * the closed loop's face 0.73–1.15 with it, 0.50–0.70 without), and learning it from one held
- * expression made the mean weight error worse (0.147 → 0.155); with these two steps it is 0.147
- * (seeds 3 and 11: 0.141, 0.147; without calibration 0.147, 0.141, 0.142). Pucker and cheek puff
+ * expression made the mean weight error worse (0.147 → 0.155); with these two steps it is 0.144
+ * (without calibration 0.145; the jaw 0.068 → 0.060, the blinks 0.110 → 0.116). Pucker and cheek puff
  * are not asked for either: scaling up the little the network shows of them made them worse.
  */
 export const GUIDED_EXPRESSIONS: readonly { label: string; prompt: string; targets: string[]; learn: ExpressionLearning }[] = [
