@@ -118,9 +118,10 @@ test('Calibrate neutral takes the resting face as the zero: the readout says so,
   await s.page.waitForFunction(() => !/Not calibrated/.test(document.querySelector('#camera-readout').textContent));
 });
 
-test("Calibrate expressions: guided by messages; the clip's face never closes its eyes for long, so the rig's eye shapes stay and the studio says so", async () => {
-  // the clip's face blinks and talks but never closes its eyes for seconds; whether its talking
-  // opens the mouth enough while asked depends on where the looping clip is, so that may go
+test("Calibrate expressions: guided by messages, and each step's outcome is what the message says", async () => {
+  // the clip's face blinks and talks but never closes its eyes for seconds or opens its mouth
+  // wide; whether a real blink or a word falls in a step's window depends on where the looping
+  // clip is (seen: eyes refused and mouth learnt, and the other way round), so each step may go
   // either way, but the message must say which. The button
   // waits for the neutral calibration (done above)
   await s.page.waitForFunction(() => /Calibrate expressions/.test(document.querySelector('#camera-readout').textContent));
@@ -136,13 +137,14 @@ test("Calibrate expressions: guided by messages; the clip's face never closes it
   console.log(msg);
   // by step: "Too little movement for: eyes closed. Learnt: mouth open. Press…"
   const list = (re) => (re.exec(msg)?.[1] ?? '').split('; ').filter(Boolean);
-  const refused = list(/Too little movement for: ([^.]*)\./), learnt = list(/Learnt: ([^.]*)\./);
-  assert.ok(refused.includes('eyes closed'), msg);
+  // (all learnt: "Expressions calibrated: eyes closed, mouth open. …")
+  const all = /Expressions calibrated: ([^.]*)\./.exec(msg);
+  const refused = list(/Too little movement for: ([^.]*)\./), learnt = all ? all[1].split(', ') : list(/Learnt: ([^.]*)\./);
   const personal = await s.page.evaluate(() => window.blendface.trackerPersonal());
-  assert.ok(!personal.includes('eyeBlinkLeft') && !personal.includes('eyeBlinkRight'), `learnt ${personal}`);
-  // every other step: its targets learnt exactly as the message says
-  for (const [label, targets] of [['mouth open', ['jawOpen']]]) {
+  // every step: its targets learnt exactly as the message says
+  for (const [label, targets] of [['eyes closed', ['eyeBlinkLeft', 'eyeBlinkRight']], ['mouth open', ['jawOpen']]]) {
     const said = learnt.find((l) => l === label || l.startsWith(`${label} (`));
+    assert.ok(said || refused.some((l) => l.startsWith(label)), `${label} not reported: ${msg}`);
     const named = said === label ? targets : said ? said.slice(label.length + 2, -1).split(', ') : [];
     for (const n of targets) assert.equal(personal.includes(n), named.includes(n), `${n}: ${msg} / learnt ${personal}`);
     assert.equal(refused.some((l) => l === label || l.startsWith(`${label} (`)), !targets.every((n) => personal.includes(n)), `${label}: ${msg}`);
