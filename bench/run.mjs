@@ -7,14 +7,14 @@ import { fileURLToPath } from 'node:url';
 import { mkdtempSync, readdirSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { chromium } from 'playwright-core';
-import { startPreview } from '../e2e/server.mjs';
+import { buildDist, startPreview } from '../e2e/server.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const DATA = process.env.BLENDFACE_DATA ?? join(root, '..', 'shared', 'data');
 const only = process.argv[2] ?? 'all';
 execFileSync('bash', ['tools/setup.sh'], { cwd: root, stdio: ['ignore', 'ignore', 'inherit'] });
 execFileSync(process.execPath, ['tools/build.mjs'], { cwd: root, stdio: ['ignore', 'ignore', 'inherit'] });
-execFileSync(process.execPath, [join(root, 'node_modules/vite/bin/vite.js'), 'build', '--config', 'vite.config.ts', '--logLevel', 'warn'], { cwd: root, stdio: 'inherit' });
+buildDist(root);
 
 if (only === 'all' || only === 'native') {
   const r = spawnSync('cargo', ['bench', '--quiet', '--manifest-path', 'wasm-core/Cargo.toml', '--bench', 'solve'], { cwd: root, encoding: 'utf8' });

@@ -11,6 +11,14 @@ export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..');
 export const DATA = process.env.BLENDFACE_DATA ?? join(ROOT, '..', 'shared', 'data');
 export const URL_ = process.env.BLENDFACE_URL ?? 'http://127.0.0.1:5173/';
 
+/** Pearson correlation of two equally long number arrays. */
+export function correlation(x, y) {
+  const mean = (v) => v.reduce((a, b) => a + b, 0) / v.length, mx = mean(x), my = mean(y);
+  let sxy = 0, sxx = 0, syy = 0;
+  x.forEach((v, i) => { sxy += (v - mx) * (y[i] - my); sxx += (v - mx) ** 2; syy += (y[i] - my) ** 2; });
+  return sxy / Math.sqrt(sxx * syy);
+}
+
 export async function openStudio({ args = [], viewport = { width: 1280, height: 800 }, query = '', page: which = 'studio' } = {}) {
   const context = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'blendface-e2e-')), {
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',

@@ -1,11 +1,17 @@
-// Starts `vite preview` of dist/ on a free loopback port and resolves with its URL.
-import { spawn } from 'node:child_process';
+// Builds the studio and bench pages into dist/ (`buildDist`) and serves them with `vite preview` on a
+// free loopback port (`startPreview`).
+import { execFileSync, spawn } from 'node:child_process';
 import { createServer } from 'node:net';
 import { join } from 'node:path';
 
 const freePort = () => new Promise((resolve) => {
   const s = createServer().listen(0, '127.0.0.1', () => { const p = s.address().port; s.close(() => resolve(p)); });
 });
+
+/** `vite build` of the project at `root` into dist/ (what `startPreview` serves). */
+export function buildDist(root, logLevel = 'warn') {
+  execFileSync(process.execPath, [join(root, 'node_modules/vite/bin/vite.js'), 'build', '--config', 'vite.config.ts', '--logLevel', logLevel], { cwd: root, stdio: 'inherit' });
+}
 
 export async function startPreview(root) {
   const port = await freePort();

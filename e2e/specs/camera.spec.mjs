@@ -6,7 +6,7 @@ import { execFileSync } from 'node:child_process';
 import { existsSync, mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { openStudio, DATA } from '../harness.mjs';
+import { openStudio, DATA, correlation } from '../harness.mjs';
 
 const y4m = join(mkdtempSync(join(tmpdir(), 'blendface-cam-')), 'face.y4m');
 let s;
@@ -66,8 +66,7 @@ test('over the clip: landmarks stay on the face, weights are finite and in range
   // 0.49 with FaceFit's light L1 instead of TRACK_L1 and 0.80 with it.
   const peak = (n) => Math.max(...found.map((f) => f.w[n]));
   for (const n of ['eyeBlinkLeft', 'eyeBlinkRight']) assert.ok(peak(n) >= 0.35, `${n} peaks at ${peak(n).toFixed(2)}; ${report}`);
-  const corr = (x, y) => { const m = (v) => v.reduce((a, b) => a + b, 0) / v.length, mx = m(x), my = m(y); let sxy = 0, sxx = 0, syy = 0; x.forEach((v, i) => { sxy += (v - mx) * (y[i] - my); sxx += (v - mx) ** 2; syy += (y[i] - my) ** 2; }); return sxy / Math.sqrt(sxx * syy); };
-  const follows = ['Left', 'Right'].map((side) => corr(found.map((f) => f.w[`eyeBlink${side}`]), found.map((f) => -f.lids[side.toLowerCase()])));
+  const follows = ['Left', 'Right'].map((side) => correlation(found.map((f) => f.w[`eyeBlink${side}`]), found.map((f) => -f.lids[side.toLowerCase()])));
   console.log(`blinks follow the lid gap: r = ${follows.map((r) => r.toFixed(2)).join(' / ')} (left / right); peaks ${peak('eyeBlinkLeft').toFixed(2)} / ${peak('eyeBlinkRight').toFixed(2)}`);
   assert.ok((follows[0] + follows[1]) / 2 > 0.65, `blinks follow the lids: r = ${follows.map((x) => x.toFixed(2)).join(' / ')}`);
   // the rig follows: the pose carries the tracked weights

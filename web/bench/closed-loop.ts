@@ -68,7 +68,7 @@ export interface ClosedLoopOptions {
    * (`Tracker.calibrateExpression`).
    */
   expressions?: string[][] | true;
-  /** Diagnostics: each trace frame also carries the landmarks the fit explained (`delta`, base64 float32). */
+  /** Diagnostics: each trace frame also carries the landmarks the fit explained (`delta`). */
   deltas?: boolean;
   /** …with this much Gaussian noise on each coordinate (px, default 0). */
   noisePx?: number;
@@ -90,11 +90,11 @@ export interface ClosedLoopResult {
   /** Mean distance (px) of the network's landmarks from the rendered landmark vertices, by region. */
   landmarkPx: Record<string, number>;
   /** Per frame: true and fitted weights of the measured targets, and every fitted weight in the basis order (diagnostics). */
-  trace: { truth: number[]; got: number[]; all: number[]; delta?: string; yaw: number; headErr: number[]; pose: number[] }[];
-  /** With `deltas`, each snapshot also carries what the fit explained (`delta`), the network's landmarks (`lm`) and the true ones (`truth`), base64 float32. */
-  snapshots?: { got: Record<string, number>; png: string; delta?: string; lm?: string; truth?: string }[];
-  /** With `deltas`: the tracking basis (base64 float32, per target 3 per landmark), its row weights and names. */
-  rig?: { basis: string; rowWeights: string; names: string[] };
+  trace: { truth: number[]; got: number[]; all: number[]; delta?: Float32Array; yaw: number; headErr: number[]; pose: number[] }[];
+  /** With `deltas`, each snapshot also carries what the fit explained (`delta`), the network's landmarks (`lm`) and the true ones (`truth`). */
+  snapshots?: { got: Record<string, number>; png: string; delta?: Float32Array; lm?: Float32Array; truth?: Float32Array }[];
+  /** With `deltas`: the tracking basis (per target 3 per landmark), its row weights and names. */
+  rig?: { basis: Float32Array; rowWeights: Float32Array; names: string[] };
   /** Mean error of frames with |yaw| ≤ 15° and > 15°. */
   maeFrontal: number;
   maeSide: number;
@@ -106,12 +106,6 @@ export interface ClosedLoopResult {
 }
 
 const deg = Math.PI / 180;
-function b64(a: Float32Array) {
-  const u = new Uint8Array(a.buffer, a.byteOffset, a.byteLength);
-  let s = '';
-  for (let i = 0; i < u.length; i += 0x8000) s += String.fromCharCode(...u.subarray(i, i + 0x8000));
-  return btoa(s);
-}
 
 export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {}): Promise<ClosedLoopResult> {
   const frames = opt.frames ?? 240, yawMax = (opt.yawDeg ?? 30) * deg, prMax = (opt.pitchRollDeg ?? 10) * deg;
@@ -231,7 +225,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
         got.push(['imageGain', num / den]);
       }
       if (!neutralNet && r.landmarks) { neutralNet = r.landmarks.slice(); neutralTrue = truthLm.slice(); }
-      snaps.push({ got: Object.fromEntries(got), png: c2.toDataURL(), delta: opt.deltas ? b64(tracker.residualDelta()) : undefined, lm: opt.deltas && r.landmarks ? b64(r.landmarks.slice()) : undefined, truth: opt.deltas ? b64(truthLm.slice()) : undefined });
+      snaps.push({ got: Object.fromEntries(got), png: c2.toDataURL(), delta: opt.deltas ? tracker.residualDelta() : undefined, lm: opt.deltas && r.landmarks ? r.landmarks.slice() : undefined, truth: opt.deltas ? truthLm.slice() : undefined });
       w.fill(0);
       for (let f = 0; f < 4; f++) await render(w, 0, 0, 0);
     }
@@ -275,7 +269,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     // the head error as a rotation vector (degrees, head frame), for diagnostics
     qErr.copy(qEst).invert().multiply(qTrue);
     const axis = new THREE.Vector3(qErr.x, qErr.y, qErr.z).multiplyScalar(Math.sign(qErr.w) || 1).normalize();
-    trace.push({ truth: idx.map((i) => w[i]), got: targets.map((n) => got[n]), all: Array.from(tracker.basis.names, (n) => got[n]), delta: opt.deltas ? b64(tracker.residualDelta()) : undefined, yaw: yaw / deg, headErr: axis.multiplyScalar(angle).toArray(), pose: [yaw / deg, pitch / deg, roll / deg] });
+    trace.push({ truth: idx.map((i) => w[i]), got: targets.map((n) => got[n]), all: Array.from(tracker.basis.names, (n) => got[n]), delta: opt.deltas ? tracker.residualDelta() : undefined, yaw: yaw / deg, headErr: axis.multiplyScalar(angle).toArray(), pose: [yaw / deg, pitch / deg, roll / deg] });
   }
   const mean = (v: number[]) => (v.length ? v.reduce((s, x) => s + x, 0) / v.length : NaN);
   const mae = Object.fromEntries(targets.map((n, k) => [n, mean(err[k])]));
@@ -305,7 +299,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const jitter = mean(targets.map((_, k) => sd(settled.map((h) => h[k]))));
   face.dispose();
   tracker.dispose();
-  const rig = opt.deltas ? { basis: b64(tracker.basis.basis), rowWeights: b64(tracker.rowWeights), names: tracker.basis.names } : undefined;
+  const rig = opt.deltas ? { basis: tracker.basis.basis, rowWeights: tracker.rowWeights, names: tracker.basis.names } : undefined;
   const landmarkPx = Object.fromEntries(Object.entries(lmErr).map(([k, e]) => [k, mean(e)]));
   return { targets: [...targets], rig, mae, slope, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead), spurious: mean(spurious) };
 }

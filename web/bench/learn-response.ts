@@ -18,16 +18,14 @@ export interface LearnResponseOptions extends ResponseGainOptions {
   seed?: number;
 }
 
-const fromB64 = (s: string) => { const b = atob(s), u = new Uint8Array(b.length); for (let i = 0; i < b.length; i++) u[i] = b.charCodeAt(i); return new Float32Array(u.buffer); };
-
 export async function learnResponse(photoUrls: string[], o: LearnResponseOptions = {}): Promise<{ gains: Float32Array; frames: number }> {
   const deltas: Float32Array[] = [], truths: number[][] = [];
-  let basis: Float32Array | null = null, targets: number[] = [];
+  let rig: { basis: Float32Array; targets: number[] } | null = null;
   for (const [p, url] of photoUrls.entries()) {
     const r = await runClosedLoop(url, { allTargets: true, frames: o.frames ?? 600, seed: (o.seed ?? 1) + p, deltas: true, jitterFrames: 0, model: o.model, fit: { networkResponse: null } });
-    basis ??= fromB64(r.rig!.basis);
-    targets = r.targets.map((n) => r.rig!.names.indexOf(n));
-    for (const t of r.trace) { deltas.push(fromB64(t.delta!)); truths.push(t.truth); }
+    rig ??= { basis: r.rig!.basis, targets: r.targets.map((n) => r.rig!.names.indexOf(n)) };
+    for (const t of r.trace) { deltas.push(t.delta!); truths.push(t.truth); }
   }
-  return { gains: responseGains(deltas, truths, basis!, targets, o), frames: deltas.length };
+  if (!rig) throw new Error('learnResponse: no photos');
+  return { gains: responseGains(deltas, truths, rig.basis, rig.targets, o), frames: deltas.length };
 }

@@ -77,10 +77,24 @@ const results: Line[] = [];
   const r = await learnResponse(urls, opt);
   return { gains: Array.from(r.gains), frames: r.frames };
 };
+/** Float32 data as base64, for results that leave the page (typed arrays would cross as objects of numbers). */
+function b64(a: Float32Array | undefined) {
+  if (!a) return undefined;
+  const u = new Uint8Array(a.buffer, a.byteOffset, a.byteLength);
+  let s = '';
+  for (let i = 0; i < u.length; i += 0x8000) s += String.fromCharCode(...u.subarray(i, i + 0x8000));
+  return btoa(s);
+}
 (window as unknown as { runClosedLoop: unknown }).runClosedLoop = async (url: string, opt: object) => {
   const { runClosedLoop } = await import('./closed-loop');
   await initCore();
-  return runClosedLoop(url, opt);
+  const r = await runClosedLoop(url, opt);
+  return {
+    ...r,
+    trace: r.trace.map((t) => ({ ...t, delta: b64(t.delta) })),
+    snapshots: r.snapshots?.map((sn) => ({ ...sn, delta: b64(sn.delta), lm: b64(sn.lm), truth: b64(sn.truth) })),
+    rig: r.rig && { ...r.rig, basis: b64(r.rig.basis), rowWeights: b64(r.rig.rowWeights) },
+  };
 };
 /** Frames of a clip the runner passes in as JPEG data URLs, decoded. */
 const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { const i = new Image(); i.src = u; await i.decode(); return createImageBitmap(i); }));
