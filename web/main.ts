@@ -303,7 +303,7 @@ async function setUpTracker(gltf: GLTF) {
         else { weak.push(`${step.label} (${r.weak.join(', ')})`); learnt.push(`${step.label} (${r.learnt.join(', ')})`); }
       }
       if (weak.length) messages.error(`Too little movement for: ${weak.join('; ')}.${learnt.length ? ` Learnt: ${learnt.join('; ')}.` : ''} Press Calibrate expressions to try again, making each expression fully.`);
-      else messages.info(`Expressions calibrated: ${learnt.join(', ')}. The rig now follows your own.`);
+      else messages.info(`Expressions calibrated: ${learnt.join(', ')}. The rig now follows your own motion there.`);
     },
     setModel: async (model) => {
       const wasOn = tracker!.active;

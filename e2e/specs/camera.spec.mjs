@@ -118,30 +118,29 @@ test('Calibrate neutral takes the resting face as the zero: the readout says so,
 });
 
 test("Calibrate expressions: guided by messages, and each step's outcome is what the message says", async () => {
-  // the clip's face blinks and talks but never closes its eyes for seconds or opens its mouth
-  // wide; whether a real blink or a word falls in a step's window depends on where the looping
-  // clip is (seen: eyes refused and mouth learnt, and the other way round), so each step may go
-  // either way, but the message must say which. The button
+  // the clip's face talks but never opens its mouth wide and holds it; whether a word falls in
+  // the step's window depends on where the looping clip is (seen: refused and learnt), so the step
+  // may go either way, but the message must say which. The button
   // waits for the neutral calibration (done above)
   await s.page.waitForFunction(() => /Calibrate expressions/.test(document.querySelector('#camera-readout').textContent));
   assert.equal(await s.page.locator('#camera-expressions').isDisabled(), false);
   assert.deepEqual(await s.page.evaluate(() => window.blendface.trackerPersonal()), []);
   await s.page.click('#camera-expressions');
   // each step in turn, each with its own prompt
-  for (const prompt of [/Close your eyes/, /open your mouth/i]) {
+  for (const prompt of [/open your mouth/i]) {
     await s.page.waitForFunction((p) => new RegExp(p, 'i').test(window.blendface.message()), prompt.source, { timeout: 6_000 });
   }
   await s.page.waitForFunction(() => /Too little movement for|calibrated:/.test(window.blendface.message()), null, { timeout: 6_000 });
   const msg = await s.page.evaluate(() => window.blendface.message());
   console.log(msg);
-  // by step: "Too little movement for: eyes closed. Learnt: mouth open. Press…"
+  // by step: "Too little movement for: mouth open. Press…"
   const list = (re) => (re.exec(msg)?.[1] ?? '').split('; ').filter(Boolean);
-  // (all learnt: "Expressions calibrated: eyes closed, mouth open. …")
+  // (all learnt: "Expressions calibrated: mouth open. …")
   const all = /Expressions calibrated: ([^.]*)\./.exec(msg);
   const refused = list(/Too little movement for: ([^.]*)\./), learnt = all ? all[1].split(', ') : list(/Learnt: ([^.]*)\./);
   const personal = await s.page.evaluate(() => window.blendface.trackerPersonal());
   // every step: its targets learnt exactly as the message says
-  for (const [label, targets] of [['eyes closed', ['eyeBlinkLeft', 'eyeBlinkRight']], ['mouth open', ['jawOpen']]]) {
+  for (const [label, targets] of [['mouth open', ['jawOpen']]]) {
     const said = learnt.find((l) => l === label || l.startsWith(`${label} (`));
     assert.ok(said || refused.some((l) => l.startsWith(label)), `${label} not reported: ${msg}`);
     const named = said === label ? targets : said ? said.slice(label.length + 2, -1).split(', ') : [];

@@ -33,17 +33,17 @@ test('the tracker recovers head pose and weights from rendered frames of a photo
   assert.ok(r['quality.network_depth_mae_mean'] < 0.5 * r['quality.mae_mean'], `true x, y: ${r['quality.network_depth_mae_mean']} vs ${r['quality.mae_mean']}`);
 });
 
-test('after the guided expression calibration (eyes closed, mouth wide open) the jaw reads better and the rest no worse', async () => {
+test('after the guided expression calibration (the mouth wide open) the jaw reads better and the rest no worse', async () => {
   // 240 frames: shorter runs have too few blinks and jaw openings to compare
   const photo = `data:image/png;base64,${readFileSync(join(DATA, 'images/astronaut.png')).toString('base64')}`;
   const plain = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0 }), photo);
   const personal = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0, expressions: true }), photo);
   const blinks = (r) => (r.mae.eyeBlinkLeft + r.mae.eyeBlinkRight) / 2;
   console.log(`jaw ${plain.mae.jawOpen.toFixed(3)} plain, ${personal.mae.jawOpen.toFixed(3)} after; blinks ${blinks(plain).toFixed(3)} → ${blinks(personal).toFixed(3)}; all eight: ${plain.maeMean.toFixed(3)} → ${personal.maeMean.toFixed(3)}`);
-  // seen 0.068 → 0.060: the face's own jaw shape
+  // seen 0.069 → 0.062 (seeds 3, 7, 11: 0.061 → 0.055): the face's own jaw shape
   assert.ok(personal.mae.jawOpen < 0.95 * plain.mae.jawOpen, 'the captured jaw shape helps');
-  // seen 0.110 → 0.116 and 0.145 → 0.144: with the network's response in the tracking shapes the blink capture adds little
-  assert.ok(blinks(personal) < 1.15 * blinks(plain), 'the captured blinks cost little');
+  // the blinks are not captured: they may move a little with the jaw's new shape, no more
+  assert.ok(blinks(personal) < 1.15 * blinks(plain), 'the blinks keep their error');
   assert.ok(personal.maeMean < 1.03 * plain.maeMean, 'and the other targets do not pay for it');
 });
 

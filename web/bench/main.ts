@@ -28,11 +28,15 @@ const results: Line[] = [];
   const { runClosedLoop, FAULT_TARGETS } = await import('./closed-loop');
   await initCore();
   const r = await runClosedLoop(url, { frames, fit });
+  // one seed's motion is a noisy judge (0.10–0.15 from seed to seed): the same over five more
+  const seeds = [3, 5, 9, 11, 13], more = [r];
+  for (const seed of seeds) more.push(await runClosedLoop(url, { frames, fit, seed, jitterFrames: 0 }));
+  const overSeeds = (f: (x: typeof r) => number) => more.reduce((t, x) => t + f(x), 0) / more.length;
   const g = await runClosedLoop(url, { frames, fit, gaze: true });
   // the fit alone: the true landmarks, and the same with 1 px of noise on every coordinate
   const o = await runClosedLoop(url, { frames, fit, oracle: true });
   const on = await runClosedLoop(url, { frames, fit, oracle: true, noisePx: 1 });
-  // after the guided expression calibration too (eyes closed, mouth wide open: the face's own shapes)
+  // after the guided expression calibration too (the mouth wide open: the face's own jaw shape)
   const p = await runClosedLoop(url, { frames, fit, expressions: true });
   // MediaPipe's known faults (issue: cheekPuff ≈ 0, eyeWide and noseSneer ≤ 0.05): how much of
   // those targets' motion comes back
@@ -49,6 +53,8 @@ const results: Line[] = [];
     ...Object.entries(r.mae).map(([k, v]) => [`quality.mae_${k}`, v, 'weight'] as Line),
     ['quality.mae_mean', r.maeMean, 'weight'],
     ['quality.head_deg', r.headDeg, 'degrees'],
+    ['quality.mae_mean_6seeds', overSeeds((x) => x.maeMean), `weight (mean over seeds 7, ${seeds.join(', ')})`],
+    ['quality.head_deg_6seeds', overSeeds((x) => x.headDeg), `degrees (mean over seeds 7, ${seeds.join(', ')})`],
     ['quality.tracked_fraction', r.tracked / r.frames, 'of frames'],
     ['quality.mae_frontal', r.maeFrontal, 'weight (|yaw| ≤ 15°)'],
     ['quality.mae_side', r.maeSide, 'weight (|yaw| > 15°)'],

@@ -16,6 +16,7 @@
  */
 import * as ort from 'onnxruntime-web/wasm';
 import { decodeDetections } from './blazeface';
+import { AlternateMirror, flipX, IRIS_TWINS, unflip } from './mirror-reading';
 import { cropToImage, roiFromDetection, roiFromLandmarks, type Roi } from './roi';
 
 let detector: ort.InferenceSession | null = null;
@@ -32,6 +33,11 @@ const det = new OffscreenCanvas(DET, DET);
 const detCtx = det.getContext('2d', { willReadFrequently: true })!;
 const lmInput = new Float32Array(LM * LM * 3);
 const raw = new Float32Array(LANDMARKS * 3);
+const mirroredRaw = new Float32Array(LANDMARKS * 3);
+/** Reading the crop mirrored too (mirror-reading.ts): each landmark's twin, and how ('alternate': every other frame, averaged). */
+let twins: Int32Array | null = null;
+let mirror: 'off' | 'both' | 'alternate' = 'off';
+const alternate = new AlternateMirror();
 
 /** A usable result: a face present, every coordinate finite. */
 function accepted(r: { presence: number; lm: Float32Array } | null): r is { presence: number; lm: Float32Array; inferMs: number } {
@@ -66,7 +72,37 @@ async function detect(bitmap: ImageBitmap): Promise<Roi | null> {
   return roiFromDetection({ cx, cy, w: (f.w * DET) / s, h: (f.h * DET) / s }, px(...f.keypoints[0]), px(...f.keypoints[1]), 1.5);
 }
 
-async function landmarks(bitmap: ImageBitmap, r: Roi) {
+/** Runs the landmark network on `lmInput` into `into` (crop px). Returns the presence logit. */
+async function infer(into: Float32Array): Promise<number> {
+  const out = await landmarker!.run({ input: new ort.Tensor('float32', lmInput, [1, LM, LM, 3]) });
+  let logit: number;
+  // crop pixels: the mesh (x, y, z), refined in place where the attention model refines it, then the irises
+  if (refinements) {
+    into.set(out.output_mesh_identity.data as Float32Array);
+    logit = (out.conv_faceflag.data as Float32Array)[0];
+    let next = 468;
+    for (const [name, ref] of Object.entries(refinements)) {
+      const pts = out[name].data as Float32Array;
+      if (ref.refines) {
+        ref.refines.forEach((i, k) => { into[i * 3] = pts[k * 2]; into[i * 3 + 1] = pts[k * 2 + 1]; });
+      } else {
+        // new points (an iris): depth from the eye around it
+        const z = ref.eye!.reduce((s, i) => s + into[i * 3 + 2], 0) / ref.eye!.length;
+        for (let k = 0; k < ref.points; k++, next++) into.set([pts[k * 2], pts[k * 2 + 1], z], next * 3);
+      }
+    }
+  } else {
+    into.set(out.conv2d_21.data as Float32Array);
+    logit = (out.conv2d_31.data as Float32Array)[0];
+  }
+  return logit;
+}
+
+/**
+ * The landmark network on the ROI's crop: landmarks in image px, presence, inference time.
+ * `way`: the crop as it is, mirrored (each landmark from its twin's reading, flipped back), or both, averaged.
+ */
+async function landmarks(bitmap: ImageBitmap, r: Roi, way: 'direct' | 'mirrored' | 'both' = 'direct') {
   const [a, b, c, d, e, f] = cropToImage(r, LM);
   // image → crop is the inverse of crop → image
   const det2 = a * d - b * c;
@@ -78,28 +114,16 @@ async function landmarks(bitmap: ImageBitmap, r: Roi) {
   cropCtx.setTransform(1, 0, 0, 1, 0, 0);
   toTensor(cropCtx, LM, lmInput, 0, 1);
   const t0 = performance.now();
-  const out = await landmarker!.run({ input: new ort.Tensor('float32', lmInput, [1, LM, LM, 3]) });
-  const inferMs = performance.now() - t0;
-  // crop pixels: the mesh (x, y, z), refined in place where the attention model refines it, then the irises
   let logit: number;
-  if (refinements) {
-    raw.set(out.output_mesh_identity.data as Float32Array);
-    logit = (out.conv_faceflag.data as Float32Array)[0];
-    let next = 468;
-    for (const [name, ref] of Object.entries(refinements)) {
-      const pts = out[name].data as Float32Array;
-      if (ref.refines) {
-        ref.refines.forEach((i, k) => { raw[i * 3] = pts[k * 2]; raw[i * 3 + 1] = pts[k * 2 + 1]; });
-      } else {
-        // new points (an iris): depth from the eye around it
-        const z = ref.eye!.reduce((s, i) => s + raw[i * 3 + 2], 0) / ref.eye!.length;
-        for (let k = 0; k < ref.points; k++, next++) raw.set([pts[k * 2], pts[k * 2 + 1], z], next * 3);
-      }
-    }
-  } else {
-    raw.set(out.conv2d_21.data as Float32Array);
-    logit = (out.conv2d_31.data as Float32Array)[0];
+  if (!twins || way === 'direct') logit = await infer(raw);
+  else {
+    const direct = way === 'both' ? await infer(raw) : 0;
+    flipX(lmInput, LM);
+    logit = await infer(mirroredRaw);
+    if (way === 'both') logit = 0.5 * (logit + direct);
+    unflip(raw, mirroredRaw, twins, LM, way === 'both' ? 0.5 : 1);
   }
+  const inferMs = performance.now() - t0;
   const presence = 1 / (1 + Math.exp(-logit));
   const n = refinements ? LANDMARKS : 468;
   const lm = new Float32Array(n * 3);
@@ -128,32 +152,38 @@ self.onmessage = async (ev: MessageEvent) => {
         ort.InferenceSession.create(`${msg.base}generated/models/face_detection_short_range.onnx`, opts),
         ort.InferenceSession.create(`${msg.base}generated/models/${model}.onnx`, opts),
       ]);
+      mirror = msg.mirror ?? 'off';
+      twins = msg.twins && mirror !== 'off' ? Int32Array.from([...msg.twins, ...(model === 'face_landmark' ? [] : IRIS_TWINS)]) : null;
       refinements = model === 'face_landmark' ? null : (await (await fetch(`${msg.base}generated/models/${model}.json`)).json()).refinements;
       self.postMessage({ type: 'ready', threads: ort.env.wasm.numThreads });
     } else if (msg.type === 'probe') {
       const bitmap: ImageBitmap = msg.bitmap;
       const r: Roi | null = msg.roi ?? (await detect(bitmap));
-      const result = r ? await landmarks(bitmap, r) : null;
+      const result = r ? await landmarks(bitmap, r, mirror === 'off' ? 'direct' : 'both') : null;
       bitmap.close();
       const found = accepted(result);
       (self as unknown as Worker).postMessage({ type: 'probe', id: msg.id, found, landmarks: found ? result.lm : null, roi: found ? roiFromLandmarks(result.lm, 1.5) : null }, found ? [result.lm.buffer] : []);
     } else if (msg.type === 'reset') {
       roi = null;
+      alternate.reset();
     } else if (msg.type === 'frame') {
       const bitmap: ImageBitmap = msg.bitmap;
       const t0 = performance.now();
       let detected = false;
       if (!roi) { roi = await detect(bitmap); detected = true; }
       let result = null;
+      let way: 'direct' | 'mirrored' | 'both' = 'direct';
       if (roi) {
-        result = await landmarks(bitmap, roi);
+        way = mirror === 'alternate' ? (alternate.next() ? 'mirrored' : 'direct') : mirror === 'both' ? 'both' : 'direct';
+        result = await landmarks(bitmap, roi, way);
         if (result.presence < 0.5) {
           // lost: one fresh detection this frame before giving up
-          if (!detected) { roi = await detect(bitmap); detected = true; result = roi ? await landmarks(bitmap, roi) : null; }
+          if (!detected) { roi = await detect(bitmap); detected = true; way = way === 'both' ? 'both' : 'direct'; result = roi ? await landmarks(bitmap, roi, way) : null; }
           if (!result || result.presence < 0.5) { roi = null; }
         }
       }
       const ok = accepted(result) ? result : null, found = ok !== null;
+      if (mirror === 'alternate') { if (ok && !detected) alternate.push(ok.lm, way === 'mirrored'); else alternate.reset(); }
       const usedRoi = roi;
       roi = ok ? roiFromLandmarks(ok.lm, 1.5) : null;
       const w = bitmap.width, h = bitmap.height;

@@ -13,6 +13,7 @@ import { FaceFit, type FaceFitBasis } from '../core';
 import type { Pose } from '../state/pose';
 import { mapColumns } from '../record/take';
 import { FIT_LANDMARKS, IRIS_CENTRES, landmarkWeights, withoutGaze } from './face-basis';
+import { landmarkTwins } from './mirror-reading';
 import { NETWORK_RESPONSE, withNetworkResponse } from './network-response';
 import { OneEuro } from './one-euro';
 import { personalShapes, scaledShapes } from './personal-shape';
@@ -56,17 +57,17 @@ export type ExpressionLearning = 'shape' | 'gain';
 
 /**
  * The guided expression calibration (`Tracker.calibrateExpression`, one step each): what the studio
- * asks for, which targets learn from it, and how. The eyes and the jaw learn the face's own
- * captured shapes. The smile and the brows are no longer asked for: with the network's response
- * (network-response.ts) the strength they measured is already in the tracking shapes (gains on
- * the closed loop's face 0.73–1.15 with it, 0.50–0.70 without), and learning it from one held
- * expression made the mean weight error worse (0.147 → 0.155); with these two steps it is 0.144
- * (without calibration 0.145; the jaw 0.068 → 0.060, the blinks 0.110 → 0.116). Pucker and cheek puff
- * are not asked for either: scaling up the little the network shows of them made them worse.
+ * asks for, which targets learn from it, and how. The jaw learns the face's own captured shape:
+ * on the closed loop (seeds 3, 7, 11) its error falls from 0.061 to 0.055, the mean from 0.136 to
+ * 0.135. The eyes are no longer asked for: with the mirrored reading (mirror-reading.ts) the blinks
+ * come back whole on both eyes, and a captured closed-eyes shape made them worse (0.094 / 0.103 →
+ * 0.103 / 0.136; mean 0.140). The smile and the brows are not asked for: with the network's
+ * response (network-response.ts) the strength they measured is already in the tracking shapes,
+ * and learning it from one held expression made the mean worse (0.147 → 0.155). Pucker and cheek
+ * puff are not asked for either: scaling up the little the network shows of them made them worse.
  */
 export const GUIDED_EXPRESSIONS: readonly { label: string; prompt: string; targets: string[]; learn: ExpressionLearning }[] = [
-  { label: 'eyes closed', prompt: 'Close your eyes for a moment (about two seconds), then open them…', targets: ['eyeBlinkLeft', 'eyeBlinkRight'], learn: 'shape' },
-  { label: 'mouth open', prompt: 'Now open your mouth as wide as you comfortably can, and hold it…', targets: ['jawOpen'], learn: 'shape' },
+  { label: 'mouth open', prompt: 'Open your mouth as wide as you comfortably can, and hold it…', targets: ['jawOpen'], learn: 'shape' },
 ];
 
 /**
@@ -105,6 +106,13 @@ export interface TrackerOptions {
    * network-response.ts; default the ones learnt for `model`; null: the rig's shapes as they are).
    */
   networkResponse?: ArrayLike<number> | null;
+  /**
+   * Reading the crop mirrored too (see mirror-reading.ts): 'alternate' (default: every other frame
+   * mirrored, each averaged with the last; no extra network time), 'both' (both readings every
+   * frame: twice the network time, no better on the closed loop) or 'off'. One-off images
+   * (`landmarksOf`) are read both ways unless 'off'.
+   */
+  mirrorPass?: 'off' | 'both' | 'alternate';
 }
 
 interface WorkerResult { type: string; id: number; found: boolean; presence: number; landmarks: Float32Array | null; width: number; height: number; time: number; timings: { stepMs: number; inferMs?: number }; message?: string }
@@ -145,11 +153,15 @@ export class Tracker {
   lastInferTimes: number[] = [];
 
   readonly model: 'attention' | 'mesh';
+  private twins: Int32Array | null;
+  private mirror: 'off' | 'both' | 'alternate';
   /** The fit's weight of each row (3 per landmark of FIT_LANDMARKS). */
   readonly rowWeights: Float32Array;
 
   constructor(private pose: Pose, readonly basis: FaceFitBasis, procrustes: { id: number; weight: number }[], options: TrackerOptions = {}) {
     this.model = options.model ?? 'attention';
+    this.mirror = options.mirrorPass ?? 'alternate';
+    this.twins = this.mirror !== 'off' ? landmarkTwins(basis.neutral.subarray(0, 468 * 3)) : null;
     const iris = this.model === 'attention';
     if (!iris) basis = withoutGaze(basis);
     const response = options.networkResponse === undefined ? NETWORK_RESPONSE[this.model] : options.networkResponse;
@@ -197,7 +209,7 @@ export class Tracker {
         else this.result(d); // the live loop's frames (an error frame counts as no face)
       };
     });
-    this.worker.postMessage({ type: 'init', base: new URL(import.meta.env.BASE_URL, location.href).href, threads, model: this.model });
+    this.worker.postMessage({ type: 'init', base: new URL(import.meta.env.BASE_URL, location.href).href, threads, model: this.model, twins: this.twins, mirror: this.mirror });
     return this.ready;
   }
 

@@ -10,7 +10,7 @@ export interface CameraActions {
   stop(): void;
   setPaused(p: boolean): void;
   calibrate(): void;
-  /** The guided expression calibration (after neutral): eyes closed, then the mouth wide open. */
+  /** The guided expression calibration (after neutral): the mouth wide open. */
   calibrateExpressions(): void;
   /** Switch the landmark model (the tracker restarts if it was running). */
   setModel(m: 'attention' | 'mesh'): Promise<void>;
@@ -46,7 +46,7 @@ export class CameraPanel {
     this.calibBtn.title = 'Relax your face and look at the camera for two seconds';
     this.exprBtn.id = 'camera-expressions';
     this.exprBtn.textContent = 'Calibrate expressions';
-    this.exprBtn.title = 'After Calibrate neutral: close your eyes when asked, then open your mouth wide, so the rig follows your own blinks and jaw';
+    this.exprBtn.title = 'After Calibrate neutral: open your mouth wide when asked, so the rig follows your own jaw';
     this.startBtn.addEventListener('click', async () => {
       if (this.on) { a.stop(); this.setOn(false); return; }
       this.startBtn.disabled = true;
@@ -114,7 +114,7 @@ export class CameraPanel {
       : 'No face in view — look at the camera. The rig holds its last pose.';
     this.exprBtn.disabled = !f.calibrated;
     const tip = !f.found || f.capturing ? '' : !f.calibrated ? 'Not calibrated: relax your face, look at the camera and press Calibrate neutral.'
-      : f.personal === 0 ? 'Tip: Calibrate expressions, so your blinks close the rig\'s eyes and your jaw opens it fully.' : '';
+      : f.personal === 0 ? 'Tip: Calibrate expressions, so your jaw opens the rig\'s mouth fully.' : '';
     if (tip) {
       const hint = document.createElement('div');
       hint.className = 'camera-hint';
