@@ -120,4 +120,18 @@ describe('AlternateMirror', () => {
     avg.push(fresh, true);
     expect(fresh[0]).toBeCloseTo(base[0] - 5, 5);
   });
+
+  it('reads direct, without averaging, when frames come further apart than maxGapMs', () => {
+    const avg = new AlternateMirror({ maxGapMs: 50 });
+    // 30 frames/s: alternates
+    expect([0, 33, 66, 100].map((t) => avg.next(t))).toEqual([false, true, false, true]);
+    // 10 frames/s: direct every time, and a reading is never averaged with the last
+    const ways = [200, 300, 400].map((t) => avg.next(t));
+    expect(ways).toEqual([false, false, false]);
+    avg.push(base.slice(), false);
+    avg.next(500);
+    const later = Float32Array.from(base, (v) => v + 5);
+    avg.push(later, false);
+    expect(later[0]).toBe(base[0] + 5);
+  });
 });

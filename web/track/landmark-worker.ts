@@ -174,7 +174,7 @@ self.onmessage = async (ev: MessageEvent) => {
       let result = null;
       let way: 'direct' | 'mirrored' | 'both' = 'direct';
       if (roi) {
-        way = mirror === 'alternate' ? (alternate.next() ? 'mirrored' : 'direct') : mirror === 'both' ? 'both' : 'direct';
+        way = mirror === 'alternate' ? (alternate.next(msg.time) ? 'mirrored' : 'direct') : mirror === 'both' ? 'both' : 'direct';
         result = await landmarks(bitmap, roi, way);
         if (result.presence < 0.5) {
           // lost: one fresh detection this frame before giving up

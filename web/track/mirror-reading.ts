@@ -126,11 +126,12 @@ export function fitAffine(p: ArrayLike<number>, q: ArrayLike<number>): Float64Ar
  * px, 3 per landmark); it is replaced in place by its mean with the last frame's reading, moved on
  * by half the motion between the two frames before (x ↦ (x + M x) / 2, M the affine map from the
  * reading two frames back onto this one). A reading the same way round as the last is left as it
- * is. `reset()` when the face is lost.
+ * is. `reset()` when the face is lost. Frames further apart than `maxGapMs` are not averaged
+ * (see `next`).
  *
  * @example
  * const avg = new AlternateMirror();
- * const mirrored = avg.next(); // read the frame that way, then
+ * const mirrored = avg.next(frameTimeMs); // read the frame that way, then
  * avg.push(lm, mirrored);       // lm now holds the average
  */
 export class AlternateMirror {
@@ -138,9 +139,29 @@ export class AlternateMirror {
   private before: Float32Array | null = null;
   private lastMirrored = false;
   private flip = true;
+  private lastTime = -Infinity;
+  /** The longest gap between frames (ms) that they are averaged across (default 50: 20 frames/s). */
+  readonly maxGapMs: number;
 
-  /** Whether the coming frame is to be read mirrored (alternates on each call). */
-  next(): boolean {
+  constructor({ maxGapMs = 50 }: { maxGapMs?: number } = {}) {
+    this.maxGapMs = maxGapMs;
+  }
+
+  /**
+   * Whether the coming frame is to be read mirrored (alternates on each call). Given the frame's
+   * time: after a longer gap than `maxGapMs` the history is dropped and the frame read direct, so
+   * a slow camera (or a busy machine) gets plain readings rather than averages that lag.
+   */
+  next(timeMs?: number): boolean {
+    if (timeMs !== undefined) {
+      const gap = timeMs - this.lastTime;
+      this.lastTime = timeMs;
+      if (!(gap <= this.maxGapMs)) {
+        this.reset();
+        this.flip = false;
+        return false;
+      }
+    }
     this.flip = !this.flip;
     return this.flip;
   }

@@ -274,7 +274,7 @@ export class Tracker {
    */
   async trackImage(source: ImageBitmapSource, frameTimeMs?: number): Promise<TrackFrame> {
     await this.warmUp();
-    return this.applied(await this.post(await createImageBitmap(source)), frameTimeMs);
+    return this.applied(await this.post(await createImageBitmap(source), frameTimeMs), frameTimeMs);
   }
 
   /**
@@ -292,7 +292,7 @@ export class Tracker {
     const out: TrackFrame[] = [];
     for (const source of sources) {
       // bitmaps made one after another, so the worker gets the frames in order
-      queue.push(this.post(await createImageBitmap(source)));
+      queue.push(this.post(await createImageBitmap(source), frameTimesMs?.[queue.length + out.length]));
       if (queue.length > ahead) out.push(this.applied(await queue.shift()!, frameTimesMs?.[out.length]));
     }
     while (queue.length) out.push(this.applied(await queue.shift()!, frameTimesMs?.[out.length]));
@@ -300,8 +300,8 @@ export class Tracker {
   }
 
   /** Sends one frame to the worker; resolves with its result (null: the worker failed on it). */
-  private post(bitmap: ImageBitmap): Promise<WorkerResult | null> {
-    const id = this.nextId++, time = performance.now();
+  private post(bitmap: ImageBitmap, time = performance.now()): Promise<WorkerResult | null> {
+    const id = this.nextId++;
     return new Promise((resolve) => {
       this.pending.set(id, resolve as (d: unknown) => void);
       this.worker!.postMessage({ type: 'frame', id, bitmap, time }, [bitmap]);
