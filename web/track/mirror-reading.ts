@@ -7,10 +7,11 @@
  * Two readings per frame would double the network's time, so the tracker alternates: one frame
  * direct, the next mirrored, each averaged with the last frame's reading (the other way round),
  * moved on by half the head motion seen over the last two frames (readings the same way round
- * share a bias, so their difference is motion). Measured on the closed loop (seeds 3, 7, 11, with
- * the network response learnt the same way): weight error 0.140 → 0.136, blinks 0.116 / 0.113 →
- * 0.094 / 0.103, jitter 0.0066 → 0.0023, head error unchanged (2.19° → 2.18°). Without the motion
- * step the head lagged half a frame (2.8°).
+ * share a bias, so their difference is motion). Measured on the closed loop (six seeds, with the
+ * network response learnt the same way): weight error 0.139 → 0.131, blinks 0.115 / 0.117 →
+ * 0.096 / 0.102, jitter 0.0051 → 0.0019, head error 1.99° → 1.90°; the smiles read worse (0.178 /
+ * 0.137 → 0.196 / 0.142). Without the motion step the head lagged half a frame (2.8° against 2.2°
+ * on seed 7). Frames further apart than 50 ms are read direct (see `AlternateMirror.next`).
  *
  * @example
  * const twins = landmarkTwins(neutral);          // once, from the canonical face
