@@ -27,7 +27,7 @@ test('the tracker recovers head pose and weights from rendered frames of a photo
   // eye widening, which MediaPipe's own head reads at ≤ 0.05, comes back (seen 0.22–0.68 per eye)
   const wide = (r['quality.fault_slope_eyeWideLeft'] + r['quality.fault_slope_eyeWideRight']) / 2;
   assert.ok(wide > 0.1, `eyeWide slope ${wide}`);
-  // one eye closing at a time: the eyes read alike (seen 0.92; 0.72–0.74 before the mirrored
+  // one eye closing at a time: the eyes read alike (seen 0.92–0.97; 0.72–0.74 before the mirrored
   // reading, MediaPipe's "right eye reads smaller")
   assert.ok(r['quality.blink_right_vs_left'] > 0.8 && r['quality.blink_right_vs_left'] < 1.25, `right/left ${r['quality.blink_right_vs_left']}`);
   // where the error is: with the true x, y (and the network's depth) it falls to a fraction (seen 0.04 vs 0.17)

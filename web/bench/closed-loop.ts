@@ -126,7 +126,8 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const img = new Image();
   img.src = photoUrl;
   await img.decode();
-  const found = await tracker.landmarksOf(img);
+  // read direct whatever the tracker's options, so the photo maps onto the face the same way in every run
+  const found = await tracker.landmarksOf(img, null, true);
   if (!found.found || !found.landmarks) throw new Error('no face found in the photo');
   const face = FaceRender.fromGltf(gltf, img, found.landmarks, img.width, img.height, { size: [W, H], eyes: opt.gaze ? 'rig' : 'photo', ...opt.render });
   const canvas = face.canvas;

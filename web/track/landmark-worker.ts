@@ -8,8 +8,8 @@
  * when the presence score drops below 0.5.
  *
  * Messages in:  { type: 'init', base, threads?, model?: 'attention' | 'mesh' } · { type: 'frame', id, bitmap, time } · { type: 'reset' }
- *               · { type: 'probe', id, bitmap, roi? } (one image on its own: detects unless given
- *               a ROI, never touches the tracked ROI)
+ *               · { type: 'probe', id, bitmap, roi?, direct? } (one image on its own: detects unless given
+ *               a ROI, never touches the tracked ROI; read both ways unless mirroring is off or `direct`)
  * Messages out: { type: 'ready', threads } · { type: 'result', id, time, found, presence,
  *               landmarks (Float32Array, image px), roi, timings } · { type: 'probe', id, found,
  *               landmarks, roi (from the landmarks) } · { type: 'error', message }
@@ -159,7 +159,7 @@ self.onmessage = async (ev: MessageEvent) => {
     } else if (msg.type === 'probe') {
       const bitmap: ImageBitmap = msg.bitmap;
       const r: Roi | null = msg.roi ?? (await detect(bitmap));
-      const result = r ? await landmarks(bitmap, r, mirror === 'off' ? 'direct' : 'both') : null;
+      const result = r ? await landmarks(bitmap, r, mirror === 'off' || msg.direct ? 'direct' : 'both') : null;
       bitmap.close();
       const found = accepted(result);
       (self as unknown as Worker).postMessage({ type: 'probe', id: msg.id, found, landmarks: found ? result.lm : null, roi: found ? roiFromLandmarks(result.lm, 1.5) : null }, found ? [result.lm.buffer] : []);

@@ -8,9 +8,9 @@
  * direct, the next mirrored, each averaged with the last frame's reading (the other way round),
  * moved on by half the head motion seen over the last two frames (readings the same way round
  * share a bias, so their difference is motion). Measured on the closed loop (six seeds, with the
- * network response learnt the same way): weight error 0.139 → 0.131, blinks 0.115 / 0.117 →
- * 0.096 / 0.102, jitter 0.0051 → 0.0019, head error 1.99° → 1.90°; the smiles read worse (0.178 /
- * 0.137 → 0.196 / 0.142). Without the motion step the head lagged half a frame (2.8° against 2.2°
+ * network response learnt the same way): weight error 0.139 → 0.129, blinks 0.115 / 0.117 →
+ * 0.097 / 0.104, brow 0.148 → 0.127, jitter 0.0051 → 0.0025, head error unchanged (1.99°); the
+ * smiles about as before (0.178 / 0.137 → 0.180 / 0.144). Without the motion step the head lagged half a frame (2.8° against 2.2°
  * on seed 7). Frames further apart than 50 ms are read direct (see `AlternateMirror.next`).
  *
  * @example

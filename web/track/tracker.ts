@@ -110,7 +110,7 @@ export interface TrackerOptions {
    * Reading the crop mirrored too (see mirror-reading.ts): 'alternate' (default: every other frame
    * mirrored, each averaged with the last; no extra network time), 'both' (both readings every
    * frame: twice the network time, no better on the closed loop) or 'off'. One-off images
-   * (`landmarksOf`) are read both ways unless 'off'.
+   * (`landmarksOf`) are read both ways unless 'off' (or asked for direct).
    */
   mirrorPass?: 'off' | 'both' | 'alternate';
 }
@@ -316,15 +316,15 @@ export class Tracker {
   /**
    * The landmarks of one image on its own (image pixels), without fitting or touching the tracked
    * face: detects the face unless given a ROI (pass the returned `roi` to look at later images the
-   * same way).
+   * same way). Read both ways round (mirror-reading.ts) unless `mirrorPass` is 'off' or `direct`.
    */
-  async landmarksOf(source: ImageBitmapSource, roi?: Roi | null): Promise<{ found: boolean; landmarks: Float32Array | null; roi: Roi | null }> {
+  async landmarksOf(source: ImageBitmapSource, roi?: Roi | null, direct = false): Promise<{ found: boolean; landmarks: Float32Array | null; roi: Roi | null }> {
     await this.warmUp();
     const id = this.nextId++;
     const bitmap = await createImageBitmap(source);
     const d = await new Promise<{ found: boolean; landmarks: Float32Array | null; roi: Roi | null } | null>((resolve) => {
       this.pending.set(id, resolve as (d: unknown) => void);
-      this.worker!.postMessage({ type: 'probe', id, bitmap, roi: roi ?? null }, [bitmap]);
+      this.worker!.postMessage({ type: 'probe', id, bitmap, roi: roi ?? null, direct }, [bitmap]);
     });
     return d ?? { found: false, landmarks: null, roi: null };
   }
