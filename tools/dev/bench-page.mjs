@@ -1,18 +1,19 @@
-// Shared by the dev helpers: the bench page of `vite preview` on :4173 in headless Chromium, and
-// frames of the webcam clip as JPEG data URLs.
+// Shared by the dev helpers (and the network-response learner): the bench page in headless
+// Chromium (by default of `vite preview` on :4173), and frames of the webcam clip as JPEG data URLs.
 //   const { page, close } = await openBenchPage('runTrack'); … await close();
 import { chromium } from 'playwright-core';
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readdirSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 
-/** Opens the bench page and waits until `ready` (a function it publishes on window) is there. */
-export async function openBenchPage(ready, { onConsole } = {}) {
-  const ctx = await chromium.launchPersistentContext(mkdtempSync('/tmp/pw-'), { executablePath: '/usr/bin/chromium', headless: true });
+/** Opens the bench page (served at `base`) and waits until `ready` (a function it publishes on window) is there. */
+export async function openBenchPage(ready, { onConsole, base = 'http://localhost:4173/', args = [] } = {}) {
+  const ctx = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'pw-')), { executablePath: '/usr/bin/chromium', headless: true, args });
   const page = ctx.pages()[0];
   page.on('pageerror', (e) => console.log('[pageerror]', e.message));
   if (onConsole) page.on('console', onConsole);
-  await page.goto('http://localhost:4173/bench.html?suite=none');
+  await page.goto(`${base}bench.html?suite=none`);
   await page.waitForFunction((name) => window[name], ready);
   return { page, close: () => ctx.close() };
 }

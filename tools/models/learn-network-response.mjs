@@ -7,8 +7,8 @@ import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
 import { buildDist, startPreview } from '../../e2e/server.mjs';
+import { openBenchPage } from '../dev/bench-page.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '../..');
 const DATA = process.env.BLENDFACE_DATA ?? join(root, '..', 'shared', 'data');
@@ -23,12 +23,9 @@ const photos = AT_SECONDS.map((t) => {
   return `data:image/png;base64,${readFileSync(png).toString('base64')}`;
 });
 const server = await startPreview(root);
-const ctx = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'blendface-learn-')), { executablePath: '/usr/bin/chromium', headless: true, args: ['--no-sandbox'] });
 const out = { about: `learnt by tools/models/learn-network-response.mjs: ${CLIP} at ${AT_SECONDS.join(' s, ')} s, ${FRAMES} frames each, prior ${PRIOR}; 3 per landmark (x, y share one, then depth)` };
+const { page, close } = await openBenchPage('learnResponse', { base: server.url, args: ['--no-sandbox'] });
 try {
-  const page = ctx.pages()[0] ?? (await ctx.newPage());
-  await page.goto(`${server.url}bench.html?suite=none`);
-  await page.waitForFunction(() => window.learnResponse);
   for (const model of ['attention', 'mesh']) {
     const t0 = Date.now();
     const r = await page.evaluate(([u, o]) => window.learnResponse(u, o), [photos, { model, frames: FRAMES, prior: PRIOR }]);
@@ -36,7 +33,7 @@ try {
     console.log(`${model}: ${r.frames} frames, ${((Date.now() - t0) / 1000).toFixed(0)} s`);
   }
 } finally {
-  await ctx.close();
+  await close();
   server.stop();
 }
 writeFileSync(join(root, 'web/track/network-response.json'), JSON.stringify(out) + '\n');

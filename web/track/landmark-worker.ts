@@ -7,7 +7,7 @@
  * (rotated, ×1.5) to 192×192; infer; map the landmarks back to image pixels; declare the face lost
  * when the presence score drops below 0.5.
  *
- * Messages in:  { type: 'init', base, threads?, model?: 'attention' | 'mesh' } · { type: 'frame', id, bitmap, time } · { type: 'reset' }
+ * Messages in:  { type: 'init', base, threads?, model?: 'attention' | 'mesh', mirror?, twins? (each landmark's mirror twin, irises included) } · { type: 'frame', id, bitmap, time } · { type: 'reset' }
  *               · { type: 'probe', id, bitmap, roi?, direct? } (one image on its own: detects unless given
  *               a ROI, never touches the tracked ROI; read both ways unless mirroring is off or `direct`)
  * Messages out: { type: 'ready', threads } · { type: 'result', id, time, found, presence,
@@ -16,7 +16,7 @@
  */
 import * as ort from 'onnxruntime-web/wasm';
 import { decodeDetections } from './blazeface';
-import { AlternateMirror, flipX, IRIS_TWINS, unflip } from './mirror-reading';
+import { AlternateMirror, flipX, unflip } from './mirror-reading';
 import { cropToImage, roiFromDetection, roiFromLandmarks, type Roi } from './roi';
 
 let detector: ort.InferenceSession | null = null;
@@ -153,7 +153,7 @@ self.onmessage = async (ev: MessageEvent) => {
         ort.InferenceSession.create(`${msg.base}generated/models/${model}.onnx`, opts),
       ]);
       mirror = msg.mirror ?? 'off';
-      twins = msg.twins && mirror !== 'off' ? Int32Array.from([...msg.twins, ...(model === 'face_landmark' ? [] : IRIS_TWINS)]) : null;
+      twins = msg.twins ?? null;
       refinements = model === 'face_landmark' ? null : (await (await fetch(`${msg.base}generated/models/${model}.json`)).json()).refinements;
       self.postMessage({ type: 'ready', threads: ort.env.wasm.numThreads });
     } else if (msg.type === 'probe') {

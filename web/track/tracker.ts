@@ -13,7 +13,7 @@ import { FaceFit, type FaceFitBasis } from '../core';
 import type { Pose } from '../state/pose';
 import { mapColumns } from '../record/take';
 import { FIT_LANDMARKS, IRIS_CENTRES, landmarkWeights, withoutGaze } from './face-basis';
-import { landmarkTwins } from './mirror-reading';
+import { IRIS_TWINS, landmarkTwins } from './mirror-reading';
 import { NETWORK_RESPONSE, withNetworkResponse } from './network-response';
 import { OneEuro } from './one-euro';
 import { personalShapes, scaledShapes } from './personal-shape';
@@ -153,16 +153,17 @@ export class Tracker {
   lastInferTimes: number[] = [];
 
   readonly model: 'attention' | 'mesh';
-  private twins: Int32Array | null;
-  private mirror: 'off' | 'both' | 'alternate';
+  /** With the mirrored reading: each landmark's mirror twin (the mesh's, then the irises' with the attention model). */
+  private readonly twins: Int32Array | null;
+  private readonly mirror: 'off' | 'both' | 'alternate';
   /** The fit's weight of each row (3 per landmark of FIT_LANDMARKS). */
   readonly rowWeights: Float32Array;
 
   constructor(private pose: Pose, readonly basis: FaceFitBasis, procrustes: { id: number; weight: number }[], options: TrackerOptions = {}) {
     this.model = options.model ?? 'attention';
     this.mirror = options.mirrorPass ?? 'alternate';
-    this.twins = this.mirror !== 'off' ? landmarkTwins(basis.neutral.subarray(0, 468 * 3)) : null;
     const iris = this.model === 'attention';
+    this.twins = this.mirror === 'off' ? null : Int32Array.from([...landmarkTwins(basis.neutral.subarray(0, 468 * 3)), ...(iris ? IRIS_TWINS : [])]);
     if (!iris) basis = withoutGaze(basis);
     const response = options.networkResponse === undefined ? NETWORK_RESPONSE[this.model] : options.networkResponse;
     if (response) basis = withNetworkResponse(basis, response);
