@@ -287,8 +287,8 @@ async function setUpTracker(gltf: GLTF) {
     setPaused: (p) => { tracker!.paused = p; },
     calibrate: async () => {
       messages.info('Calibrating: relax your face and look at the camera…');
-      const n = await tracker!.calibrate(60);
-      messages.info(`Neutral calibrated from ${n} frames.`);
+      const { frames, recorded } = await tracker!.calibrate(60, 2000);
+      messages.info(`Neutral calibrated from ${frames} frames (the steadiest of ${recorded}: a blink or a word is left out).`);
     },
     calibrateExpressions: async () => {
       const t = tracker!;

@@ -48,6 +48,18 @@ test('after the guided expression calibration (the mouth wide open) the jaw read
   assert.ok(personal.maeMean < 1.03 * plain.maeMean, 'and the other targets do not pay for it');
 });
 
+test('a blink during Calibrate neutral is left out of the neutral: the eyes read as after a clean calibration', async () => {
+  // 5 of the 20 calibration frames with both eyes shut; averaging every frame made the open eye
+  // the neutral's half-shut one (blinks 0.096/0.100 → 0.173/0.153 on seeds 3, 7, 11)
+  const photo = `data:image/png;base64,${readFileSync(join(DATA, 'images/astronaut.png')).toString('base64')}`;
+  const clean = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 120, jitterFrames: 0 }), photo);
+  const blinked = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 120, jitterFrames: 0, blinkWhileCalibrating: true }), photo);
+  const blinks = (r) => (r.mae.eyeBlinkLeft + r.mae.eyeBlinkRight) / 2;
+  console.log(`blinks ${blinks(clean).toFixed(3)} clean, ${blinks(blinked).toFixed(3)} with a blink while calibrating; all eight ${clean.maeMean.toFixed(3)} → ${blinked.maeMean.toFixed(3)}`);
+  assert.ok(blinks(blinked) < 1.1 * blinks(clean) + 0.01, 'the blink is not in the neutral');
+  assert.ok(blinked.maeMean < 1.05 * clean.maeMean + 0.005);
+});
+
 test('with the true landmarks (the rendered vertices, projected) the fit itself is near exact, head turned ±30°', async () => {
   // separates the fit (perspective, pose, solver) from what the network sees
   const photo = `data:image/png;base64,${readFileSync(join(DATA, 'images/astronaut.png')).toString('base64')}`;

@@ -194,3 +194,45 @@ fn per_target_sparsity_shrinks_only_the_targets_it_is_set_for() {
     assert!((sparse[2] - 0.5).abs() < 0.05, "target 2 keeps its weight: {sparse:?}");
     assert!(sparse.iter().all(|w| w.is_finite() && (0.0..=1.0).contains(w)));
 }
+
+#[test]
+fn neutral_calibration_ignores_a_blink_or_a_word_during_it() {
+    // the personal neutral differs from the rig's; of 12 calibration frames (turning slightly,
+    // a little noise), 3 have target 1 at 0.8 (a blink) and 2 target 3 at 0.6 (a word): the
+    // resting face then reads 0, where averaging every frame would make it read target 1 below 0
+    let mut r = Rng::new(31);
+    let (n_lm, n_t) = (90, 6);
+    let (neutral, basis) = synthetic_face(&mut r, n_lm, n_t, 0.4);
+    let own: Vec<f32> = neutral.iter().map(|&v| v + 0.3 * r.normal() as f32).collect();
+    let opt = FitOptions { l2: 1e-8, l1: 0.0, temporal: 0.0, alternations: 6, depth_weight: 1.0, pose_depth: 1.0 };
+    let mut fit = plain_fitter(&neutral, &basis, n_lm, n_t, 30, opt);
+    let mut lo = vec![0.0f32; n_t];
+    lo[1] = -1.0; // let target 1 go negative, so a leaked blink shows
+    let ids: Vec<u32> = (0..30).collect();
+    let mut fit_neg = LandmarkFitter::new(&neutral, &basis, n_t, &vec![1.0; n_lm], &ids, &vec![1.0; 30], &lo, &vec![1.0; n_t], opt);
+    for f in 0..12 {
+        let mut w = vec![0.0; n_t];
+        if f % 4 == 1 { w[1] = 0.8; }
+        if f == 6 || f == 10 { w[3] = 0.6; }
+        let (rr, s, t) = (rot(&mut r), 20.0 + f as f64, [10.0 * f as f64, 5.0, 0.0]);
+        let mut obs = observe(&own, &basis, &w, &rr, s, t, || 0.0);
+        obs.iter_mut().for_each(|v| *v += 0.01 * r.normal() as f32);
+        fit.calibrate(&obs);
+        fit_neg.calibrate(&obs);
+    }
+    assert_eq!(fit.finish_calibration(), 6, "the closer half of 12");
+    assert_eq!(fit_neg.finish_calibration(), 6);
+    let rest = observe(&own, &basis, &vec![0.0; n_t], &rot(&mut r), 25.0, [3.0, 4.0, 5.0], || 0.0);
+    for _ in 0..5 { fit.fit(&rest); fit_neg.fit(&rest); }
+    for k in 0..n_t {
+        assert!(fit.w[k].abs() < 0.02, "resting face reads w[{k}] = {}", fit.w[k]);
+        assert!(fit_neg.w[k].abs() < 0.02, "resting face (target 1 may go negative) reads w[{k}] = {}", fit_neg.w[k]);
+    }
+    // and an expression on the personal neutral reads as itself
+    let w_true = [0.0, 0.7, 0.0, 0.3, 0.0, 0.5];
+    let obs = observe(&own, &basis, &w_true, &rot(&mut r), 25.0, [3.0, 4.0, 5.0], || 0.0);
+    for _ in 0..5 { fit.fit(&obs); }
+    for k in 0..n_t {
+        assert!((fit.w[k] - w_true[k]).abs() < 0.02, "w[{k}] = {} vs {}", fit.w[k], w_true[k]);
+    }
+}

@@ -72,6 +72,8 @@ export interface ClosedLoopOptions {
   deltas?: boolean;
   /** …with this much Gaussian noise on each coordinate (px, default 0). */
   noisePx?: number;
+  /** The face blinks (both eyes shut, 5 of the 20 frames) during the neutral calibration (default false). */
+  blinkWhileCalibrating?: boolean;
   /** Tell the tracker the camera's focal length (default true; false: `focalPx` or its default guess). */
   knownFocal?: boolean;
   focalPx?: number;
@@ -181,7 +183,8 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
 
   // neutral calibration: a second of the relaxed face, facing the camera
   const done = tracker.calibrate(20);
-  for (let f = 0; f < 20; f++) await render(w, 0, 0, 0);
+  const blink = Float32Array.from(names, (n) => (/^eyeBlink/.test(n) ? 1 : 0));
+  for (let f = 0; f < 20; f++) await render(opt.blinkWhileCalibrating && f >= 6 && f < 11 ? blink : w, 0, 0, 0);
   await done;
 
   const steps = opt.expressions === true ? GUIDED_EXPRESSIONS : (opt.expressions ?? []).map((targets) => ({ targets, learn: 'shape' as const }));

@@ -60,8 +60,11 @@ export class FaceFit {
   resetPose() { this.raw.reset_pose(); }
   /** Per-target sparsity penalties (one per target), replacing the uniform `l1`. */
   setL1(l1: Float32Array) { this.raw.set_l1(l1); }
+  /** Records a frame of the relaxed face for the personal neutral (frames with NaNs are skipped). */
   calibrate(obs: Float32Array) { this.raw.calibrate(obs); }
+  /** Makes the recorded frames the personal neutral: the half nearest the median face averaged (all of them up to three). Returns how many. */
   finishCalibration(): number { return this.raw.finish_calibration(); }
+  /** Back to the rig's own neutral. */
   resetCalibration() { this.raw.reset_calibration(); }
   dispose() { this.raw.free(); }
 }

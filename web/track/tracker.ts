@@ -46,6 +46,9 @@ export class CameraError extends Error {}
  */
 export const MIN_SHAPE_GAIN = 0.25;
 
+/** The fewest frames a neutral calibration with a time limit records (`Tracker.calibrate`). */
+export const MIN_CALIBRATION_FRAMES = 8;
+
 /**
  * How a guided expression is learnt: 'shape', the face's own captured motion replaces the rig's
  * shape (the blinks, the jaw: the network reports them in a shape of its own); 'gain', the rig's
@@ -128,7 +131,8 @@ export class Tracker {
   private nextId = 0;
   private times: number[] = [];
   private calibrating = 0;
-  private calibrated: ((n: number) => void) | null = null;
+  private calibrated: ((r: { frames: number; recorded: number }) => void) | null = null;
+  private calibration = { durationMs: Infinity, startMs: -1, seen: 0 };
   private rest: Float32Array | null = null;
   private capture: { ks: number[]; learn: ExpressionLearning; until: number; durationMs: number; frames: Float32Array[]; done: (r: { frames: number; learnt: string[]; weak: string[] }) => void } | null = null;
   /** Per personal target (fitted with the face's own captured shape, or the rig's scaled to it): the capture's share of the rig's own motion (projection; 1 = as much). */
@@ -330,9 +334,19 @@ export class Tracker {
     return d ?? { found: false, landmarks: null, roi: null };
   }
 
-  /** Averages the next `frames` tracked frames of a relaxed face into the personal neutral. */
-  calibrate(frames = 60): Promise<number> {
+  /**
+   * Makes the next tracked frames of a relaxed face the personal neutral: `frames` of them
+   * (default 60), or fewer if `durationMs` of frame time (default: no limit) passes first, with at
+   * least `MIN_CALIBRATION_FRAMES`, so a slow camera is not held for longer. A blink or a word
+   * during it is left out (the fit averages the half of the frames nearest the median face).
+   * Resolves with how many frames were averaged and how many were recorded.
+   *
+   * @example
+   * const { frames } = await tracker.calibrate(60, 2000); // 2 s at 30 frames/s, or 2 s of a slower camera
+   */
+  calibrate(frames = 60, durationMs = Infinity): Promise<{ frames: number; recorded: number }> {
     this.calibrating = frames;
+    this.calibration = { durationMs, startMs: -1, seen: 0 };
     return new Promise((r) => (this.calibrated = r));
   }
 
@@ -417,11 +431,15 @@ export class Tracker {
     const t0 = performance.now();
     if (this.calibrating > 0) {
       this.fit.calibrate(this.obs);
+      const c = this.calibration;
+      if (c.startMs < 0) c.startMs = frameTimeMs;
+      c.seen++;
+      if (c.seen >= MIN_CALIBRATION_FRAMES && frameTimeMs - c.startMs >= c.durationMs) this.calibrating = 1;
       if (--this.calibrating === 0) {
         const n = this.fit.finishCalibration();
         this.fit.fit(this.obs);
         this.rest = this.fit.rotation.slice();
-        this.calibrated?.(n);
+        this.calibrated?.({ frames: n, recorded: this.calibration.seen });
       }
     }
     const status = this.fit.fit(this.obs);

@@ -53,8 +53,8 @@ pub struct LandmarkFitter {
     pose_ids: Vec<usize>,
     pose_w: Vec<f64>,
     offset: Vec<f64>,
-    calib_sum: Vec<f64>,
-    calib_frames: usize,
+    /// The neutral calibration's frames so far: each the landmarks in the rig's frame less the rig's neutral.
+    calib: Vec<Vec<f64>>,
     solver: Solver,
     opt: FitOptions,
     model_pts: Vec<[f64; 3]>,
@@ -118,8 +118,7 @@ impl LandmarkFitter {
             pose_ids: pose_ids.iter().map(|&i| i as usize).collect(),
             pose_w: pose_w.iter().map(|&x| x as f64).collect(),
             offset: vec![0.0; rows],
-            calib_sum: vec![0.0; rows],
-            calib_frames: 0,
+            calib: Vec::new(),
             solver,
             opt,
             model_pts: vec![[0.0; 3]; pose_ids.len()],
@@ -220,7 +219,7 @@ impl LandmarkFitter {
 
     /// Adds a frame of a relaxed face to the neutral calibration (call `finish_calibration` after).
     pub fn calibrate(&mut self, obs: &[f32]) {
-        if obs.iter().any(|v| !v.is_finite()) {
+        if obs.len() < self.n_lm * 3 || obs.iter().any(|v| !v.is_finite()) {
             return;
         }
         for (j, &i) in self.pose_ids.iter().enumerate() {
@@ -228,29 +227,58 @@ impl LandmarkFitter {
             self.obs_pts[j] = [obs[i * 3] as f64, obs[i * 3 + 1] as f64, obs[i * 3 + 2] as f64];
         }
         let pose = weighted_similarity(&self.model_pts, &self.obs_pts, &self.pose_w);
+        let mut d = vec![0.0; self.n_lm * 3];
         for i in 0..self.n_lm {
             let q = pose.invert_point([obs[i * 3] as f64, obs[i * 3 + 1] as f64, obs[i * 3 + 2] as f64]);
             for a in 0..3 {
-                self.calib_sum[i * 3 + a] += q[a] - self.neutral[i * 3 + a];
+                d[i * 3 + a] = q[a] - self.neutral[i * 3 + a];
             }
         }
-        self.calib_frames += 1;
+        self.calib.push(d);
     }
 
-    /// Makes the averaged calibration frames the personal neutral; returns how many were used.
+    /// Makes the calibration frames the personal neutral; returns how many were used. Robust to a
+    /// blink or a word during it: the frames are ranked by their distance from the per-coordinate
+    /// median frame (each landmark weighted as in the fit), and the closer half (all of them up to
+    /// three frames) are averaged.
     pub fn finish_calibration(&mut self) -> usize {
-        let n = self.calib_frames;
-        if n > 0 {
-            for r in 0..self.offset.len() {
-                self.offset[r] = self.calib_sum[r] / n as f64;
+        let frames = std::mem::take(&mut self.calib);
+        let n = frames.len();
+        if n == 0 {
+            return 0;
+        }
+        let rows = self.offset.len();
+        let keep = if n <= 3 { n } else { n.div_ceil(2) };
+        let mut order: Vec<usize> = (0..n).collect();
+        if keep < n {
+            let mut median = vec![0.0; rows];
+            let mut col = vec![0.0; n];
+            for r in 0..rows {
+                for (f, d) in frames.iter().enumerate() {
+                    col[f] = d[r];
+                }
+                col.sort_by(|a, b| a.total_cmp(b));
+                median[r] = if n % 2 == 1 { col[n / 2] } else { 0.5 * (col[n / 2 - 1] + col[n / 2]) };
+            }
+            let dist: Vec<f64> = frames.iter().map(|d| {
+                (0..rows).map(|r| {
+                    let i = r / 3;
+                    let w = if r % 3 == 2 { self.lm_w[i] * self.lm_depth[i] } else { self.lm_w[i] };
+                    w * (d[r] - median[r]).powi(2)
+                }).sum()
+            }).collect();
+            order.sort_by(|&a, &b| dist[a].total_cmp(&dist[b]));
+        }
+        self.offset.iter_mut().for_each(|v| *v = 0.0);
+        for &f in &order[..keep] {
+            for r in 0..rows {
+                self.offset[r] += frames[f][r] / keep as f64;
             }
         }
-        self.calib_sum.iter_mut().for_each(|v| *v = 0.0);
-        self.calib_frames = 0;
         for v in self.w.iter_mut() {
             *v = 0.0;
         }
-        n
+        keep
     }
 
     /// Replaces target `k`'s landmark shape (3 per landmark, rig frame, at weight 1) with a
@@ -287,6 +315,7 @@ impl LandmarkFitter {
     }
 
     pub fn reset_calibration(&mut self) {
+        self.calib.clear();
         self.offset.iter_mut().for_each(|v| *v = 0.0);
     }
 }
