@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { NETWORK_RESPONSE, responseGains, withNetworkResponse } from '../../web/track/network-response';
+import { NETWORK_RESPONSE, RESPONSE_COLUMNS, responseColumns, responseGains, withNetworkResponse, withResponseColumns } from '../../web/track/network-response';
 
 // a small random rig: 3 targets over 470 landmarks (468 mesh + 2 pupils)
 const N = 470, ROWS = N * 3, T = 3;
@@ -61,5 +61,57 @@ describe('withNetworkResponse', () => {
     }
     // the attention model's refined eyes follow the lids nearly all the way
     expect(NETWORK_RESPONSE.attention[159 * 3]).toBeGreaterThan(0.7);
+  });
+});
+
+describe('responseColumns', () => {
+  // the "network" reports target 1 in a shape of its own (its motion plus a lift of landmarks it
+  // leaves still, such as the upper face when the jaw opens); targets 0 and 2 as the basis has them
+  const own = Float32Array.from({ length: ROWS }, (_, r) => basis[ROWS + r] + (r >= 320 * 3 && r < 400 * 3 && r % 3 === 1 ? 0.2 : 0));
+  const seen = (noise: number) => truth.map((w) => {
+    const d = new Float32Array(ROWS);
+    for (let r = 0; r < ROWS; r++) d[r] = w[0] * basis[r] + w[1] * own[r] + w[2] * basis[2 * ROWS + r] + noise * (rnd() - 0.5);
+    return d;
+  });
+
+  it('recovers the shape the frames show for the kept target, telling it apart from the targets moving with it', () => {
+    const c = responseColumns(seen(0.01), truth, basis, [0, 1, 2], ['b'], ['a', 'b', 'c'], { strength: 1e-4 });
+    expect(Object.keys(c)).toEqual(['b']);
+    expect(c.b.length).toBe(ROWS);
+    for (const r of [0, 5, 299 * 3 + 1, 320 * 3 + 1, 399 * 3 + 1, 467 * 3]) expect(c.b[r]).toBeCloseTo(own[r], 2);
+    // rows past the learnt landmarks (the pupils) keep the prior's shape
+    for (const r of [468 * 3, 469 * 3 + 2]) expect(c.b[r]).toBe(basis[ROWS + r]);
+  });
+
+  it('keeps the prior shape where the evidence is thin, and names it does not know are left out', () => {
+    const none = truth.map(() => Array.from({ length: T }, () => 0));
+    const c = responseColumns(seen(0), none, basis, [0, 1, 2], ['b', 'zz'], ['a', 'b', 'c']);
+    expect(Object.keys(c)).toEqual(['b']);
+    for (const r of [0, 5, 320 * 3 + 1]) expect(c.b[r]).toBeCloseTo(basis[ROWS + r], 5);
+  });
+});
+
+describe('withResponseColumns', () => {
+  it('replaces the named targets\' shapes, keeps the rest, the pupils past a short column and the input', () => {
+    const b = { neutral: new Float32Array(ROWS), basis, names: ['a', 'b', 'c'], lo: new Float32Array(T), hi: new Float32Array(T).fill(1) };
+    const before = basis.slice();
+    const col = Float32Array.from({ length: 468 * 3 }, (_, r) => r / 1000);
+    const m = withResponseColumns(b, { b: col, nope: col });
+    expect(Array.from(basis)).toEqual(Array.from(before));
+    for (const r of [0, 7, 467 * 3 + 2]) expect(m.basis[ROWS + r]).toBeCloseTo(col[r], 6);
+    for (const r of [468 * 3, 469 * 3 + 2]) expect(m.basis[ROWS + r]).toBe(basis[ROWS + r]);
+    for (const r of [0, 7, 1000]) { expect(m.basis[r]).toBe(basis[r]); expect(m.basis[2 * ROWS + r]).toBe(basis[2 * ROWS + r]); }
+  });
+
+  it('the learnt jawOpen shapes: the chin drops, and the upper face lifts a little as the network reports it', () => {
+    const UPPER = [159, 386, 105, 334, 6]; // lids, brows, nose bridge
+    for (const m of ['attention', 'mesh'] as const) {
+      const c = RESPONSE_COLUMNS[m].jawOpen;
+      expect(c.length).toBe(470 * 3);
+      expect(c.every(Number.isFinite)).toBe(true);
+      expect(c[152 * 3 + 1]).toBeLessThan(-0.2); // the chin, rig y up
+      const lift = UPPER.reduce((t, i) => t + c[i * 3 + 1], 0) / UPPER.length;
+      expect(lift).toBeGreaterThan(0.03);
+    }
   });
 });

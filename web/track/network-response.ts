@@ -6,7 +6,8 @@
  * far, the eyes nearly all the way; fitted with the rig's own shapes, the missing chin motion made
  * an opening mouth read as half a jawOpen plus mouthLowerDown and jawForward. The tracker fits
  * with each target's shape as the network would report it: the rig's shape scaled landmark by
- * landmark.
+ * landmark, and for jawOpen a whole shape learnt the same way (`responseColumns`), because the
+ * network also lifts the upper face as the mouth opens.
  *
  * @example
  * const fitted = withNetworkResponse(basis, NETWORK_RESPONSE.attention); // the tracker's basis
@@ -19,6 +20,14 @@ import learnt from './network-response.json';
 export const NETWORK_RESPONSE: Record<'attention' | 'mesh', readonly number[]> = { attention: learnt.attention, mesh: learnt.mesh };
 
 /**
+ * Whole tracking shapes learnt per landmark network, for the targets whose motion the network
+ * reports in a shape of its own rather than the rig's scaled (`responseColumns`): jawOpen, where
+ * the network also lifts the upper face, which the rig's shape read as eyeSquint, eyeWide and
+ * brow targets. 3 per landmark of the 468.
+ */
+export const RESPONSE_COLUMNS: Record<'attention' | 'mesh', Readonly<Record<string, readonly number[]>>> = learnt.columns;
+
+/**
  * `basis` with every target's motion at landmark i scaled by `gains` (3 per landmark; landmarks
  * past the gains, such as the pupils, keep the rig's motion). A copy; `basis` is not changed.
  */
@@ -27,6 +36,23 @@ export function withNetworkResponse(basis: FaceFitBasis, gains: ArrayLike<number
   const out = basis.basis.slice();
   const n = Math.min(rows, gains.length);
   for (let k = 0; k < basis.names.length; k++) for (let r = 0; r < n; r++) out[k * rows + r] *= gains[r];
+  return { ...basis, basis: out };
+}
+
+/**
+ * `basis` with the named targets' shapes replaced by `columns` (3 per landmark; rows past a
+ * column, such as the pupils, keep the basis's). A copy; `basis` is not changed.
+ *
+ * @example
+ * const fitted = withResponseColumns(withNetworkResponse(basis, gains), RESPONSE_COLUMNS.attention);
+ */
+export function withResponseColumns(basis: FaceFitBasis, columns: Readonly<Record<string, ArrayLike<number>>>): FaceFitBasis {
+  const rows = basis.neutral.length;
+  const out = basis.basis.slice();
+  for (const [name, c] of Object.entries(columns)) {
+    const k = basis.names.indexOf(name);
+    if (k >= 0) for (let r = 0; r < Math.min(rows, c.length); r++) out[k * rows + r] = c[r];
+  }
   return { ...basis, basis: out };
 }
 
@@ -72,4 +98,63 @@ export function responseGains(deltas: ArrayLike<number>[], truths: ArrayLike<num
     gains.set([xy, xy, z], i * 3);
   }
   return gains;
+}
+
+export interface ResponseColumnOptions {
+  /**
+   * Prior weight towards `prior`'s shapes (default 0.15), in units of the median target's evidence
+   * (its Σ w² over the frames): a target the frames barely used keeps the prior's shape.
+   */
+  strength?: number;
+  /** Landmarks to learn (default 468; rows past them keep the prior's). */
+  landmarks?: number;
+}
+
+/**
+ * Learns whole tracking shapes for the targets `keep` from frames where the true weights are
+ * known (as `responseGains`: `deltas[f]` what the fit saw, `truths[f]` the true weights of
+ * `targets`): the ridge regression of the seen motion on every target's weight at once (so
+ * co-active targets are told apart), shrunk towards `prior` (the tracking basis, 3 per landmark
+ * per target, in the basis's target order). Returns each kept target's shape, 3 per landmark.
+ *
+ * @example
+ * const { jawOpen } = responseColumns(deltas, truths, withNetworkResponse(rig, gains).basis, targets, ['jawOpen'], names);
+ */
+export function responseColumns(deltas: ArrayLike<number>[], truths: ArrayLike<number>[], prior: Float32Array, targets: number[], keep: string[], names: string[], o: ResponseColumnOptions = {}): Record<string, Float32Array> {
+  const m = targets.length, rows = deltas.length ? deltas[0].length : (o.landmarks ?? 468) * 3;
+  const learnRows = Math.min(rows, (o.landmarks ?? 468) * 3);
+  // normal equations: (TᵀT + λI) X = TᵀD + λP, one right-hand side per row
+  const tt = new Float64Array(m * m), td = new Float64Array(m * learnRows);
+  deltas.forEach((d, f) => {
+    const t = truths[f];
+    for (let a = 0; a < m; a++) {
+      const ta = t[a];
+      if (!ta) continue;
+      for (let b = 0; b < m; b++) tt[a * m + b] += ta * t[b];
+      for (let r = 0; r < learnRows; r++) td[a * learnRows + r] += ta * d[r];
+    }
+  });
+  const diag = Array.from({ length: m }, (_, a) => tt[a * m + a]).filter((x) => x > 0).sort((x, y) => x - y);
+  const lambda = (o.strength ?? 0.15) * (diag.length ? diag[diag.length >> 1] : 1);
+  for (let a = 0; a < m; a++) {
+    tt[a * m + a] += lambda;
+    for (let r = 0; r < learnRows; r++) td[a * learnRows + r] += lambda * prior[targets[a] * rows + r];
+  }
+  // Cholesky of the m×m system, then every row's solve
+  const L = new Float64Array(m * m);
+  for (let i = 0; i < m; i++) for (let j = 0; j <= i; j++) {
+    let v = tt[i * m + j];
+    for (let k = 0; k < j; k++) v -= L[i * m + k] * L[j * m + k];
+    L[i * m + j] = i === j ? Math.sqrt(v) : v / L[j * m + j];
+  }
+  const x = new Float64Array(m);
+  const out: Record<string, Float32Array> = {};
+  const wanted = keep.map((n) => [n, targets.indexOf(names.indexOf(n))] as const).filter(([, a]) => a >= 0);
+  for (const [n, a] of wanted) { const c = prior.slice(targets[a] * rows, targets[a] * rows + rows); out[n] = c; }
+  for (let r = 0; r < learnRows; r++) {
+    for (let i = 0; i < m; i++) { let v = td[i * learnRows + r]; for (let k = 0; k < i; k++) v -= L[i * m + k] * x[k]; x[i] = v / L[i * m + i]; }
+    for (let i = m - 1; i >= 0; i--) { let v = x[i]; for (let k = i + 1; k < m; k++) v -= L[k * m + i] * x[k]; x[i] = v / L[i * m + i]; }
+    for (const [n, a] of wanted) out[n][r] = x[a];
+  }
+  return out;
 }

@@ -14,7 +14,7 @@ import type { Pose } from '../state/pose';
 import { mapColumns } from '../record/take';
 import { FIT_LANDMARKS, IRIS_CENTRES, landmarkWeights, withoutGaze } from './face-basis';
 import { IRIS_TWINS, landmarkTwins } from './mirror-reading';
-import { NETWORK_RESPONSE, withNetworkResponse } from './network-response';
+import { NETWORK_RESPONSE, RESPONSE_COLUMNS, withNetworkResponse, withResponseColumns } from './network-response';
 import { OneEuro } from './one-euro';
 import { personalShapes, scaledShapes } from './personal-shape';
 import type { Roi } from './roi';
@@ -110,6 +110,12 @@ export interface TrackerOptions {
    */
   networkResponse?: ArrayLike<number> | null;
   /**
+   * Whole tracking shapes for the targets the network reports in a shape of its own (see
+   * network-response.ts; default the ones learnt for `model`, none when `networkResponse` is null;
+   * null: none).
+   */
+  responseColumns?: Readonly<Record<string, ArrayLike<number>>> | null;
+  /**
    * Reading the crop mirrored too (see mirror-reading.ts): 'alternate' (default: every other frame
    * mirrored, each averaged with the last; no extra network time), 'both' (both readings every
    * frame: twice the network time, no better on the closed loop) or 'off'. One-off images
@@ -171,6 +177,8 @@ export class Tracker {
     if (!iris) basis = withoutGaze(basis);
     const response = options.networkResponse === undefined ? NETWORK_RESPONSE[this.model] : options.networkResponse;
     if (response) basis = withNetworkResponse(basis, response);
+    const columns = options.responseColumns === undefined ? (response ? RESPONSE_COLUMNS[this.model] : null) : options.responseColumns;
+    if (columns) basis = withResponseColumns(basis, columns);
     this.basis = basis;
     this.rowWeights = landmarkWeights(options.contourWeight, { iris, depth: options.depthWeight });
     const l1 = options.l1 ?? TRACK_L1;
