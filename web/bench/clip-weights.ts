@@ -37,5 +37,5 @@ export async function clipWeights(frames: ImageBitmap[], fit: TrackerOptions = {
   // how closely each blink follows its eye's closing (correlation with minus the lid gap)
   const corr = (x: number[], y: number[]) => { const mx = mean(x), my = mean(y); let sxy = 0, sxx = 0, syy = 0; x.forEach((v, i) => { sxy += (v - mx) * (y[i] - my); sxx += (v - mx) ** 2; syy += (y[i] - my) ** 2; }); return sxy / Math.sqrt(sxx * syy || 1); };
   const blinkFollows = { left: corr(rows.map((r) => r.eyeBlinkLeft), open.map((o) => -o.left)), right: corr(rows.map((r) => r.eyeBlinkRight), open.map((o) => -o.right)) };
-  return { frames: rows.length, range, coactive, blinkFollows, summed: mean(rows.map((r) => Object.values(r).reduce((s, x) => s + x, 0))) };
+  return { frames: rows.length, range, coactive, blinkFollows, summed: mean(rows.map((r) => Object.values(r).reduce((s, x) => s + x, 0))), mean: Object.fromEntries(tracker.basis.names.map((n) => [n, mean(rows.map((r) => r[n]))])) };
 }
