@@ -48,6 +48,21 @@ test('after the guided expression calibration (the mouth wide open) the jaw read
   assert.ok(personal.maeMean < 1.03 * plain.maeMean, 'and the other targets do not pay for it');
 });
 
+test('a wide open mouth reads as jawOpen, not as squinting, widened or upturned eyes', async () => {
+  // the network lifts the upper face as the mouth opens; fitted with the rig's jaw shape (scaled),
+  // a full jawOpen read both eyeSquints at 1 and both eyeWides at 0.6–0.7; with the learnt jaw
+  // shape, seen 0.43 / 0 and 0.28 / 0, and eyeLookUp 0.30 / under 0.17 (0.57 / 0.47 while the
+  // learnt shape left the pupils where the rig has them)
+  const photo = `data:image/png;base64,${readFileSync(join(DATA, 'images/astronaut.png')).toString('base64')}`;
+  const r = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 0, jitterFrames: 0, snapshots: [{ weights: {} }, { weights: { jawOpen: 1 } }], snapshotTop: 52 }), photo);
+  const got = r.snapshots[1].got, w = (n) => got[n] ?? 0;
+  console.log('jawOpen 1 reads', Object.entries(got).map(([n, v]) => `${n} ${v.toFixed(2)}`).join(', '));
+  assert.ok(w('jawOpen') > 0.8, `jawOpen ${w('jawOpen')}`);
+  for (const n of ['eyeSquintLeft', 'eyeSquintRight']) assert.ok(w(n) < 0.6, `${n} ${w(n)}`);
+  for (const n of ['eyeWideLeft', 'eyeWideRight']) assert.ok(w(n) < 0.5, `${n} ${w(n)}`);
+  for (const n of ['eyeLookUpLeft', 'eyeLookUpRight']) assert.ok(w(n) < 0.45, `${n} ${w(n)}`);
+});
+
 test('a blink during Calibrate neutral is left out of the neutral: the eyes read as after a clean calibration', async () => {
   // 5 of the 20 calibration frames with both eyes shut; averaging every frame made the open eye
   // the neutral's half-shut one (blinks 0.096/0.100 → 0.173/0.153 on seeds 3, 7, 11)
@@ -95,5 +110,6 @@ test('the committed network response (web/track/network-response.json) is what l
   const rj = correlation(jaw.slice(0, 468 * 3), jawCommitted.slice(0, 468 * 3));
   console.log(`jawOpen shape relearnt vs committed: r = ${rj.toFixed(3)}, upper face lift ${lift(jaw).toFixed(3)} vs ${lift(jawCommitted).toFixed(3)}`);
   assert.ok(rj > 0.8, `jaw shape correlation ${rj}`);
-  assert.ok(lift(jaw) > 0.5 * lift(jawCommitted) && lift(jaw) < 2 * lift(jawCommitted), 'the upper face lifts with the jaw');
+  // seen 0.070 vs 0.115 (one face, 300 frames, against four faces, 2400)
+  assert.ok(lift(jaw) > 0.4 * lift(jawCommitted) && lift(jaw) < 2.5 * lift(jawCommitted), "the upper face lifts with the jaw");
 });

@@ -35,6 +35,7 @@ export async function learnResponse(photoUrls: string[], o: LearnResponseOptions
   // the whole shapes are learnt around the rig's shapes as the gains scale them
   const rows = rig.neutral, prior = rig.basis.slice();
   for (let k = 0; k < rig.names.length; k++) for (let r = 0; r < Math.min(rows, gains.length); r++) prior[k * rows + r] *= gains[r];
-  const columns = responseColumns(deltas, truths, prior, rig.targets, o.columns ?? ['jawOpen'], rig.names, { strength: o.columnStrength, landmarks: o.landmarks });
+  // every row, the pupils' too: the irises lift with the upper face as the mouth opens
+  const columns = responseColumns(deltas, truths, prior, rig.targets, o.columns ?? ['jawOpen'], rig.names, { strength: o.columnStrength, landmarks: rows / 3 });
   return { gains, columns, frames: deltas.length };
 }

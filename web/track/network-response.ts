@@ -23,7 +23,7 @@ export const NETWORK_RESPONSE: Record<'attention' | 'mesh', readonly number[]> =
  * Whole tracking shapes learnt per landmark network, for the targets whose motion the network
  * reports in a shape of its own rather than the rig's scaled (`responseColumns`): jawOpen, where
  * the network also lifts the upper face, which the rig's shape read as eyeSquint, eyeWide and
- * brow targets. 3 per landmark of the 468.
+ * brow targets. 3 per landmark of the tracking basis (the 468, then the 2 pupils).
  */
 export const RESPONSE_COLUMNS: Record<'attention' | 'mesh', Readonly<Record<string, readonly number[]>>> = learnt.columns;
 
@@ -106,7 +106,7 @@ export interface ResponseColumnOptions {
    * (its Σ w² over the frames): a target the frames barely used keeps the prior's shape.
    */
   strength?: number;
-  /** Landmarks to learn (default 468; rows past them keep the prior's). */
+  /** Landmarks to learn (default 468, the mesh; rows past them, such as the pupils, keep the prior's). */
   landmarks?: number;
 }
 
