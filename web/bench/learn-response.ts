@@ -24,16 +24,16 @@ export interface LearnResponseOptions extends ResponseGainOptions {
 
 export async function learnResponse(photoUrls: string[], o: LearnResponseOptions = {}): Promise<{ gains: Float32Array; columns: Record<string, Float32Array>; frames: number }> {
   const deltas: Float32Array[] = [], truths: number[][] = [];
-  let rig: { basis: Float32Array; neutral: number; names: string[]; targets: number[] } | null = null;
+  let rig: { basis: Float32Array; rows: number; names: string[]; targets: number[] } | null = null;
   for (const [p, url] of photoUrls.entries()) {
     const r = await runClosedLoop(url, { allTargets: true, frames: o.frames ?? 600, seed: (o.seed ?? 1) + p, deltas: true, jitterFrames: 0, model: o.model, fit: { networkResponse: null } });
-    rig ??= { basis: r.rig!.basis, neutral: r.rig!.basis.length / r.rig!.names.length, names: r.rig!.names, targets: r.targets.map((n) => r.rig!.names.indexOf(n)) };
+    rig ??= { basis: r.rig!.basis, rows: r.rig!.basis.length / r.rig!.names.length, names: r.rig!.names, targets: r.targets.map((n) => r.rig!.names.indexOf(n)) };
     for (const t of r.trace) { deltas.push(t.delta!); truths.push(t.truth); }
   }
   if (!rig) throw new Error('learnResponse: no photos');
   const gains = responseGains(deltas, truths, rig.basis, rig.targets, o);
   // the whole shapes are learnt around the rig's shapes as the gains scale them
-  const rows = rig.neutral, prior = rig.basis.slice();
+  const rows = rig.rows, prior = rig.basis.slice();
   for (let k = 0; k < rig.names.length; k++) for (let r = 0; r < Math.min(rows, gains.length); r++) prior[k * rows + r] *= gains[r];
   // every row, the pupils' too: the irises lift with the upper face as the mouth opens
   const columns = responseColumns(deltas, truths, prior, rig.targets, o.columns ?? ['jawOpen'], rig.names, { strength: o.columnStrength, landmarks: rows / 3 });
