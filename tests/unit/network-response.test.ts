@@ -83,6 +83,12 @@ describe('responseColumns', () => {
     for (const r of [468 * 3, 469 * 3 + 2]) expect(c.b[r]).toBe(basis[ROWS + r]);
   });
 
+  it('landmarks it is told to keep keep the prior\'s shape', () => {
+    const c = responseColumns(seen(0.01), truth, basis, [0, 1, 2], ['b'], ['a', 'b', 'c'], { strength: 1e-4, keep: [330, 331] });
+    for (const r of [330 * 3, 330 * 3 + 1, 331 * 3 + 2]) expect(c.b[r]).toBe(basis[ROWS + r]);
+    expect(c.b[332 * 3 + 1]).toBeCloseTo(own[332 * 3 + 1], 2); // the lift, learnt next to them
+  });
+
   it('keeps the prior shape where the evidence is thin, and names it does not know are left out', () => {
     const none = truth.map(() => Array.from({ length: T }, () => 0));
     const c = responseColumns(seen(0), none, basis, [0, 1, 2], ['b', 'zz'], ['a', 'b', 'c']);

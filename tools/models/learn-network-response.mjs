@@ -23,13 +23,13 @@ const photos = AT_SECONDS.map((t) => {
   return `data:image/png;base64,${readFileSync(png).toString('base64')}`;
 });
 const server = await startPreview(root);
-const COLUMNS = ['jawOpen'], STRENGTH = 0.15;
-const out = { about: `learnt by tools/models/learn-network-response.mjs: ${CLIP} at ${AT_SECONDS.join(' s, ')} s, ${FRAMES} frames each, prior ${PRIOR}; 3 per landmark (x, y share one, then depth); columns: whole tracking shapes of ${COLUMNS.join(', ')} (3 per landmark), prior strength ${STRENGTH}`, columns: {} };
+const COLUMNS = ['jawOpen'], STRENGTH = 0.15, KEEP_UNDER = ['cheekPuff'];
+const out = { about: `learnt by tools/models/learn-network-response.mjs: ${CLIP} at ${AT_SECONDS.join(' s, ')} s, ${FRAMES} frames each, prior ${PRIOR}; 3 per landmark (x, y share one, then depth); columns: whole tracking shapes of ${COLUMNS.join(', ')} (3 per landmark), prior strength ${STRENGTH}, the scaled rig shape kept where ${KEEP_UNDER.join(', ')} moves the face`, columns: {} };
 const { page, close } = await openBenchPage('learnResponse', { base: server.url, args: ['--no-sandbox'] });
 try {
   for (const model of ['attention', 'mesh']) {
     const t0 = Date.now();
-    const r = await page.evaluate(([u, o]) => window.learnResponse(u, o), [photos, { model, frames: FRAMES, prior: PRIOR, columns: COLUMNS, columnStrength: STRENGTH }]);
+    const r = await page.evaluate(([u, o]) => window.learnResponse(u, o), [photos, { model, frames: FRAMES, prior: PRIOR, columns: COLUMNS, columnStrength: STRENGTH, keepUnder: KEEP_UNDER }]);
     out[model] = r.gains.map((g) => Math.round(g * 1000) / 1000);
     out.columns[model] = Object.fromEntries(Object.entries(r.columns).map(([n, c]) => [n, c.map((v) => Math.round(v * 1e4) / 1e4)]));
     console.log(`${model}: ${r.frames} frames, ${((Date.now() - t0) / 1000).toFixed(0)} s`);

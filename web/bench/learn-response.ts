@@ -15,6 +15,13 @@ export interface LearnResponseOptions extends ResponseGainOptions {
   /** Targets to learn whole shapes for (`responseColumns`; default ['jawOpen']) and the prior's strength (default 0.15). */
   columns?: string[];
   columnStrength?: number;
+  /**
+   * The learnt shapes keep the scaled rig shape wherever these targets move the face (over a tenth
+   * of their largest motion; default ['cheekPuff']): the rendered cheeks stretch as the rig's do
+   * and a real face's do not, and a jaw shape learnt there made the webcam clip's talking face
+   * puff its cheeks (mean 0.10 → 0.25) at no gain on the renders.
+   */
+  keepUnder?: string[];
   /** The landmark network (default attention). */
   model?: 'attention' | 'mesh';
   /** Frames per photo (default 600) and the first photo's motion seed (default 1; the next photos count on). */
@@ -36,6 +43,14 @@ export async function learnResponse(photoUrls: string[], o: LearnResponseOptions
   const rows = rig.rows, prior = rig.basis.slice();
   for (let k = 0; k < rig.names.length; k++) for (let r = 0; r < Math.min(rows, gains.length); r++) prior[k * rows + r] *= gains[r];
   // every row, the pupils' too: the irises lift with the upper face as the mouth opens
-  const columns = responseColumns(deltas, truths, prior, rig.targets, o.columns ?? ['jawOpen'], rig.names, { strength: o.columnStrength, landmarks: rows / 3 });
+  const keep: number[] = [];
+  for (const n of o.keepUnder ?? ['cheekPuff']) {
+    const k = rig.names.indexOf(n);
+    if (k < 0) continue;
+    const mag = Array.from({ length: rows / 3 }, (_, i) => Math.hypot(rig!.basis[k * rows + i * 3], rig!.basis[k * rows + i * 3 + 1], rig!.basis[k * rows + i * 3 + 2]));
+    const top = Math.max(...mag);
+    mag.forEach((m, i) => { if (m > 0.1 * top) keep.push(i); });
+  }
+  const columns = responseColumns(deltas, truths, prior, rig.targets, o.columns ?? ['jawOpen'], rig.names, { strength: o.columnStrength, landmarks: rows / 3, keep });
   return { gains, columns, frames: deltas.length };
 }

@@ -108,6 +108,8 @@ export interface ResponseColumnOptions {
   strength?: number;
   /** Landmarks to learn (default 468, the mesh; rows past them, such as the pupils, keep the prior's). */
   landmarks?: number;
+  /** Landmarks that keep the prior's shape whatever the frames show (default none). */
+  keep?: readonly number[];
 }
 
 /**
@@ -115,7 +117,8 @@ export interface ResponseColumnOptions {
  * known (as `responseGains`: `deltas[f]` what the fit saw, `truths[f]` the true weights of
  * `targets`): the ridge regression of the seen motion on every target's weight at once (so
  * co-active targets are told apart), shrunk towards `prior` (the tracking basis, 3 per landmark
- * per target, in the basis's target order). Returns each kept target's shape, 3 per landmark.
+ * per target, in the basis's target order); landmarks in `o.keep` keep the prior's shape.
+ * Returns each kept target's shape, 3 per landmark.
  *
  * @example
  * const { jawOpen } = responseColumns(deltas, truths, withNetworkResponse(rig, gains).basis, targets, ['jawOpen'], names);
@@ -156,5 +159,6 @@ export function responseColumns(deltas: ArrayLike<number>[], truths: ArrayLike<n
     for (let i = m - 1; i >= 0; i--) { let v = x[i]; for (let k = i + 1; k < m; k++) v -= L[k * m + i] * x[k]; x[i] = v / L[i * m + i]; }
     for (const [n, a] of wanted) out[n][r] = x[a];
   }
+  for (const i of o.keep ?? []) for (const [n, a] of wanted) for (let r = i * 3; r < i * 3 + 3 && r < rows; r++) out[n][r] = prior[targets[a] * rows + r];
   return out;
 }
