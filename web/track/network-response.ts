@@ -113,17 +113,17 @@ export interface ResponseColumnOptions {
 }
 
 /**
- * Learns whole tracking shapes for the targets `keep` from frames where the true weights are
+ * Learns whole tracking shapes for the targets named in `learn` from frames where the true weights are
  * known (as `responseGains`: `deltas[f]` what the fit saw, `truths[f]` the true weights of
  * `targets`): the ridge regression of the seen motion on every target's weight at once (so
  * co-active targets are told apart), shrunk towards `prior` (the tracking basis, 3 per landmark
  * per target, in the basis's target order); landmarks in `o.keep` keep the prior's shape.
- * Returns each kept target's shape, 3 per landmark.
+ * Returns each learnt target's shape, 3 per landmark (names not among `targets` are left out).
  *
  * @example
  * const { jawOpen } = responseColumns(deltas, truths, withNetworkResponse(rig, gains).basis, targets, ['jawOpen'], names);
  */
-export function responseColumns(deltas: ArrayLike<number>[], truths: ArrayLike<number>[], prior: Float32Array, targets: number[], keep: string[], names: string[], o: ResponseColumnOptions = {}): Record<string, Float32Array> {
+export function responseColumns(deltas: ArrayLike<number>[], truths: ArrayLike<number>[], prior: Float32Array, targets: number[], learn: string[], names: string[], o: ResponseColumnOptions = {}): Record<string, Float32Array> {
   const m = targets.length, rows = deltas.length ? deltas[0].length : (o.landmarks ?? 468) * 3;
   const learnRows = Math.min(rows, (o.landmarks ?? 468) * 3);
   // normal equations: (TᵀT + λI) X = TᵀD + λP, one right-hand side per row
@@ -152,7 +152,7 @@ export function responseColumns(deltas: ArrayLike<number>[], truths: ArrayLike<n
   }
   const x = new Float64Array(m);
   const out: Record<string, Float32Array> = {};
-  const wanted = keep.map((n) => [n, targets.indexOf(names.indexOf(n))] as const).filter(([, a]) => a >= 0);
+  const wanted = learn.map((n) => [n, targets.indexOf(names.indexOf(n))] as const).filter(([, a]) => a >= 0);
   for (const [n, a] of wanted) { const c = prior.slice(targets[a] * rows, targets[a] * rows + rows); out[n] = c; }
   for (let r = 0; r < learnRows; r++) {
     for (let i = 0; i < m; i++) { let v = td[i * learnRows + r]; for (let k = 0; k < i; k++) v -= L[i * m + k] * x[k]; x[i] = v / L[i * m + i]; }
