@@ -9,7 +9,7 @@
  * const gains = await learnResponse([clipFrameUrl], { model: 'attention', frames: 600 });
  */
 import { runClosedLoop } from './closed-loop';
-import { responseColumns, responseGains, type ResponseGainOptions } from '../track/network-response';
+import { responseColumns, responseGains, scaledRows, type ResponseGainOptions } from '../track/network-response';
 
 export interface LearnResponseOptions extends ResponseGainOptions {
   /** Targets to learn whole shapes for (`responseColumns`; default ['jawOpen']) and the prior's strength (default 0.15). */
@@ -40,17 +40,16 @@ export async function learnResponse(photoUrls: string[], o: LearnResponseOptions
   if (!rig) throw new Error('learnResponse: no photos');
   const gains = responseGains(deltas, truths, rig.basis, rig.targets, o);
   // the whole shapes are learnt around the rig's shapes as the gains scale them
-  const rows = rig.rows, prior = rig.basis.slice();
-  for (let k = 0; k < rig.names.length; k++) for (let r = 0; r < Math.min(rows, gains.length); r++) prior[k * rows + r] *= gains[r];
-  // every row, the pupils' too: the irises lift with the upper face as the mouth opens
+  const { basis, rows, names } = rig;
   const keep: number[] = [];
   for (const n of o.keepUnder ?? ['cheekPuff']) {
-    const k = rig.names.indexOf(n);
+    const k = names.indexOf(n);
     if (k < 0) continue;
-    const mag = Array.from({ length: rows / 3 }, (_, i) => Math.hypot(rig!.basis[k * rows + i * 3], rig!.basis[k * rows + i * 3 + 1], rig!.basis[k * rows + i * 3 + 2]));
+    const mag = Array.from({ length: rows / 3 }, (_, i) => Math.hypot(basis[k * rows + i * 3], basis[k * rows + i * 3 + 1], basis[k * rows + i * 3 + 2]));
     const top = Math.max(...mag);
     mag.forEach((m, i) => { if (m > 0.1 * top) keep.push(i); });
   }
-  const columns = responseColumns(deltas, truths, prior, rig.targets, o.columns ?? ['jawOpen'], rig.names, { strength: o.columnStrength, landmarks: rows / 3, keep });
+  // every row, the pupils' too: the irises lift with the upper face as the mouth opens
+  const columns = responseColumns(deltas, truths, scaledRows(basis, rows, gains), rig.targets, o.columns ?? ['jawOpen'], names, { strength: o.columnStrength, landmarks: rows / 3, keep });
   return { gains, columns, frames: deltas.length };
 }

@@ -28,15 +28,25 @@ export const NETWORK_RESPONSE: Record<'attention' | 'mesh', readonly number[]> =
 export const RESPONSE_COLUMNS: Record<'attention' | 'mesh', Readonly<Record<string, readonly number[]>>> = learnt.columns;
 
 /**
+ * `shapes` (per target, `rows` each) with every row r scaled by `gains[r]` (rows past the gains,
+ * such as the pupils, as they are). A copy.
+ *
+ * @example
+ * const prior = scaledRows(rig.basis, rows, gains); // the tracking shapes the gains give
+ */
+export function scaledRows(shapes: Float32Array, rows: number, gains: ArrayLike<number>): Float32Array {
+  const out = shapes.slice();
+  const n = Math.min(rows, gains.length);
+  for (let o = 0; o < out.length; o += rows) for (let r = 0; r < n; r++) out[o + r] *= gains[r];
+  return out;
+}
+
+/**
  * `basis` with every target's motion at landmark i scaled by `gains` (3 per landmark; landmarks
  * past the gains, such as the pupils, keep the rig's motion). A copy; `basis` is not changed.
  */
 export function withNetworkResponse(basis: FaceFitBasis, gains: ArrayLike<number>): FaceFitBasis {
-  const rows = basis.neutral.length;
-  const out = basis.basis.slice();
-  const n = Math.min(rows, gains.length);
-  for (let k = 0; k < basis.names.length; k++) for (let r = 0; r < n; r++) out[k * rows + r] *= gains[r];
-  return { ...basis, basis: out };
+  return { ...basis, basis: scaledRows(basis.basis, basis.neutral.length, gains) };
 }
 
 /**
@@ -124,8 +134,8 @@ export interface ResponseColumnOptions {
  * const { jawOpen } = responseColumns(deltas, truths, withNetworkResponse(rig, gains).basis, targets, ['jawOpen'], names);
  */
 export function responseColumns(deltas: ArrayLike<number>[], truths: ArrayLike<number>[], prior: Float32Array, targets: number[], learn: string[], names: string[], o: ResponseColumnOptions = {}): Record<string, Float32Array> {
-  const m = targets.length, rows = deltas.length ? deltas[0].length : (o.landmarks ?? 468) * 3;
-  const learnRows = Math.min(rows, (o.landmarks ?? 468) * 3);
+  const m = targets.length, landmarkRows = (o.landmarks ?? 468) * 3, rows = deltas.length ? deltas[0].length : landmarkRows;
+  const learnRows = Math.min(rows, landmarkRows);
   // normal equations: (TᵀT + λI) X = TᵀD + λP, one right-hand side per row
   const tt = new Float64Array(m * m), td = new Float64Array(m * learnRows);
   deltas.forEach((d, f) => {
@@ -150,15 +160,17 @@ export function responseColumns(deltas: ArrayLike<number>[], truths: ArrayLike<n
     for (let k = 0; k < j; k++) v -= L[i * m + k] * L[j * m + k];
     L[i * m + j] = i === j ? Math.sqrt(v) : v / L[j * m + j];
   }
-  const x = new Float64Array(m);
-  const out: Record<string, Float32Array> = {};
+  // each learnt shape starts as the prior's; kept landmarks' rows are not solved for
   const wanted = learn.map((n) => [n, targets.indexOf(names.indexOf(n))] as const).filter(([, a]) => a >= 0);
-  for (const [n, a] of wanted) { const c = prior.slice(targets[a] * rows, targets[a] * rows + rows); out[n] = c; }
+  const out: Record<string, Float32Array> = Object.fromEntries(wanted.map(([n, a]) => [n, prior.slice(targets[a] * rows, (targets[a] + 1) * rows)]));
+  const kept = new Uint8Array(learnRows);
+  for (const i of o.keep ?? []) kept.fill(1, i * 3, Math.min(learnRows, i * 3 + 3));
+  const x = new Float64Array(m);
   for (let r = 0; r < learnRows; r++) {
+    if (kept[r]) continue;
     for (let i = 0; i < m; i++) { let v = td[i * learnRows + r]; for (let k = 0; k < i; k++) v -= L[i * m + k] * x[k]; x[i] = v / L[i * m + i]; }
     for (let i = m - 1; i >= 0; i--) { let v = x[i]; for (let k = i + 1; k < m; k++) v -= L[k * m + i] * x[k]; x[i] = v / L[i * m + i]; }
     for (const [n, a] of wanted) out[n][r] = x[a];
   }
-  for (const i of o.keep ?? []) for (const [n, a] of wanted) for (let r = i * 3; r < i * 3 + 3 && r < rows; r++) out[n][r] = prior[targets[a] * rows + r];
   return out;
 }

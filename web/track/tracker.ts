@@ -61,8 +61,8 @@ export type ExpressionLearning = 'shape' | 'gain';
 /**
  * The guided expression calibration (`Tracker.calibrateExpression`, one step each): what the studio
  * asks for, which targets learn from it, and how. The jaw learns the face's own captured shape:
- * on the closed loop (seeds 3, 7, 11) its error falls from 0.061 to 0.055, the mean from 0.136 to
- * 0.135. The eyes are no longer asked for: with the mirrored reading (mirror-reading.ts) the blinks
+ * on the closed loop (seeds 3, 7, 11) its error falls from 0.061 to 0.056, the mean from 0.133 to
+ * 0.132. The eyes are no longer asked for: with the mirrored reading (mirror-reading.ts) the blinks
  * come back whole on both eyes, and a captured closed-eyes shape made them worse (0.094 / 0.103 →
  * 0.103 / 0.136; mean 0.140). The smile and the brows are not asked for: with the network's
  * response (network-response.ts) the strength they measured is already in the tracking shapes,
@@ -136,9 +136,8 @@ export class Tracker {
   private stream: MediaStream | null = null;
   private nextId = 0;
   private times: number[] = [];
-  private calibrating = 0;
-  private calibrated: ((r: { frames: number; recorded: number }) => void) | null = null;
-  private calibration = { durationMs: Infinity, startMs: -1, seen: 0 };
+  /** The neutral calibration recording: up to `frames` frames or `durationMs` of frame time from the first (`startMs`), `seen` so far. */
+  private calibration: { frames: number; durationMs: number; startMs: number; seen: number; done: (r: { frames: number; recorded: number }) => void } | null = null;
   private rest: Float32Array | null = null;
   private capture: { ks: number[]; learn: ExpressionLearning; until: number; durationMs: number; frames: Float32Array[]; done: (r: { frames: number; learnt: string[]; weak: string[] }) => void } | null = null;
   /** Per personal target (fitted with the face's own captured shape, or the rig's scaled to it): the capture's share of the rig's own motion (projection; 1 = as much). */
@@ -353,9 +352,7 @@ export class Tracker {
    * const { frames } = await tracker.calibrate(60, 2000); // 2 s at 30 frames/s, or 2 s of a slower camera
    */
   calibrate(frames = 60, durationMs = Infinity): Promise<{ frames: number; recorded: number }> {
-    this.calibrating = frames;
-    this.calibration = { durationMs, startMs: -1, seen: 0 };
-    return new Promise((r) => (this.calibrated = r));
+    return new Promise((done) => (this.calibration = { frames, durationMs, startMs: -1, seen: 0, done }));
   }
 
   /**
@@ -417,7 +414,7 @@ export class Tracker {
     const inferMs = m.timings?.inferMs;
     if (inferMs) { this.lastInferTimes.push(inferMs); if (this.lastInferTimes.length > 200) this.lastInferTimes.shift(); }
     if (m.found) { this.stats.found++; if (!this.stats.firstFaceAt) this.stats.firstFaceAt = now; }
-    const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs, calibrated: this.rest !== null, personal: this.shapeGains.size, capturing: this.calibrating > 0 || this.capture !== null };
+    const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs, calibrated: this.rest !== null, personal: this.shapeGains.size, capturing: this.calibration !== null || this.capture !== null };
     this.onFrame(frame);
     return frame;
   }
@@ -437,17 +434,17 @@ export class Tracker {
     this.toObs(lm, width, height, this.focalPx, this.obs);
     this.frameTime = frameTimeMs / 1000;
     const t0 = performance.now();
-    if (this.calibrating > 0) {
+    const c = this.calibration;
+    if (c) {
       this.fit.calibrate(this.obs);
-      const c = this.calibration;
       if (c.startMs < 0) c.startMs = frameTimeMs;
       c.seen++;
-      if (c.seen >= MIN_CALIBRATION_FRAMES && frameTimeMs - c.startMs >= c.durationMs) this.calibrating = 1;
-      if (--this.calibrating === 0) {
+      if (c.seen >= c.frames || (c.seen >= MIN_CALIBRATION_FRAMES && frameTimeMs - c.startMs >= c.durationMs)) {
+        this.calibration = null;
         const n = this.fit.finishCalibration();
         this.fit.fit(this.obs);
         this.rest = this.fit.rotation.slice();
-        this.calibrated?.({ frames: n, recorded: this.calibration.seen });
+        c.done({ frames: n, recorded: c.seen });
       }
     }
     const status = this.fit.fit(this.obs);
