@@ -196,6 +196,36 @@ fn per_target_sparsity_shrinks_only_the_targets_it_is_set_for() {
 }
 
 #[test]
+fn an_unbounded_error_column_takes_the_networks_error_off_the_targets() {
+    // the observation is a target at 0.4 plus an "error" motion that partly looks like another
+    // target: fitted with the targets alone, that other target reads the error; with the error
+    // as an extra unbounded column (a weak L2, set per target), it does not, and the first target
+    // keeps 0.4; with a heavy L2 on the error column the targets read it again
+    let mut r = Rng::new(47);
+    let (n_lm, n_t) = (80, 4);
+    let (neutral, basis) = synthetic_face(&mut r, n_lm, n_t, 0.5);
+    let rows = n_lm * 3;
+    // the error: half of target 1's shape plus a motion of its own
+    let err: Vec<f32> = (0..rows).map(|i| 0.5 * basis[rows + i] + 0.5 * r.normal() as f32).collect();
+    let mut with_err = basis.clone();
+    with_err.extend_from_slice(&err);
+    let opt = FitOptions { l2: 1e-6, l1: 0.0, temporal: 0.0, alternations: 6, depth_weight: 1.0, pose_depth: 1.0 };
+    let ids: Vec<u32> = (0..30).collect();
+    let (lo, hi) = ([0.0, 0.0, 0.0, 0.0, f32::NEG_INFINITY], [1.0, 1.0, 1.0, 1.0, f32::INFINITY]);
+    let mut targets_only = plain_fitter(&neutral, &basis, n_lm, n_t, 30, opt);
+    let mut fit = LandmarkFitter::new(&neutral, &with_err, n_t + 1, &vec![1.0; n_lm], &ids, &vec![1.0; 30], &lo, &hi, opt);
+    let w_true = [0.4, 0.0, 0.0, 0.0, 0.7];
+    let obs = observe(&neutral, &with_err, &w_true, &rot(&mut r), 2.0, [1.0, 2.0, 3.0], || 0.0);
+    for _ in 0..4 { targets_only.fit(&obs); fit.fit(&obs); }
+    assert!(targets_only.w[1] > 0.15, "the error reads as target 1 without its column: {:?}", targets_only.w);
+    assert!((fit.w[0] - 0.4).abs() < 1e-3 && fit.w[1].abs() < 1e-3 && (fit.w[4] - 0.7).abs() < 1e-3, "with it: {:?}", fit.w);
+    // a heavy L2 on the error column (a bad entry ignored): the targets take the error again
+    fit.set_l2(&[1e-6, -1.0, f32::NAN, 1e-6, 1e6]);
+    for _ in 0..4 { fit.fit(&obs); }
+    assert!(fit.w[4].abs() < 0.01 && fit.w[1] > 0.15, "held at 0 by its L2: {:?}", fit.w);
+}
+
+#[test]
 fn neutral_calibration_ignores_a_blink_or_a_word_during_it() {
     // the personal neutral differs from the rig's; of 12 calibration frames (turning slightly,
     // a little noise), 3 have target 1 at 0.8 (a blink) and 2 target 3 at 0.6 (a word): the

@@ -261,6 +261,10 @@ impl FaceFitCore {
     pub fn set_l1(&mut self, l1: &[f32]) {
         self.fit.set_l1(l1);
     }
+    /// Per-target L2 weights, one per target, replacing the uniform `l2` (as `set_l1`).
+    pub fn set_l2(&mut self, l2: &[f32]) {
+        self.fit.set_l2(l2);
+    }
     /// Target `k`'s landmark shape replaced by a personal one (3 per landmark, rig frame).
     pub fn set_target_shape(&mut self, k: usize, shape: &[f32]) {
         self.fit.set_target_shape(k, Some(shape));

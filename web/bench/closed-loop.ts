@@ -42,7 +42,7 @@ export interface ClosedLoopOptions {
   /** The landmark network (default the tracker's: attention). */
   model?: 'attention' | 'mesh';
   /** Fit terms to try (defaults: the tracker's own). */
-  fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number; depthWeight?: number; poseDepth?: number; networkResponse?: null; responseColumns?: null };
+  fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number; depthWeight?: number; poseDepth?: number; networkResponse?: null; responseColumns?: null; errorModes?: { shapes: number[][]; l2: number[] } | null };
   /**
    * Gaze instead: the rendered face shows the rig's eyeballs, which look around (both eyes
    * together, up to `gazeMax`, default 0.8) while the head turns; errors are of GAZE_TARGETS.

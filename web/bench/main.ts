@@ -81,7 +81,8 @@ const results: Line[] = [];
   const { learnResponse } = await import('./learn-response');
   await initCore();
   const r = await learnResponse(urls, opt);
-  return { gains: Array.from(r.gains), columns: Object.fromEntries(Object.entries(r.columns).map(([n, c]) => [n, Array.from(c)])), frames: r.frames };
+  const { encodeErrorModes } = await import('../track/error-modes');
+  return { gains: Array.from(r.gains), columns: Object.fromEntries(Object.entries(r.columns).map(([n, c]) => [n, Array.from(c)])), errorModes: encodeErrorModes(r.errorModes), frames: r.frames };
 };
 /** Float32 data as base64, for results that leave the page (typed arrays would cross as objects of numbers). */
 function b64(a: Float32Array | undefined) {

@@ -60,6 +60,8 @@ export class FaceFit {
   resetPose() { this.raw.reset_pose(); }
   /** Per-target sparsity penalties (one per target), replacing the uniform `l1`. */
   setL1(l1: Float32Array) { this.raw.set_l1(l1); }
+  /** Per-target L2 penalties (one per target), replacing the uniform `l2`. */
+  setL2(l2: Float32Array) { this.raw.set_l2(l2); }
   /** Records a frame of the relaxed face for the personal neutral (frames with NaNs are skipped). */
   calibrate(obs: Float32Array) { this.raw.calibrate(obs); }
   /** Makes the recorded frames the personal neutral: the half nearest the median face averaged (all of them up to three). Returns how many. */

@@ -14,6 +14,7 @@ import type { Pose } from '../state/pose';
 import { mapColumns } from '../record/take';
 import { FIT_LANDMARKS, IRIS_CENTRES, landmarkWeights, withoutGaze } from './face-basis';
 import { IRIS_TWINS, landmarkTwins } from './mirror-reading';
+import { ERROR_MODES, withErrorModes, type ErrorModes } from './error-modes';
 import { NETWORK_RESPONSE, RESPONSE_COLUMNS, withNetworkResponse, withResponseColumns } from './network-response';
 import { OneEuro } from './one-euro';
 import { personalShapes, scaledShapes } from './personal-shape';
@@ -116,6 +117,12 @@ export interface TrackerOptions {
    */
   responseColumns?: Readonly<Record<string, ArrayLike<number>>> | null;
   /**
+   * The network's usual errors, fitted beside the targets so they are not read as expressions (see
+   * error-modes.ts; default the ones learnt for `model`, none when `networkResponse` is null;
+   * null: none).
+   */
+  errorModes?: ErrorModes | null;
+  /**
    * Reading the crop mirrored too (see mirror-reading.ts): 'alternate' (default: every other frame
    * mirrored, each averaged with the last; no extra network time), 'both' (both readings every
    * frame: twice the network time, no better on the closed loop) or 'off'. One-off images
@@ -167,6 +174,8 @@ export class Tracker {
   private readonly mirror: 'off' | 'both' | 'alternate';
   /** The fit's weight of each row (3 per landmark of FIT_LANDMARKS). */
   readonly rowWeights: Float32Array;
+  /** The network's error modes fitted beside the targets (error-modes.ts), if any. */
+  private readonly modes: ErrorModes | null;
 
   constructor(private pose: Pose, readonly basis: FaceFitBasis, procrustes: { id: number; weight: number }[], options: TrackerOptions = {}) {
     this.model = options.model ?? 'attention';
@@ -181,7 +190,11 @@ export class Tracker {
     this.basis = basis;
     this.rowWeights = landmarkWeights(options.contourWeight, { iris, depth: options.depthWeight });
     const l1 = options.l1 ?? TRACK_L1;
-    this.fit = new FaceFit(basis, {
+    // the fit solves for the targets (their indices kept) and then the error modes, if any
+    const modes = options.errorModes === undefined ? (response ? ERROR_MODES[this.model] : null) : options.errorModes;
+    this.modes = modes?.shapes.length ? modes : null;
+    const fitBasis = modes?.shapes.length ? withErrorModes(basis, modes) : basis;
+    this.fit = new FaceFit(fitBasis, {
       ...options,
       poseDepth: options.poseDepth ?? 0.25,
       landmarkWeights: this.rowWeights,
@@ -190,7 +203,8 @@ export class Tracker {
     });
     // every target's L1 (this replaces FaceFit's uniform one); gaze keeps the light default: the
     // irises are a clean signal of their own
-    this.fit.setL1(Float32Array.from(basis.names, (n) => (/^eyeLook/.test(n) ? FaceFit.DEFAULT_L1 : l1)));
+    this.fit.setL1(Float32Array.from(fitBasis.names, (n, k) => (k >= basis.names.length ? 0 : /^eyeLook/.test(n) ? FaceFit.DEFAULT_L1 : l1)));
+    if (modes?.shapes.length) this.fit.setL2(Float32Array.from(fitBasis.names, (_, k) => (k < basis.names.length ? options.l2 ?? FaceFit.DEFAULT_L2 : modes.l2[k - basis.names.length])));
     this.video.muted = true;
     this.video.playsInline = true;
     this.remap();
@@ -449,7 +463,7 @@ export class Tracker {
     }
     const status = this.fit.fit(this.obs);
     if (status === 0 || (status & ~1) === 0) {
-      if (this.capture && this.rest) this.capture.frames.push(this.fit.delta());
+      if (this.capture && this.rest) this.capture.frames.push(this.withoutErrors(this.fit.delta()));
       this.apply();
     }
     return performance.now() - t0;
@@ -492,6 +506,15 @@ export class Tracker {
     const l = Math.hypot(this.q[0], this.q[1], this.q[2], this.q[3]) || 1;
     for (let a = 0; a < 4; a++) p[a] = this.q[a] / l;
     this.pose.setAll(this.out, 'track');
+  }
+
+  /** `delta` (what the last fit explained) less the part the error modes took: the targets' motion. */
+  private withoutErrors(delta: Float32Array): Float32Array {
+    const modes = this.modes;
+    if (!modes) return delta;
+    const w = this.fit.weights, n = this.basis.names.length;
+    modes.shapes.forEach((m, j) => { const z = w[n + j]; if (z) for (let r = 0; r < delta.length; r++) delta[r] -= z * m[r]; });
+    return delta;
   }
 
   /** The last frame's landmarks in the tracking rig's frame less its neutral (diagnostics). */

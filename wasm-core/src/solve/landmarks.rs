@@ -314,6 +314,16 @@ impl LandmarkFitter {
         }
     }
 
+    /// Per-target L2 weights replacing the options' uniform `l2` (as `set_l1`: negative or
+    /// non-finite entries, and any past the target count, are ignored).
+    pub fn set_l2(&mut self, l2: &[f32]) {
+        for (k, &v) in l2.iter().enumerate().take(self.n_t) {
+            if v.is_finite() && v >= 0.0 {
+                self.solver.l2[k] = v as f64;
+            }
+        }
+    }
+
     pub fn reset_calibration(&mut self) {
         self.calib.clear();
         self.offset.iter_mut().for_each(|v| *v = 0.0);
