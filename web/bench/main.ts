@@ -44,6 +44,8 @@ const results: Line[] = [];
   // where the error comes from: the network's x, y with the true depth, and the true x, y with the network's depth
   const hxy = await runClosedLoop(url, { frames, fit, hybrid: 'xy' });
   const hz = await runClosedLoop(url, { frames, fit, hybrid: 'z' });
+  // the baseline for the network's error modes (error-modes.ts): the same frames fitted without them
+  const nm = await runClosedLoop(url, { frames, fit: { ...fit, errorModes: null } });
   // one eye at a time, each at the same levels and head turns: does the right eye read smaller?
   const probes: { weights: Record<string, number>; yaw: number }[] = [];
   for (const v of [0.25, 0.5, 0.75, 1]) for (const yaw of [-20, 0, 20]) for (const n of ['eyeBlinkLeft', 'eyeBlinkRight']) probes.push({ weights: { [n]: v }, yaw });
@@ -73,6 +75,9 @@ const results: Line[] = [];
     ['quality.blink_right_vs_left', read('eyeBlinkRight') / read('eyeBlinkLeft'), 'ratio (one eye closing at a time, 0.25–1, head 0 and ±20°; 1: the eyes read alike)'],
     ['quality.network_xy_mae_mean', hxy.maeMean, 'weight (the network\'s x, y, true depth)'],
     ['quality.network_depth_mae_mean', hz.maeMean, 'weight (true x, y, the network\'s depth)'],
+    ['quality.no_error_modes_mae_mean', nm.maeMean, 'weight (seed 7 fitted without the error modes)'],
+    ['quality.no_error_modes_spurious', nm.spurious, 'summed weight of unused targets (without the error modes)'],
+    ['quality.error_modes_vs_none', r.maeMean / nm.maeMean, 'ratio of mae_mean with the error modes to without (same frames)'],
     ['quality.gaze_mae', g.maeMean, 'weight (eyeLook*, the rig\'s eyes turning, head ±30°)'],
     ['quality.gaze_head_deg', g.headDeg, 'degrees'],
   ];

@@ -61,9 +61,10 @@ export type ExpressionLearning = 'shape' | 'gain';
 
 /**
  * The guided expression calibration (`Tracker.calibrateExpression`, one step each): what the studio
- * asks for, which targets learn from it, and how. The jaw learns the face's own captured shape:
- * on the closed loop (seeds 3, 7, 11) its error falls from 0.061 to 0.056, the mean from 0.133 to
- * 0.132. The eyes are no longer asked for: with the mirrored reading (mirror-reading.ts) the blinks
+ * asks for, which targets learn from it, and how. The jaw learns the face's own captured shape
+ * (less what the error modes took of it: with that part in, the capture made the jaw worse,
+ * 0.054 → 0.058): on the closed loop (seeds 3, 7, 11) its error falls from 0.054 to 0.048, the
+ * mean from 0.1173 to 0.1166. The eyes are no longer asked for: with the mirrored reading (mirror-reading.ts) the blinks
  * come back whole on both eyes, and a captured closed-eyes shape made them worse (0.094 / 0.103 →
  * 0.103 / 0.136; mean 0.140). The smile and the brows are not asked for: with the network's
  * response (network-response.ts) the strength they measured is already in the tracking shapes,
