@@ -66,7 +66,8 @@ export async function learnResponse(photoUrls: string[], o: LearnResponseOptions
   // every row, the pupils' too: the irises lift with the upper face as the mouth opens
   const prior = scaledRows(basis, rows, gains);
   const columns = responseColumns(deltas, truths, prior, rig.targets, o.columns ?? ['jawOpen'], names, { strength: o.columnStrength, landmarks: rows / 3, keep: movedBy(o.keepUnder ?? ['cheekPuff']) });
-  // what the tracking shapes at the true weights leave unexplained: the error modes
+  // what the tracking shapes (the prior, now with the learnt columns in) at the true weights leave
+  // unexplained: the error modes
   const tracking = prior;
   for (const [n, c] of Object.entries(columns)) tracking.set(c, names.indexOf(n) * rows);
   const residuals = deltas.map((d, f) => {

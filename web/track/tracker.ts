@@ -194,7 +194,7 @@ export class Tracker {
     // the fit solves for the targets (their indices kept) and then the error modes, if any
     const modes = options.errorModes === undefined ? (response ? ERROR_MODES[this.model] : null) : options.errorModes;
     this.modes = modes?.shapes.length ? modes : null;
-    const fitBasis = modes?.shapes.length ? withErrorModes(basis, modes) : basis;
+    const fitBasis = this.modes ? withErrorModes(basis, this.modes) : basis;
     this.fit = new FaceFit(fitBasis, {
       ...options,
       poseDepth: options.poseDepth ?? 0.25,
@@ -205,7 +205,8 @@ export class Tracker {
     // every target's L1 (this replaces FaceFit's uniform one); gaze keeps the light default: the
     // irises are a clean signal of their own
     this.fit.setL1(Float32Array.from(fitBasis.names, (n, k) => (k >= basis.names.length ? 0 : /^eyeLook/.test(n) ? FaceFit.DEFAULT_L1 : l1)));
-    if (modes?.shapes.length) this.fit.setL2(Float32Array.from(fitBasis.names, (_, k) => (k < basis.names.length ? options.l2 ?? FaceFit.DEFAULT_L2 : modes.l2[k - basis.names.length])));
+    const m = this.modes;
+    if (m) this.fit.setL2(Float32Array.from(fitBasis.names, (_, k) => (k < basis.names.length ? options.l2 ?? FaceFit.DEFAULT_L2 : m.l2[k - basis.names.length])));
     this.video.muted = true;
     this.video.playsInline = true;
     this.remap();
