@@ -10,7 +10,7 @@
  * const gains = await learnResponse([clipFrameUrl], { model: 'attention', frames: 600 });
  */
 import { runClosedLoop } from './closed-loop';
-import { responseColumns, responseGains, scaledRows, type ResponseGainOptions } from '../track/network-response';
+import { replacedColumns, responseColumns, responseGains, scaledRows, type ResponseGainOptions } from '../track/network-response';
 import { errorModes, type ErrorModes } from '../track/error-modes';
 
 export interface LearnResponseOptions extends ResponseGainOptions {
@@ -66,10 +66,9 @@ export async function learnResponse(photoUrls: string[], o: LearnResponseOptions
   // every row, the pupils' too: the irises lift with the upper face as the mouth opens
   const prior = scaledRows(basis, rows, gains);
   const columns = responseColumns(deltas, truths, prior, rig.targets, o.columns ?? ['jawOpen'], names, { strength: o.columnStrength, landmarks: rows / 3, keep: movedBy(o.keepUnder ?? ['cheekPuff']) });
-  // what the tracking shapes (the prior, now with the learnt columns in) at the true weights leave
+  // what the tracking shapes (the prior with the learnt columns in) at the true weights leave
   // unexplained: the error modes
-  const tracking = prior;
-  for (const [n, c] of Object.entries(columns)) tracking.set(c, names.indexOf(n) * rows);
+  const tracking = replacedColumns(prior, rows, names, columns);
   const residuals = deltas.map((d, f) => {
     const r = Float32Array.from(d);
     rig!.targets.forEach((k, j) => { const w = truths[f][j]; if (w) for (let i = 0; i < rows; i++) r[i] -= w * tracking[k * rows + i]; });

@@ -4,6 +4,7 @@ import { evalBench } from './eval-bench';
 import { solveBench } from './solve-bench';
 import { exportBench } from './export-bench';
 import { median, type Line } from './timing';
+import { bytesToBase64 } from '../io/base64';
 
 const out = document.getElementById('out')!;
 const results: Line[] = [];
@@ -92,10 +93,7 @@ const results: Line[] = [];
 /** Float32 data as base64, for results that leave the page (typed arrays would cross as objects of numbers). */
 function b64(a: Float32Array | undefined) {
   if (!a) return undefined;
-  const u = new Uint8Array(a.buffer, a.byteOffset, a.byteLength);
-  let s = '';
-  for (let i = 0; i < u.length; i += 0x8000) s += String.fromCharCode(...u.subarray(i, i + 0x8000));
-  return btoa(s);
+  return bytesToBase64(new Uint8Array(a.buffer, a.byteOffset, a.byteLength));
 }
 (window as unknown as { runClosedLoop: unknown }).runClosedLoop = async (url: string, opt: object) => {
   const { runClosedLoop } = await import('./closed-loop');

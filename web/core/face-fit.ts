@@ -60,7 +60,7 @@ export class FaceFit {
   resetPose() { this.raw.reset_pose(); }
   /** Per-target sparsity penalties (one per target), replacing the uniform `l1`. */
   setL1(l1: Float32Array) { this.raw.set_l1(l1); }
-  /** Per-target L2 penalties (one per target), replacing the uniform `l2`. */
+  /** Per-target L2 penalties (one per target), replacing the uniform `l2` (a negative entry leaves that target's as it was). */
   setL2(l2: Float32Array) { this.raw.set_l2(l2); }
   /** Records a frame of the relaxed face for the personal neutral (frames with NaNs are skipped). */
   calibrate(obs: Float32Array) { this.raw.calibrate(obs); }

@@ -19,6 +19,7 @@ import { groupShapes, shapeCoefficients } from '../rig/inbetweens';
 import { evalKeys } from '../record/reduce-keys';
 import { mapColumns, type Take } from '../record/take';
 import type { RigSource } from './load-gltf';
+import { bytesToBase64 } from './base64';
 
 export interface ExportOptions {
   /** 'glb' (default) or 'gltf' (one self-contained .gltf with embedded buffers). */
@@ -193,9 +194,8 @@ export async function exportTakes(source: RigSource, takes: Take[], options: Exp
     // the cached document was unpartitioned into one buffer, as a GLB needs (SimpleMorph, for one, has two)
     if ((options.format ?? 'glb') === 'glb') return await io.writeBinary(doc);
     const { json, resources } = await io.writeJSON(doc, { format: Format.GLTF });
-    const toBase64 = (u: Uint8Array) => { let s = ''; for (let i = 0; i < u.length; i += 0x8000) s += String.fromCharCode(...u.subarray(i, i + 0x8000)); return btoa(s); };
-    for (const b of json.buffers ?? []) if (b.uri && resources[b.uri]) b.uri = `data:application/octet-stream;base64,${toBase64(resources[b.uri])}`;
-    for (const img of json.images ?? []) if (img.uri && resources[img.uri]) img.uri = `data:${img.mimeType ?? 'image/png'};base64,${toBase64(resources[img.uri])}`;
+    for (const b of json.buffers ?? []) if (b.uri && resources[b.uri]) b.uri = `data:application/octet-stream;base64,${bytesToBase64(resources[b.uri])}`;
+    for (const img of json.images ?? []) if (img.uri && resources[img.uri]) img.uri = `data:${img.mimeType ?? 'image/png'};base64,${bytesToBase64(resources[img.uri])}`;
     return JSON.stringify(json);
   } finally {
     for (const a of root.listAnimations()) {

@@ -16,6 +16,7 @@
  */
 import type { FaceFitBasis } from '../core';
 import learnt from './error-modes.json';
+import { base64ToBytes, bytesToBase64 } from '../io/base64';
 
 export interface ErrorModes {
   /** Each mode's shape, 3 per landmark of the tracking basis (the rows' weighted norm is 1). */
@@ -35,8 +36,7 @@ export interface StoredErrorModes { rows: number; scale: number[]; l2: number[];
  */
 export function decodeErrorModes(s: StoredErrorModes | undefined): ErrorModes | null {
   if (!s) return null;
-  const bytes = Uint8Array.from(atob(s.shapes), (c) => c.charCodeAt(0));
-  const q = new Int8Array(bytes.buffer);
+  const q = new Int8Array(base64ToBytes(s.shapes).buffer);
   const shapes = s.scale.map((m, k) => Float32Array.from(q.subarray(k * s.rows, (k + 1) * s.rows), (v) => (v / 127) * m));
   return { shapes, l2: Float32Array.from(s.l2) };
 }
@@ -58,9 +58,7 @@ export function encodeErrorModes(modes: ErrorModes): StoredErrorModes {
     for (let r = 0; r < rows; r++) q[k * rows + r] = Math.round((m[r] / top) * 127);
     return Number(top.toPrecision(6));
   });
-  let bin = '';
-  new Uint8Array(q.buffer).forEach((b) => (bin += String.fromCharCode(b)));
-  return { rows, scale, l2: Array.from(modes.l2, (v) => Number(v.toPrecision(4))), shapes: btoa(bin) };
+  return { rows, scale, l2: Array.from(modes.l2, (v) => Number(v.toPrecision(4))), shapes: bytesToBase64(new Uint8Array(q.buffer)) };
 }
 
 /** The learnt error modes per landmark network (`tools/models/learn-network-response.mjs`). */

@@ -57,13 +57,23 @@ export function withNetworkResponse(basis: FaceFitBasis, gains: ArrayLike<number
  * const fitted = withResponseColumns(withNetworkResponse(basis, gains), RESPONSE_COLUMNS.attention);
  */
 export function withResponseColumns(basis: FaceFitBasis, columns: Readonly<Record<string, ArrayLike<number>>>): FaceFitBasis {
-  const rows = basis.neutral.length;
-  const out = basis.basis.slice();
+  return { ...basis, basis: replacedColumns(basis.basis, basis.neutral.length, basis.names, columns) };
+}
+
+/**
+ * `shapes` (per target of `names`, `rows` each) with the named targets' shapes replaced by
+ * `columns` (rows past a column keep the shape's; unknown names are ignored). A copy.
+ *
+ * @example
+ * const tracking = replacedColumns(scaledRows(rig.basis, rows, gains), rows, names, columns);
+ */
+export function replacedColumns(shapes: Float32Array, rows: number, names: readonly string[], columns: Readonly<Record<string, ArrayLike<number>>>): Float32Array {
+  const out = shapes.slice();
   for (const [name, c] of Object.entries(columns)) {
-    const k = basis.names.indexOf(name);
+    const k = names.indexOf(name);
     if (k >= 0) for (let r = 0; r < Math.min(rows, c.length); r++) out[k * rows + r] = c[r];
   }
-  return { ...basis, basis: out };
+  return out;
 }
 
 export interface ResponseGainOptions {

@@ -205,8 +205,9 @@ export class Tracker {
     // every target's L1 (this replaces FaceFit's uniform one); gaze keeps the light default: the
     // irises are a clean signal of their own
     this.fit.setL1(Float32Array.from(fitBasis.names, (n, k) => (k >= basis.names.length ? 0 : /^eyeLook/.test(n) ? FaceFit.DEFAULT_L1 : l1)));
+    // the modes' own L2 weights (a negative entry leaves a target's as the options set it)
     const m = this.modes;
-    if (m) this.fit.setL2(Float32Array.from(fitBasis.names, (_, k) => (k < basis.names.length ? options.l2 ?? FaceFit.DEFAULT_L2 : m.l2[k - basis.names.length])));
+    if (m) this.fit.setL2(Float32Array.from(fitBasis.names, (_, k) => (k < basis.names.length ? -1 : m.l2[k - basis.names.length])));
     this.video.muted = true;
     this.video.playsInline = true;
     this.remap();
