@@ -7,10 +7,10 @@ import { fileURLToPath } from 'node:url';
 import { mkdtempSync, readdirSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { chromium } from 'playwright-core';
+import { DATA } from '../e2e/harness.mjs';
 import { buildDist, startPreview } from '../e2e/server.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-const DATA = process.env.BLENDFACE_DATA ?? join(root, '..', 'shared', 'data');
 const only = process.argv[2] ?? 'all';
 execFileSync('bash', ['tools/setup.sh'], { cwd: root, stdio: ['ignore', 'ignore', 'inherit'] });
 execFileSync(process.execPath, ['tools/build.mjs'], { cwd: root, stdio: ['ignore', 'ignore', 'inherit'] });

@@ -1,9 +1,9 @@
 // Diagnostics: runs the closed loop with options (JSON) against `vite preview` on :4173 and prints
 // the summary, landmark error by region and (with "trace") per-frame truth/fit of the quality targets.
-import { readFileSync, writeFileSync } from 'node:fs';
-import { openBenchPage } from './bench-page.mjs';
+import { writeFileSync } from 'node:fs';
+import { openBenchPage, photoUrl } from './bench-page.mjs';
 const { page, close } = await openBenchPage('runClosedLoop', { onConsole: (m) => { if (m.type() === 'error' || m.type() === 'warning') console.log('[console]', m.text()); } });
-const url = 'data:image/png;base64,' + readFileSync(process.env.PHOTO ?? '/work/shared/data/images/astronaut.png').toString('base64');
+const url = photoUrl();
 const opt = JSON.parse(process.argv[2] ?? '{}');
 const t0 = Date.now();
 const r = await page.evaluate(([u, o]) => window.runClosedLoop(u, o), [url, opt]);

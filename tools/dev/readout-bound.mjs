@@ -7,16 +7,12 @@
 // judged targets, as the closed loop's do (a prior no tracker has).
 // Run against `vite preview` on :4173: node tools/dev/readout-bound.mjs [runs=6] [frames=900] [--only-quality]
 // (about 15 minutes with the defaults).
-import { readFileSync } from 'node:fs';
-import { dirname, join } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { openBenchPage } from './bench-page.mjs';
+import { openBenchPage, photoUrl } from './bench-page.mjs';
 
 const args = process.argv.slice(2).filter((a) => !a.startsWith('--'));
 const runs = Number(args[0] ?? 6), frames = Number(args[1] ?? 900), onlyQuality = process.argv.includes('--only-quality');
 const TEST_SEEDS = (process.env.SEEDS ?? '7,3,5,9,11,13').split(',').map(Number), ALPHA = 10;
-const DATA = process.env.BLENDFACE_DATA ?? join(dirname(fileURLToPath(import.meta.url)), '../../../shared/data');
-const photo = 'data:image/png;base64,' + readFileSync(process.env.PHOTO ?? join(DATA, 'images/astronaut.png')).toString('base64');
+const photo = photoUrl();
 const { page, close } = await openBenchPage('runClosedLoop', {});
 /** One closed-loop run: per frame the features (delta, then yaw/pitch/roll ÷ 30°), the true and the tracker's weights by name. */
 async function run(opt) {
