@@ -23,7 +23,12 @@ import { Viewport } from './view/viewport';
 import { PinTool } from './view/pins';
 import { SlidersPanel } from './ui/sliders';
 import { Messages } from './ui/messages';
+import { RigPanel, type TargetSet } from './ui/rig-panel';
+import { arkitCoverage, isViseme } from './rig/coverage';
+import { matchArkitName, regionOf } from './rig/arkit';
+import { takesFromClips } from './io/import-animations';
 import { exposeTestApi } from './test-api';
+import * as THREE from 'three';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 
 export const DEFAULT_RIG_URL = `${import.meta.env.BASE_URL}generated/canonical-face.glb`;
@@ -43,15 +48,42 @@ function showStatus(extra = '') {
   if (!model) return;
   status.textContent = `${model.label}: ${model.targets.length} targets, ${model.core.shapeCount} shapes, ${model.core.vertexCount} vertices${extra ? ' · ' + extra : ''}`;
 }
-// glTF rigs are in metres: report the dragged pin's in-plane miss in millimetres
-pins.onSolve = (st, miss) => showStatus(`dragged pin is ${(miss * 1000).toFixed(2)} mm from the pointer${st ? ` (solver status ${st})` : ''}`);
+/** A length in the rig's own units, with enough digits for its size. */
+function rigLength(v: number): string {
+  const size = model ? model.faceBox().getSize(new THREE.Vector3()).length() : 1;
+  const digits = Math.max(0, Math.min(8, 3 - Math.floor(Math.log10(size || 1))));
+  return `${v.toFixed(digits)} rig units`;
+}
+pins.onSolve = (st, miss) => showStatus(`dragged pin is ${rigLength(miss)} from the pointer${st ? ` (solver status ${st})` : ''}`);
 
+// the head pose goes on the rig's head node (bone, common ancestor or face node), only when it changed
+const lastHead = [NaN, NaN, NaN, NaN, NaN, NaN, NaN];
+function applyHead(force = false) {
+  if (!model) return;
+  const r = pose.rotation, t = pose.translation;
+  const now = [...r, ...t];
+  if (!force && now.every((v, i) => v === lastHead[i])) return;
+  now.forEach((v, i) => { lastHead[i] = v; });
+  model.setHeadPose(r, t);
+}
 pose.on(() => {
-  if (model) model.apply(pose.weights);
-  view.head.quaternion.fromArray(pose.rotation);
+  if (model) { model.apply(pose.weights); applyHead(); }
   view.requestRender();
   updateButtons();
 });
+
+/** Glues the loaded rig's node objects to their glTF node indices (for export channels). */
+let nodeIndex = new Map<THREE.Object3D, number>();
+let wholeBody = false;
+
+/** Frames the face (the morph meshes as drawn), or the whole rig with *Whole body* on. */
+function frameRig() {
+  if (!model) return;
+  const face = model.faceBox();
+  if (wholeBody) view.frame();
+  else view.frame(face);
+  view.rigRadius = face.getBoundingSphere(new THREE.Sphere()).radius || view.rigRadius;
+}
 
 /** Makes a loaded glTF the current rig; on failure the previous rig stays and the user is told why. */
 function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
@@ -66,19 +98,104 @@ function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
   model?.dispose();
   model = next;
   source = from;
+  nodeIndex = new Map();
+  for (const [obj, a] of gltf.parser.associations) if (a && (a as { nodes?: number }).nodes !== undefined) nodeIndex.set(obj as THREE.Object3D, (a as { nodes: number }).nodes);
   view.setRig(gltf.scene);
   const initial = model.initialWeights();
   pose.reset(model.targets);
+  for (const n of model.empty) pose.undriven.add(n);
+  lastHead.fill(NaN);
+  applyHead(true);
   pose.setAll(initial, 'load');
+  frameRig();
   history.clear();
-  sliders.rebuild();
+  updateButtons();
+  sliders.rebuild(model.empty);
   $('rig-label').textContent = label;
+  dragSet = { kind: 'default' };
+  cameraSet = { kind: 'default' };
+  applyDragSet();
   player.remap();
   tracker?.remap();
-  camera?.setUnmatched(tracker?.unmatched() ?? []);
+  showRigPanel(false);
   showStatus();
+  importAnimations(gltf, label);
   return true;
 }
+
+/** The file's own animations become takes (asked first when it has more than one). */
+async function importAnimations(gltf: GLTF, label: string) {
+  if (!model || !gltf.animations.length) return;
+  const m = model;
+  const { takes, skipped } = takesFromClips(gltf.animations, m, label);
+  if (!takes.length) return;
+  if (takes.length > 1) {
+    const names = takes.map((t) => `"${t.name}"`).join(', ');
+    const choice = await messages.ask(`"${label}" has ${takes.length} animations (${names}). Import them as takes?`, ['Import', 'Skip']);
+    if (choice !== 'Import' || model !== m) return;
+  }
+  for (const t of takes) library.add(t, false);
+  library.select(takes[0].id);
+  messages.info(`Imported ${takes.length === 1 ? `the animation "${takes[0].name}"` : `${takes.length} animations`} of "${label}" as take${takes.length > 1 ? 's' : ''}${skipped.length ? ` (${skipped.length} animate nothing of this rig: ${skipped.join(', ')})` : ''}. Press Play.`);
+}
+
+// --- which targets drags and the camera may use
+let dragSet: TargetSet = { kind: 'default' };
+let cameraSet: TargetSet = { kind: 'default' };
+function inSet(set: TargetSet, name: string, forDrag: boolean): boolean {
+  if (!model || model.empty.has(name)) return false;
+  const arkit = !!matchArkitName(name);
+  switch (set.kind) {
+    case 'all': return true;
+    case 'arkit': return arkit;
+    case 'region': return regionOf(name) === set.region;
+    case 'picked': return (set.names ?? []).includes(name);
+    default: {
+      const hasArkit = model.names.some((n) => matchArkitName(n) && !model!.empty.has(n));
+      if (forDrag) return !(hasArkit && isViseme(name));
+      // the camera: ARKit names and accepted stand-ins
+      return arkit || pose.standIns.has(name);
+    }
+  }
+}
+function applyDragSet() {
+  if (!model) return;
+  model.core.setDragFree(model.names.map((n) => inSet(dragSet, n, true)));
+}
+function applyCameraSet() {
+  if (!model) return;
+  pose.cameraOnly = cameraSet.kind === 'default' ? null : new Set(model.names.filter((n) => inSet(cameraSet, n, false)));
+  tracker?.remap();
+}
+function notDriven(): string[] {
+  if (!model) return [];
+  const c = arkitCoverage(model.names, model.empty);
+  const covered = new Set(pose.standIns.values());
+  return [...c.empty, ...c.missing].filter((n) => !covered.has(n));
+}
+function showRigPanel(keep: boolean) {
+  if (!model) return;
+  const info = model.head.info;
+  const headName = info.kind === 'bone' ? `bone "${info.nodes[0].name}"${info.neck ? ` (neck "${info.neck.name}")` : ''}` : info.nodes.length === 1 ? `node "${info.nodes[0].name || 'unnamed'}", turning about the face's centre` : `${info.nodes.length} nodes, turning about the face's centre`;
+  rigPanel.show({
+    label: model.label, targets: model.names, meshes: model.bindings.length, vertices: model.core.vertexCount, skinned: model.skinned, head: headName, hasNeck: !!info.neck,
+    coverage: arkitCoverage(model.names, model.empty), accepted: pose.standIns, notDriven: notDriven(),
+  }, keep);
+  camera?.setUnmatched(tracker?.unmatched() ?? []);
+}
+const rigPanel = new RigPanel($('panel'), {
+  acceptStandIn: (s) => {
+    pose.standIns.set(s.standIn, s.target);
+    applyCameraSet();
+    player.remap();
+    showRigPanel(true);
+    messages.info(`${s.standIn} now stands in for ${s.target}: the camera and ARKit takes drive it.`);
+  },
+  setDragSet: (s) => { dragSet = s; applyDragSet(); },
+  setCameraSet: (s) => { cameraSet = s; applyCameraSet(); showRigPanel(true); },
+  setNeckShare: (v) => { if (model) { model.head.options.neckShare = v; applyHead(true); view.requestRender(); } },
+  setTranslate: (on) => { if (model) { model.head.options.translate = on; applyHead(true); view.requestRender(); } },
+});
 
 async function openFiles(files: File[]) {
   try {
@@ -111,7 +228,8 @@ $('undo').addEventListener('click', undo);
 $('redo').addEventListener('click', redo);
 $('clear-pins').addEventListener('click', () => pins.clear());
 $<HTMLInputElement>('mirror').addEventListener('change', (e) => { pins.mirror = (e.target as HTMLInputElement).checked; });
-$('frame').addEventListener('click', () => view.frame());
+$('frame').addEventListener('click', () => frameRig());
+$<HTMLInputElement>('whole-body').addEventListener('change', (e) => { wholeBody = (e.target as HTMLInputElement).checked; frameRig(); });
 window.addEventListener('keydown', (e) => {
   if ((e.target as HTMLElement).tagName === 'INPUT' && (e.target as HTMLInputElement).type !== 'checkbox') return;
   const mod = e.ctrlKey || e.metaKey;
@@ -192,7 +310,8 @@ async function exportGltf(format: 'glb' | 'gltf', interpolation: 'LINEAR' | 'CUB
   if (!takes.length || !source || !model) { messages.info('Nothing to export: record or import a take first.'); return; }
   try {
     const t0 = performance.now();
-    const data = await exportTakes(source, takes, { format, interpolation });
+    const m = model;
+    const data = await exportTakes(source, takes, { format, interpolation, nodeTracks: (take) => m.head.tracks(take, (o) => nodeIndex.get(o)) });
     const name = `${safeName(model.label.replace(/\.(glb|gltf)$/i, ''))}-${safeName(all ? 'takes' : takes[0].name)}.${format}`;
     download(name, data, format === 'glb' ? 'model/gltf-binary' : 'model/gltf+json');
     messages.info(`Exported ${name} (${takes.length} animation${takes.length > 1 ? 's' : ''}, ${interpolation}) in ${(performance.now() - t0).toFixed(0)} ms.`);
@@ -319,6 +438,13 @@ async function setUpTracker(gltf: GLTF) {
     },
   }, saved);
   camera.setUnmatched(tracker.unmatched());
+  // the character is framed in the part of the view the camera panel leaves free
+  const panelEl = camera.root;
+  new ResizeObserver(() => {
+    const px = panelEl.offsetWidth + 20;
+    view.setInsetRight(px);
+    $('view').style.setProperty('--camera-inset', `${px}px`);
+  }).observe(panelEl);
 }
 
 // --- start on the built-in rig

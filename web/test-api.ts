@@ -3,7 +3,6 @@
  * studio by. Everything here goes through the same objects the UI uses.
  */
 import * as THREE from 'three';
-import { computeMorphedAttributes } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 import { mapColumns } from './record/take';
@@ -78,31 +77,51 @@ export function exposeTestApi(s: Studio) {
       const b = api.rootToScreen([p[i * 3] + 1, p[i * 3 + 1], p[i * 3 + 2]]);
       return 1 / Math.hypot(b.x - a.x, b.y - a.y);
     },
-    /** Max |Wasm evaluation − three.js computeMorphedAttributes| over every morph mesh at the current weights. */
+    /** Max |Wasm evaluation − three.js's own morph + skinning (Mesh.getVertexPosition)| over every morph mesh, at the current pose. */
     compareWithThree: () => {
       const m = s.model!;
       const P = m.core.evaluated();
       let worst = 0;
       const rootInv = new THREE.Matrix4().copy(m.root.matrixWorld).invert();
+      const v = new THREE.Vector3();
       for (const b of m.bindings) {
-        let mesh = b.mesh;
-        if (!mesh.geometry.attributes.normal) {
-          // computeMorphedAttributes also morphs normals: give a normal-less rig some (positions are unaffected)
-          const g = mesh.geometry.clone();
-          g.computeVertexNormals();
-          mesh = new THREE.Mesh(g, mesh.material);
-          mesh.morphTargetInfluences = b.mesh.morphTargetInfluences;
-        }
-        const morphed = (computeMorphedAttributes(mesh) as { morphedPositionAttribute: THREE.BufferAttribute }).morphedPositionAttribute;
         const toRoot = new THREE.Matrix4().multiplyMatrices(rootInv, b.mesh.matrixWorld);
-        const v = new THREE.Vector3();
-        for (let i = 0; i < morphed.count; i++) {
-          v.fromBufferAttribute(morphed, i).applyMatrix4(toRoot);
+        for (let i = 0; i < b.mesh.geometry.attributes.position.count; i++) {
+          b.mesh.getVertexPosition(i, v).applyMatrix4(toRoot);
           const j = (b.offset + i) * 3;
           worst = Math.max(worst, Math.abs(v.x - P[j]), Math.abs(v.y - P[j + 1]), Math.abs(v.z - P[j + 2]));
         }
       }
       return worst;
+    },
+    /** Root-space positions of every vertex of the mesh named `name` (any mesh of the scene, with or without targets) as three.js draws it. */
+    drawn: (name: string) => {
+      const m = s.model!;
+      const mesh = m.root.getObjectByName(name) as THREE.Mesh | undefined;
+      if (!mesh?.isMesh) return null;
+      m.root.updateMatrixWorld(true);
+      const toRoot = new THREE.Matrix4().copy(m.root.matrixWorld).invert().multiply(mesh.matrixWorld);
+      const v = new THREE.Vector3();
+      const out: number[] = [];
+      for (let i = 0; i < mesh.geometry.attributes.position.count; i++) { mesh.getVertexPosition(i, v).applyMatrix4(toRoot); out.push(v.x, v.y, v.z); }
+      return out;
+    },
+    /** Sets the head pose (rotation x y z w, translation) as a tracker or a take would. */
+    setHead: (q: number[], t: number[] = [0, 0, 0]) => {
+      s.pose.rotation.splice(0, 4, ...q);
+      s.pose.translation.splice(0, 3, ...t);
+      s.pose.setAll(s.pose.weights, 'api');
+    },
+    /** Where the head is: how it was found, the node names, the pivot. */
+    headInfo: () => {
+      const h = s.model!.head.info;
+      return { kind: h.kind, nodes: h.nodes.map((n) => n.name), neck: h.neck?.name ?? null, pivot: h.pivot.toArray() };
+    },
+    emptyTargets: () => [...(s.model?.empty ?? [])],
+    /** Root-space box of what the camera sees framed (its sphere's centre and radius) and of the face. */
+    framing: () => {
+      const f = s.model!.faceBox();
+      return { face: [...f.min.toArray(), ...f.max.toArray()], target: s.view.controls.target.toArray(), distance: s.view.camera.position.distanceTo(s.view.controls.target) };
     },
     renderNow: () => s.view.renderNow(),
     takes: () => s.library.takes.map((t) => ({ id: t.id, name: t.name, frames: t.times.length, duration: t.times[t.times.length - 1] ?? 0, names: [...t.names], keys: t.keys?.times.length ?? 0, source: t.source })),

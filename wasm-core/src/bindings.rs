@@ -7,6 +7,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::eval::{self, Rigid};
 use crate::rig::Rig;
+use crate::skin::Skin;
 use crate::solve::drag::{DragOptions, DragSolver, Pin};
 use crate::solve::Solver;
 
@@ -21,6 +22,10 @@ pub struct RigCore {
     pins: Vec<Pin>,
     anchor: Vec<f32>,
     info: [f64; 3],
+    skin: Option<Skin>,
+    /// Bumped whenever the bone matrices change (the drag caches skinned pin bases by it).
+    skin_gen: u64,
+    free: Vec<bool>,
 }
 
 #[wasm_bindgen]
@@ -30,7 +35,7 @@ impl RigCore {
     pub fn new(neutral: &[f32]) -> Result<RigCore, JsError> {
         let rig = Rig::new(neutral.to_vec()).map_err(|e| JsError::new(&e.to_string()))?;
         let nv = neutral.len();
-        Ok(RigCore { rig, weights: Vec::new(), coeffs: Vec::new(), out: vec![0.0; nv], pose: Rigid::IDENTITY, drag: None, pins: Vec::new(), anchor: Vec::new(), info: [0.0; 3] })
+        Ok(RigCore { rig, weights: Vec::new(), coeffs: Vec::new(), out: vec![0.0; nv], pose: Rigid::IDENTITY, drag: None, pins: Vec::new(), anchor: Vec::new(), info: [0.0; 3], skin: None, skin_gen: 0, free: Vec::new() })
     }
 
     /// Adds a target: `knots[j]` is shape j's weight; shape j has `counts[j]` vertices, whose
@@ -52,9 +57,47 @@ impl RigCore {
         }
         let k = self.rig.add_target(name, lo, hi, shapes).map_err(|e| JsError::new(&e.to_string()))?;
         self.weights.push(0.0);
+        self.free.push(true);
         self.coeffs.resize(self.rig.shape_count(), 0.0);
         self.drag = None;
         Ok(k)
+    }
+
+    /// Skins the rig: 4 joint indices and 4 weights per vertex into a table of `bone_count` bone
+    /// matrices (write them through `bones_ptr`, then call `bones_changed`).
+    pub fn set_skin(&mut self, joints: &[u32], weights: &[f32], bone_count: usize) -> Result<(), JsError> {
+        let skin = Skin::new(self.rig.vertex_count(), joints.to_vec(), weights.to_vec(), bone_count).map_err(|e| JsError::new(&e.to_string()))?;
+        self.skin = Some(skin);
+        self.skin_gen += 1;
+        Ok(())
+    }
+    /// Pointer to the bone matrices (12 floats per bone: a row-major 3×4 map into root space).
+    pub fn bones_ptr(&mut self) -> *mut f32 {
+        self.skin.as_mut().map_or(std::ptr::null_mut(), |s| s.bones.as_mut_ptr())
+    }
+    pub fn bone_count(&self) -> usize {
+        self.skin.as_ref().map_or(0, |s| s.bone_count())
+    }
+    /// Call after writing the bone matrices; refuses non-finite ones.
+    pub fn bones_changed(&mut self) -> Result<(), JsError> {
+        self.skin_gen += 1;
+        match &self.skin {
+            Some(s) => s.check_bones().map_err(|e| JsError::new(&e.to_string())),
+            None => Ok(()),
+        }
+    }
+    /// Which targets drags may move: one byte per target (0: keep its weight).
+    pub fn set_drag_free(&mut self, free: &[u8]) -> Result<(), JsError> {
+        if free.len() != self.free.len() {
+            return Err(JsError::new("set_drag_free: one flag per target"));
+        }
+        for (f, &v) in self.free.iter_mut().zip(free) {
+            *f = v != 0;
+        }
+        if let Some(d) = self.drag.as_mut() {
+            d.set_free(&self.free);
+        }
+        Ok(())
     }
 
     pub fn vertex_count(&self) -> usize {
@@ -96,7 +139,8 @@ impl RigCore {
 
     /// Evaluates Eq 2.4 at the current weights and pose into the output buffer.
     pub fn evaluate(&mut self) {
-        eval::evaluate(&self.rig, &self.weights, &self.pose, &mut self.coeffs, &mut self.out);
+        self.rig.coefficients(&self.weights, &mut self.coeffs);
+        eval::evaluate_skinned(&self.rig, &self.coeffs, self.skin.as_ref(), &self.pose, &mut self.out);
     }
 
     /// Starts a drag: remembers the current weights as the anchor w0.
@@ -104,7 +148,9 @@ impl RigCore {
         self.anchor.clear();
         self.anchor.extend_from_slice(&self.weights);
         if self.drag.is_none() {
-            self.drag = Some(DragSolver::new(&self.rig));
+            let mut d = DragSolver::new(&self.rig);
+            d.set_free(&self.free);
+            self.drag = Some(d);
         }
     }
 
@@ -140,7 +186,8 @@ impl RigCore {
         }
         let d = self.drag.as_mut().unwrap();
         let opt = DragOptions { anchor, l2, ..Default::default() };
-        let info = d.solve(&self.rig, &self.pins, &self.anchor, &mut self.weights, &opt);
+        let skin = self.skin.as_ref().map(|s| (s, self.skin_gen));
+        let info = d.solve_skinned(&self.rig, skin, &self.pins, &self.anchor, &mut self.weights, &opt);
         self.info = [info.objective, info.iterations as f64, info.status as f64];
         info.status
     }

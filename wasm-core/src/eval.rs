@@ -3,6 +3,7 @@
 //! The hot path allocates nothing: the caller passes the coefficient scratch and the output.
 
 use crate::rig::{Delta, Rig};
+use crate::skin::Skin;
 
 /// A rigid head transform: row-major 3×3 rotation (or any linear map) and translation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -71,6 +72,21 @@ pub fn evaluate_coefficients(rig: &Rig, coeffs: &[f32], pose: &Rigid, out: &mut 
                 add_delta(out, &shape.delta, c);
             }
         }
+    }
+    if !pose.is_identity() {
+        for p in out.chunks_exact_mut(3) {
+            let q = pose.apply([p[0], p[1], p[2]]);
+            p.copy_from_slice(&q);
+        }
+    }
+}
+
+/// Evaluates the rig for shape coefficients `coeffs`, then skins every vertex (morph in the bind
+/// pose first, then the bones, as three.js does), then applies `pose`.
+pub fn evaluate_skinned(rig: &Rig, coeffs: &[f32], skin: Option<&Skin>, pose: &Rigid, out: &mut [f32]) {
+    evaluate_coefficients(rig, coeffs, &Rigid::IDENTITY, out);
+    if let Some(s) = skin {
+        s.apply_all(out);
     }
     if !pose.is_identity() {
         for p in out.chunks_exact_mut(3) {

@@ -5,12 +5,14 @@
 //! - [`solve`]: the one bounded, regularized least-squares solver (Eq 4.1/4.3 with §4.3.1 terms)
 //!   and the problem builders on top of it (direct manipulation).
 //! - [`pose`]: rigid fits (weighted Procrustes).
+//! - [`skin`]: linear blend skinning after the morph (skinned and posed meshes, as three.js draws them).
 //!
 //! `bindings` is the only file that knows about wasm-bindgen.
 
 pub mod eval;
 pub mod pose;
 pub mod rig;
+pub mod skin;
 pub mod solve;
 
 #[cfg(target_arch = "wasm32")]

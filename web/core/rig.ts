@@ -83,6 +83,27 @@ export class CoreRig {
     return new CoreRig(raw, targets.map((t) => t.name));
   }
 
+  /**
+   * Skins the rig (linear blend skinning after the morph, as three.js draws skinned meshes): 4
+   * joints and 4 weights per vertex into a table of `boneCount` bone matrices, which start as the
+   * identity. Write them with `bones` (12 floats per bone: a row-major 3×4 map into root space),
+   * then call `bonesChanged()`.
+   */
+  setSkin(joints: Uint32Array, weights: Float32Array, boneCount: number) {
+    this.raw.set_skin(joints, weights, boneCount);
+    this.b = new HeapView(Float32Array, () => this.raw.bones_ptr(), () => this.raw.bone_count() * 12);
+    this.stale = true;
+  }
+  private b: HeapView<Float32Array> | null = null;
+  /** The bone matrices (empty without a skin). */
+  get bones(): Float32Array { return this.b?.get() ?? new Float32Array(0); }
+  /** Call after writing `bones`: the positions and the drag's skinned pins follow. */
+  bonesChanged() { this.raw.bones_changed(); this.stale = true; }
+  /** Which targets a drag may move (one flag per target; the others keep their weights). */
+  setDragFree(free: ArrayLike<boolean>) {
+    this.raw.set_drag_free(Uint8Array.from(Array.from(free, (f) => (f ? 1 : 0))));
+  }
+
   get vertexCount() { return this.raw.vertex_count(); }
   get targetCount() { return this.raw.target_count(); }
   get shapeCount() { return this.raw.shape_count(); }

@@ -3,7 +3,7 @@
  * file: each take becomes an animation with a `weights` channel on every node that uses a morph
  * mesh (one sampler holds all of a mesh's weights), LINEAR or CUBICSPLINE, input times from 0 and
  * strictly increasing, and — when the take moved the head — rotation/translation channels on the
- * rig's head node. Targets are matched by name (ARKit spellings too), so a take exports onto any
+ * rig's head node (bone, common ancestor or face node: see `find-head.ts`), given as `nodeTracks`. Targets are matched by name (ARKit spellings too), so a take exports onto any
  * rig; in-betweens (`name@knot`) get their hat-function coefficients. Existing animations and
  * `mesh.extras.targetNames` are kept.
  *
@@ -14,7 +14,6 @@ import { Document, Format, WebIO, type Animation, type Mesh, type Node, type Pla
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
 import { unpartition } from '@gltf-transform/functions';
 import { MeshoptDecoder, MeshoptEncoder } from 'meshoptimizer';
-import { Quaternion } from 'three';
 import { groupShapes, shapeCoefficients } from '../rig/inbetweens';
 import { evalKeys } from '../record/reduce-keys';
 import { mapColumns, type Take } from '../record/take';
@@ -28,6 +27,8 @@ export interface ExportOptions {
   interpolation?: 'LINEAR' | 'CUBICSPLINE';
   /** The IO to use (default: a WebIO with every extension; pass a NodeIO in Node). */
   io?: PlatformIO;
+  /** The head's node transforms per take frame (default: none, weights only). See `NodeTrack`. */
+  nodeTracks?: (take: Take) => NodeTrack[];
 }
 
 export class ExportError extends Error {}
@@ -60,26 +61,25 @@ const meshTargetNames = (mesh: Mesh): string[] => {
   return Array.from({ length: count }, (_, i) => names?.[i] ?? `target ${i}`);
 };
 
-/** The node that carries the head pose: the top-most node above every morph-mesh node. */
-function headNode(doc: Document, meshNodes: Node[]): Node | null {
-  if (!meshNodes.length) return null;
-  const chain = (n: Node) => { const c: Node[] = []; let p: Node | null = n; while (p) { c.unshift(p); p = p.getParentNode(); } return c; };
-  const chains = meshNodes.map(chain);
-  let common: Node | null = null;
-  for (let d = 0; chains.every((c) => c[d] && c[d] === chains[0][d]); d++) common = chains[0][d];
-  return common ?? chains[0][0];
+/**
+ * Per-frame local transforms of nodes that move with a take (the head, and the neck when it takes a
+ * share), one entry per frame of `take.times`: the node's glTF index and x y z w rotations and/or
+ * x y z translations. The studio makes them with `HeadRig` from the take's head pose.
+ */
+export interface NodeTrack {
+  node: number;
+  rotation?: Float32Array;
+  translation?: Float32Array;
 }
 
-
 /** Adds one animation per take to `doc`. */
-export function addTakeAnimations(doc: Document, takes: Take[], interpolation: 'LINEAR' | 'CUBICSPLINE' = 'LINEAR'): Animation[] {
+export function addTakeAnimations(doc: Document, takes: Take[], interpolation: 'LINEAR' | 'CUBICSPLINE' = 'LINEAR', nodeTracks?: (take: Take) => NodeTrack[]): Animation[] {
   const root = doc.getRoot();
   const buffer = root.listBuffers().at(-1) ?? doc.createBuffer();
   const morphMeshes = root.listMeshes().filter((m) => m.listPrimitives().some((p) => p.listTargets().length));
   if (!morphMeshes.length) throw new ExportError('the rig has no morph targets to animate');
   const nodesOf = (m: Mesh) => root.listNodes().filter((n) => n.getMesh() === m);
-  const meshNodes = morphMeshes.flatMap(nodesOf);
-  const head = headNode(doc, meshNodes);
+  const allNodes = root.listNodes();
   const out: Animation[] = [];
   // per mesh, its targets (in-betweens grouped, knots ascending), worked out once for all takes
   const meshTargets = new Map(morphMeshes.map((m) => [m, { targets: groupShapes(meshTargetNames(m)), shapes: meshTargetNames(m).length }]));
@@ -144,25 +144,21 @@ export function addTakeAnimations(doc: Document, takes: Take[], interpolation: '
       anim.addSampler(sampler);
       for (const node of nodesOf(mesh)) anim.addChannel(doc.createAnimationChannel().setTargetNode(node).setTargetPath('weights').setSampler(sampler));
     }
-    // head pose, when the take has any: rotation and translation channels on the head node
+    // head pose, when the take has any: rotation/translation channels on the nodes that carry it
     const rotates = take.rotation.some((v, i) => (i % 4 === 3 ? Math.abs(v - 1) > 1e-6 : Math.abs(v) > 1e-6));
     const translates = take.translation.some((v) => Math.abs(v) > 1e-9);
-    if (head && (rotates || translates)) {
-      const rest = head.getRotation(), t0 = head.getTranslation();
-      const frames = take.times.length;
+    if (nodeTracks && (rotates || translates)) {
       const hin = keyed ? doc.createAccessor(`${take.name} head time`).setType('SCALAR').setArray(Float32Array.from(take.times)).setBuffer(buffer) : input;
-      const rot = new Float32Array(frames * 4), pos = new Float32Array(frames * 3);
-      const qRest = new Quaternion().fromArray(rest), q = new Quaternion();
-      for (let f = 0; f < frames; f++) {
-        q.fromArray(take.rotation, f * 4).multiply(qRest).toArray(rot, f * 4);
-        for (let a = 0; a < 3; a++) pos[f * 3 + a] = t0[a] + take.translation[f * 3 + a];
-      }
-      const channels = [...(rotates ? [['rotation', rot, 'VEC4'] as const] : []), ...(translates ? [['translation', pos, 'VEC3'] as const] : [])];
-      for (const [path, arr, type] of channels) {
-        const acc = doc.createAccessor(`${take.name} head ${path}`).setType(type).setArray(arr).setBuffer(buffer);
-        const sampler = doc.createAnimationSampler().setInput(hin).setOutput(acc).setInterpolation('LINEAR');
-        anim.addSampler(sampler);
-        anim.addChannel(doc.createAnimationChannel().setTargetNode(head).setTargetPath(path).setSampler(sampler));
+      for (const tr of nodeTracks(take)) {
+        const node = allNodes[tr.node];
+        if (!node) throw new ExportError(`the head node (#${tr.node}) is not in the rig's file`);
+        const channels = [...(tr.rotation ? [['rotation', tr.rotation, 'VEC4'] as const] : []), ...(tr.translation ? [['translation', tr.translation, 'VEC3'] as const] : [])];
+        for (const [path, arr, type] of channels) {
+          const acc = doc.createAccessor(`${take.name} ${node.getName() || `node ${tr.node}`} ${path}`).setType(type).setArray(arr).setBuffer(buffer);
+          const sampler = doc.createAnimationSampler().setInput(hin).setOutput(acc).setInterpolation('LINEAR');
+          anim.addSampler(sampler);
+          anim.addChannel(doc.createAnimationChannel().setTargetNode(node).setTargetPath(path).setSampler(sampler));
+        }
       }
     }
     out.push(anim);
@@ -189,7 +185,7 @@ export async function exportTakes(source: RigSource, takes: Take[], options: Exp
   const root = doc.getRoot();
   const accessorsBefore = new Set(root.listAccessors()), animationsBefore = new Set(root.listAnimations());
   try {
-    addTakeAnimations(doc, takes, options.interpolation ?? 'LINEAR');
+    addTakeAnimations(doc, takes, options.interpolation ?? 'LINEAR', options.nodeTracks);
     root.getAsset().generator = 'Blendface';
     // the cached document was unpartitioned into one buffer, as a GLB needs (SimpleMorph, for one, has two)
     if ((options.format ?? 'glb') === 'glb') return await io.writeBinary(doc);

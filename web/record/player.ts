@@ -34,12 +34,13 @@ export class Player {
   /** Re-matches columns (after a new rig loads). */
   remap() {
     if (!this.take) return;
-    this.cols = mapColumns(this.take.names, this.pose.names);
+    this.cols = mapColumns(this.take.names, this.pose.names, this.pose.standIns);
+    this.pose.names.forEach((n, i) => { if (this.pose.undriven.has(n)) this.cols[i] = -1; });
     this.sample = new Float32Array(this.take.names.length);
     this.out = new Float32Array(this.pose.names.length);
   }
 
-  /** Rig targets the take has no column for. */
+  /** Rig targets the take has no column for (or does not drive). */
   unmatched(): string[] {
     return this.pose.names.filter((_, i) => this.cols[i] < 0);
   }
@@ -55,7 +56,7 @@ export class Player {
     const take = this.take!;
     sampleTake(take, this.time, this.sample);
     this.out.set(this.pose.weights);
-    for (let i = 0; i < this.cols.length; i++) this.out[i] = this.cols[i] >= 0 ? this.sample[this.cols[i]] : 0;
+    for (let i = 0; i < this.cols.length; i++) this.out[i] = this.cols[i] >= 0 ? this.sample[this.cols[i]] : this.pose.undriven.has(this.pose.names[i]) ? this.pose.weights[i] : 0;
     sampleHead(take, this.time, this.pose.rotation, this.pose.translation);
     this.pose.setAll(this.out, 'playback');
   }

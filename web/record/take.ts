@@ -123,12 +123,18 @@ export function sampleHead(t: Take, time: number, rot: number[], pos: number[]) 
 
 /**
  * Maps a take's columns onto a rig's target names: exact name first, then ARKit spelling
- * (`EyeBlink_L` ↔ `eyeBlinkLeft`), case-insensitively. Returns, per rig target, the take column or -1.
+ * (`EyeBlink_L` ↔ `eyeBlinkLeft`), case-insensitively. `standIns` (rig target → the name it stands
+ * in for, e.g. `mouthOpen` → `jawOpen`) lets a rig target take another name's column when it has
+ * none of its own. Returns, per rig target, the take column or -1.
  */
-export function mapColumns(takeNames: string[], rigNames: string[]): Int32Array {
+export function mapColumns(takeNames: string[], rigNames: string[], standIns?: ReadonlyMap<string, string>): Int32Array {
   const key = (s: string) => matchArkitName(s) ?? s.trim().toLowerCase();
   const byKey = new Map<string, number>();
   takeNames.forEach((n, i) => { if (!byKey.has(n)) byKey.set(n, i); });
   takeNames.forEach((n, i) => { const k = key(n); if (!byKey.has(k)) byKey.set(k, i); });
-  return Int32Array.from(rigNames, (n) => byKey.get(n) ?? byKey.get(key(n)) ?? -1);
+  return Int32Array.from(rigNames, (n) => {
+    const own = byKey.get(n) ?? byKey.get(key(n)) ?? -1;
+    const s = standIns?.get(n);
+    return own < 0 && s ? byKey.get(s) ?? byKey.get(key(s)) ?? -1 : own;
+  });
 }

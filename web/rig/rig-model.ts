@@ -1,8 +1,9 @@
 /**
  * The loaded rig as the studio sees it: every three.js mesh with morph targets under a root, the
  * targets grouped by name across meshes and primitives (in-betweens `name@knot` folded into their
- * target), and the same data in the Wasm core (positions in the root's space, so pins and solves
- * see one face).
+ * target), and the same data in the Wasm core: bind-pose vertices and deltas, skinned by the
+ * meshes' bones (or their nodes), so the core's positions are the drawn ones in the root's space
+ * and pins and solves see one face. The head node (see `find-head.ts`) takes the head pose.
  *
  * @example
  * const model = RigModel.fromObject(gltf.scene, 'face.glb');
@@ -12,6 +13,8 @@
 import * as THREE from 'three';
 import { CoreRig, type CoreTarget } from '../core';
 import { groupShapes } from './inbetweens';
+import { findHead } from './find-head';
+import { HeadRig, type HeadOptions } from './head-pose';
 
 export interface MorphBinding {
   mesh: THREE.Mesh;
@@ -31,19 +34,37 @@ export interface RigTargetInfo {
 export { parseShapeName } from './inbetweens';
 
 export class RigModel {
+  /** Targets whose deltas are all zero (they move nothing), by name. */
+  readonly empty: Set<string>;
+  /** The node(s) that carry the head pose (see `find-head.ts`). */
+  readonly head: HeadRig;
+  private bones: { mesh: THREE.Mesh; first: number }[] = [];
+  private boneCount = 0;
+
   private constructor(
     readonly root: THREE.Object3D,
     readonly label: string,
     readonly targets: RigTargetInfo[],
     readonly bindings: MorphBinding[],
     readonly core: CoreRig,
-  ) {}
+    empty: Set<string>,
+    head: HeadRig,
+  ) {
+    this.empty = empty;
+    this.head = head;
+  }
 
   get names() { return this.targets.map((t) => t.name); }
   get meshes() { return this.bindings.map((b) => b.mesh); }
+  /** Whether any morph mesh is skinned. */
+  get skinned() { return this.bindings.some((b) => (b.mesh as THREE.SkinnedMesh).isSkinnedMesh); }
 
-  /** Finds the morph meshes under `root` and builds the core rig. Throws when there are none. */
-  static fromObject(root: THREE.Object3D, label: string): RigModel {
+  /**
+   * Finds the morph meshes under `root` and builds the core rig: each mesh's bind-pose vertices and
+   * deltas, skinned by its bones (a mesh without a skin by its node's matrix), so the core's
+   * positions are the drawn ones in root space. Throws when there are no morph targets.
+   */
+  static fromObject(root: THREE.Object3D, label: string, options: HeadOptions = {}): RigModel {
     root.updateMatrixWorld(true);
     const meshes: THREE.Mesh[] = [];
     root.traverse((o) => {
@@ -65,8 +86,7 @@ export class RigModel {
     const shapeOrder = groups.flatMap((g) => g.shapeIdx.map((i) => shapeNames[i]));
     const shapeIndex = new Map(shapeOrder.map((s, i) => [s, i]));
 
-    // concatenate meshes into the core, in root space
-    const rootInv = new THREE.Matrix4().copy(root.matrixWorld).invert();
+    // concatenate meshes into the core in their own (bind-pose) space; the skin maps them to root space
     let total = 0;
     const bindings: MorphBinding[] = meshes.map((mesh) => {
       const b: MorphBinding = { mesh, offset: total, influence: new Int32Array(shapeOrder.length).fill(-1) };
@@ -76,15 +96,13 @@ export class RigModel {
     });
     const neutral = new Float32Array(total * 3);
     const deltas = shapeOrder.map(() => new Float32Array(total * 3));
-    const v = new THREE.Vector3(), base = new THREE.Vector3();
+    const moved = new Float64Array(shapeOrder.length);
     for (const b of bindings) {
       const g = b.mesh.geometry;
-      const toRoot = new THREE.Matrix4().multiplyMatrices(rootInv, b.mesh.matrixWorld);
-      const lin = new THREE.Matrix3().setFromMatrix4(toRoot);
       const pos = g.attributes.position;
       for (let i = 0; i < pos.count; i++) {
-        v.fromBufferAttribute(pos, i).applyMatrix4(toRoot);
-        neutral.set([v.x, v.y, v.z], (b.offset + i) * 3);
+        const o = (b.offset + i) * 3;
+        neutral[o] = pos.getX(i); neutral[o + 1] = pos.getY(i); neutral[o + 2] = pos.getZ(i);
       }
       const relative = g.morphTargetsRelative;
       deltas.forEach((d, s) => {
@@ -92,20 +110,122 @@ export class RigModel {
         if (j < 0) return;
         const attr = g.morphAttributes.position![j];
         for (let i = 0; i < attr.count; i++) {
-          v.fromBufferAttribute(attr, i);
-          if (!relative) v.sub(base.fromBufferAttribute(pos, i));
-          v.applyMatrix3(lin);
-          d.set([v.x, v.y, v.z], (b.offset + i) * 3);
+          const o = (b.offset + i) * 3;
+          const x = attr.getX(i) - (relative ? 0 : pos.getX(i));
+          const y = attr.getY(i) - (relative ? 0 : pos.getY(i));
+          const z = attr.getZ(i) - (relative ? 0 : pos.getZ(i));
+          d[o] = x; d[o + 1] = y; d[o + 2] = z;
+          const a = Math.max(Math.abs(x), Math.abs(y), Math.abs(z));
+          if (a > moved[s]) moved[s] = a;
         }
       });
     }
+    // a target is empty when none of its shapes moves any vertex
+    const empty = new Set<string>();
     let k = 0;
-    const coreTargets: CoreTarget[] = targets.map((t) => ({
-      name: t.name, lo: t.lo, hi: t.hi,
-      shapes: t.knots.map((knot) => ({ knot, delta: deltas[k++] })),
-    }));
+    const coreTargets: CoreTarget[] = targets.map((t) => {
+      const first = k;
+      const shapes = t.knots.map((knot) => ({ knot, delta: deltas[k++] }));
+      let m = 0;
+      for (let s = first; s < k; s++) m = Math.max(m, moved[s]);
+      if (!(m > 0)) empty.add(t.name);
+      return { name: t.name, lo: t.lo, hi: t.hi, shapes };
+    });
     const core = CoreRig.create(neutral, coreTargets);
-    return new RigModel(root, label, targets, bindings, core);
+    let head: HeadRig;
+    try {
+      head = new HeadRig(root, findHead(root, meshes), options);
+    } catch (e) {
+      core.dispose();
+      throw e;
+    }
+    const model = new RigModel(root, label, targets, bindings, core, empty, head);
+    try {
+      model.setUpSkin();
+    } catch (e) {
+      core.dispose();
+      throw e;
+    }
+    return model;
+  }
+
+  /** One bone table for all meshes: a skinned mesh's joints, or one entry for a plain mesh's node. */
+  private setUpSkin() {
+    const nv = this.core.vertexCount;
+    const joints = new Uint32Array(nv * 4), weights = new Float32Array(nv * 4);
+    let next = 0;
+    for (const b of this.bindings) {
+      const m = b.mesh as THREE.SkinnedMesh;
+      const n = m.geometry.attributes.position.count;
+      const si = m.geometry.attributes.skinIndex, sw = m.geometry.attributes.skinWeight;
+      if (m.isSkinnedMesh && m.skeleton && si && sw) {
+        const count = m.skeleton.bones.length;
+        for (let i = 0; i < n; i++) {
+          const o = (b.offset + i) * 4;
+          for (let c = 0; c < 4; c++) {
+            const w = c < sw.itemSize ? sw.getComponent(i, c) : 0;
+            const j = c < si.itemSize ? si.getComponent(i, c) : 0;
+            if (w > 0 && j < count) { joints[o + c] = next + j; weights[o + c] = w; }
+          }
+        }
+        this.bones.push({ mesh: m, first: next });
+        next += count;
+      } else {
+        for (let i = 0; i < n; i++) { joints[(b.offset + i) * 4] = next; weights[(b.offset + i) * 4] = 1; }
+        this.bones.push({ mesh: m, first: next });
+        next += 1;
+      }
+    }
+    this.boneCount = next;
+    this.core.setSkin(joints, weights, next);
+    this.syncSkeleton();
+  }
+
+  /**
+   * Copies the scene's current bone and node matrices into the core (call after the root's
+   * matrices were updated, e.g. after the head moved), so pins, drags and evaluation see the mesh
+   * as it is drawn.
+   */
+  syncSkeleton() {
+    const rootInv = new THREE.Matrix4().copy(this.root.matrixWorld).invert();
+    const out = this.core.bones;
+    const m4 = new THREE.Matrix4(), pre = new THREE.Matrix4();
+    const write = (slot: number, m: THREE.Matrix4) => {
+      const e = m.elements, o = slot * 12;
+      out[o] = e[0]; out[o + 1] = e[4]; out[o + 2] = e[8]; out[o + 3] = e[12];
+      out[o + 4] = e[1]; out[o + 5] = e[5]; out[o + 6] = e[9]; out[o + 7] = e[13];
+      out[o + 8] = e[2]; out[o + 9] = e[6]; out[o + 10] = e[10]; out[o + 11] = e[14];
+    };
+    for (const { mesh, first } of this.bones) {
+      const sm = mesh as THREE.SkinnedMesh;
+      pre.multiplyMatrices(rootInv, mesh.matrixWorld);
+      if (sm.isSkinnedMesh && sm.skeleton && sm.geometry.attributes.skinIndex) {
+        // three.js: bindMatrixInverse · Σ w (bone.matrixWorld · boneInverse) · bindMatrix, then the mesh's matrixWorld
+        pre.multiply(sm.bindMatrixInverse);
+        const bones = sm.skeleton.bones, inv = sm.skeleton.boneInverses;
+        for (let j = 0; j < bones.length; j++) {
+          m4.multiplyMatrices(bones[j] ? bones[j].matrixWorld : sm.matrixWorld, inv[j]).premultiply(pre).multiply(sm.bindMatrix);
+          write(first + j, m4);
+        }
+      } else write(first, pre);
+    }
+    this.core.bonesChanged();
+  }
+
+  /** Puts the head pose on the head node(s) and brings the core's skin up to date. */
+  setHeadPose(q: ArrayLike<number>, t: ArrayLike<number>) {
+    this.head.apply(q, t);
+    this.root.updateMatrixWorld(true);
+    this.syncSkeleton();
+  }
+
+  /** The root-space box of the morph meshes as drawn (the face, on a full-body avatar). */
+  faceBox(out = new THREE.Box3()): THREE.Box3 {
+    const p = this.core.evaluated();
+    out.makeEmpty();
+    const v = new THREE.Vector3();
+    for (let i = 0; i < p.length; i += 3) out.expandByPoint(v.set(p[i], p[i + 1], p[i + 2]));
+    return out;
   }
 
   /** The weights the file starts at (glTF `mesh.weights`), read back from the meshes' influences. */
@@ -134,7 +254,11 @@ export class RigModel {
     }
   }
 
+  /** Number of bone matrices the core skins with. */
+  get skinBones() { return this.boneCount; }
+
   dispose() {
+    this.head.reset();
     this.core.dispose();
   }
 }

@@ -18,6 +18,12 @@ export class Pose {
   /** Head rotation (x, y, z, w) and translation (rig units). */
   rotation: [number, number, number, number] = [0, 0, 0, 1];
   translation: [number, number, number] = [0, 0, 0];
+  /** Rig targets that stand in for a name the rig lacks or has empty (`mouthOpen` → `jawOpen`), as the user accepted them. */
+  readonly standIns = new Map<string, string>();
+  /** Targets the camera and takes do not write (empty ones, or ones the user left out); they keep their weight. */
+  readonly undriven = new Set<string>();
+  /** When set, the only targets the camera drives (the user's choice in the rig panel). */
+  cameraOnly: Set<string> | null = null;
   private listeners = new Set<Listener>();
   private index = new Map<string, number>();
 
@@ -28,6 +34,11 @@ export class Pose {
     this.hi = Float32Array.from(targets.map((t) => t.hi));
     this.weights = Float32Array.from(targets.map((t) => Math.min(t.hi, Math.max(t.lo, 0))));
     this.index = new Map(this.names.map((n, i) => [n, i]));
+    this.standIns.clear();
+    this.undriven.clear();
+    this.cameraOnly = null;
+    this.rotation.splice(0, 4, 0, 0, 0, 1);
+    this.translation.splice(0, 3, 0, 0, 0);
     this.emit(source);
   }
 

@@ -215,7 +215,9 @@ export class Tracker {
 
   /** Re-matches the tracked names to the loaded rig's targets. */
   remap() {
-    this.cols = mapColumns(this.basis.names, this.pose.names);
+    this.cols = mapColumns(this.basis.names, this.pose.names, this.pose.standIns);
+    const only = this.pose.cameraOnly;
+    this.pose.names.forEach((n, i) => { if (this.pose.undriven.has(n) || (only && !only.has(n))) this.cols[i] = -1; });
     this.out = new Float32Array(this.pose.names.length);
   }
 

@@ -70,7 +70,13 @@ export class CameraPanel {
     });
     const row = document.createElement('div');
     row.className = 'camera-buttons';
-    row.append(this.startBtn, this.pauseBtn, this.calibBtn, this.exprBtn, this.modelSel);
+    const toggle = document.createElement('button');
+    toggle.className = 'camera-toggle';
+    toggle.id = 'camera-collapse';
+    toggle.title = 'Show or hide the camera preview';
+    toggle.textContent = 'Hide';
+    toggle.addEventListener('click', () => { const c = this.root.classList.toggle('collapsed'); toggle.textContent = c ? 'Show' : 'Hide'; });
+    row.append(this.startBtn, this.pauseBtn, this.calibBtn, this.exprBtn, this.modelSel, toggle);
     this.root.append(row, this.preview, this.readout, this.unmatchedEl);
     container.append(this.root);
     this.setOn(false);
@@ -83,17 +89,24 @@ export class CameraPanel {
     this.calibBtn.disabled = !on;
     this.exprBtn.disabled = true;
     this.preview.hidden = !on;
-    if (!on) this.readout.textContent = 'Webcam puppeteering: your face drives the rig. Nothing leaves this machine.';
+    if (!on) {
+      this.readout.textContent = 'Webcam puppeteering: your face drives the rig. Nothing leaves this machine.';
+      delete this.readout.dataset.found;
+      this.preview.getContext('2d')?.clearRect(0, 0, this.preview.width, this.preview.height);
+    }
   }
 
   /** The video the preview shows (a new tracker has its own). */
   setVideo(v: HTMLVideoElement) { this.video = v; }
 
   setUnmatched(names: string[]) {
-    this.unmatchedEl.textContent = names.length ? `Not driven by the camera: ${names.join(', ')}` : '';
+    this.unmatchedEl.textContent = names.length ? `${names.length} of the rig's targets are not driven by the camera (listed in the Rig panel).` : '';
+    this.unmatchedEl.title = names.join(', ');
   }
 
   draw(f: TrackFrame) {
+    // a frame that arrives after Stop shows nothing: the panel says only what is true now
+    if (!this.on) return;
     const g = this.preview.getContext('2d')!;
     const w = this.preview.width, h = this.preview.height;
     g.save();

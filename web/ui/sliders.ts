@@ -48,8 +48,10 @@ export class SlidersPanel {
     pose.on((source) => { if (source !== 'slider') this.sync(); });
   }
 
-  /** Rebuilds the panel for the pose's current targets. */
-  rebuild() {
+  /** Rebuilds the panel for the pose's current targets; `empty` ones (all-zero deltas) are greyed with a note. */
+  rebuild(empty: ReadonlySet<string> = new Set()) {
+    this.container.scrollTop = 0;
+    this.search.value = '';
     for (const f of this.folders) f.destroy();
     this.folders = [];
     this.controllers.clear();
@@ -72,6 +74,11 @@ export class SlidersPanel {
         this.values[name] = this.pose.weights[i];
         const c = folder.add(this.values, name, this.pose.lo[i], this.pose.hi[i], 0.001).name(name).decimals(3);
         c.domElement.dataset.target = name;
+        if (empty.has(name)) {
+          c.name(`${name} (empty)`).disable();
+          c.domElement.dataset.empty = 'true';
+          c.domElement.title = `${name} is empty in this rig: its deltas are all zero, so it moves nothing. The camera and drags leave it out.`;
+        }
         c.onChange((v: number) => {
           if (!this.gesture) { this.history.record(this.pose.weights); this.gesture = true; }
           this.pose.set(name, v, 'slider');

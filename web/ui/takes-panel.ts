@@ -43,6 +43,8 @@ export class TakesPanel {
 
   constructor(container: HTMLElement, readonly actions: TakesActions) {
     const a = actions;
+    this.report.title = 'Click to show all of it';
+    this.report.addEventListener('click', () => this.report.classList.toggle('open'));
     const loop = el('input', { id: 'loop', type: 'checkbox', checked: true });
     loop.addEventListener('change', () => a.setLoop(loop.checked));
     const speed = el('select', { id: 'speed', title: 'Playback speed' }, ...[0.25, 0.5, 1, 1.5, 2].map((s) => el('option', { value: String(s), textContent: `${s}×`, selected: s === 1 })));
@@ -81,9 +83,9 @@ export class TakesPanel {
       const name = el('input', { className: 'take-name', value: t.name, title: 'Rename' });
       name.addEventListener('change', () => this.actions.rename(t.id, name.value.trim() || t.name));
       name.addEventListener('keydown', (e) => e.stopPropagation());
-      const dup = el('button', { className: 'take-duplicate', textContent: '⧉', title: 'Duplicate' });
+      const dup = el('button', { className: 'take-duplicate', textContent: 'Copy', title: 'Duplicate' });
       dup.addEventListener('click', (e) => { e.stopPropagation(); this.actions.duplicate(t.id); });
-      const del = el('button', { className: 'take-delete', textContent: '✕', title: 'Delete' });
+      const del = el('button', { className: 'take-delete', textContent: '×', title: 'Delete' });
       del.addEventListener('click', (e) => { e.stopPropagation(); this.actions.remove(t.id); });
       const info = el('span', { className: 'take-info', textContent: `${fmt(duration(t))} · ${t.times.length} frames${t.keys ? ` · ${t.keys.times.length} keys` : ''}` });
       const li = el('li', { dataset: { takeId: t.id }, className: t.id === selected ? 'selected' : '' }, name, info, dup, del);

@@ -15,7 +15,7 @@ export class Viewport {
   readonly scene = new THREE.Scene();
   readonly camera = new THREE.PerspectiveCamera(30, 1, 0.001, 100);
   readonly controls: OrbitControls;
-  /** Holds the rig and applies the head pose on top of it. */
+  /** Holds the rig (the head pose goes on the rig's own head node, not here). */
   readonly head = new THREE.Group();
   /** Overlay objects (pins) drawn on top of the rig. */
   readonly overlay = new THREE.Group();
@@ -24,6 +24,8 @@ export class Viewport {
   private onFrame: (() => void)[] = [];
   /** Size of the current rig's bounding sphere, for sizing manipulators. */
   rigRadius = 1;
+  /** Pixels on the right covered by an overlay panel: the picture is centred in what is left. */
+  private insetRight = 0;
 
   constructor(readonly canvas: HTMLCanvasElement) {
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
@@ -53,27 +55,54 @@ export class Viewport {
     const w = Math.max(1, el.clientWidth), h = Math.max(1, el.clientHeight);
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
+    this.applyInset(w, h);
     this.camera.updateProjectionMatrix();
     this.requestRender();
   }
 
-  /** Shows a rig (replacing the previous one) and frames it. */
+  /** Keeps the picture centred in the part of the view an overlay of `px` on the right leaves free. */
+  setInsetRight(px: number) {
+    if (Math.abs(px - this.insetRight) < 1) return;
+    this.insetRight = px;
+    this.resize();
+  }
+
+  private applyInset(w: number, h: number) {
+    const inset = this.insetRight < w * 0.6 ? this.insetRight : 0;
+    if (inset > 0) this.camera.setViewOffset(w, h, inset / 2, 0, w, h);
+    else this.camera.clearViewOffset();
+  }
+
+  /** The free part of the view's width over its height (the aspect framing fits into). */
+  private get freeAspect() {
+    const el = this.canvas.parentElement ?? this.canvas;
+    const w = Math.max(1, el.clientWidth), h = Math.max(1, el.clientHeight);
+    const inset = this.insetRight < w * 0.6 ? this.insetRight : 0;
+    return (w - inset) / h;
+  }
+
+  /** Shows a rig (replacing the previous one); frame it with `frame`. */
   setRig(root: THREE.Object3D) {
     if (this.rig) this.head.remove(this.rig);
     this.rig = root;
     this.head.add(root);
-    this.frame();
+    this.head.updateMatrixWorld(true);
   }
 
-  /** Points the camera at the rig from the front, fitting its bounds. */
-  frame() {
+  /**
+   * Points the camera at the rig from the front, fitting `box` (in the rig root's space; default:
+   * the whole rig). The rig is expected to face +z, as glTF characters do.
+   */
+  frame(box?: THREE.Box3) {
     if (!this.rig) return;
     this.head.updateMatrixWorld(true);
-    const box = new THREE.Box3().setFromObject(this.rig, true);
-    const sphere = box.getBoundingSphere(new THREE.Sphere());
+    const world = box && !box.isEmpty() ? box.clone().applyMatrix4(this.rig.matrixWorld) : new THREE.Box3().setFromObject(this.rig, true);
+    const sphere = world.getBoundingSphere(new THREE.Sphere());
     const r = sphere.radius || 1;
     this.rigRadius = r;
-    const dist = r / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2)) * 1.05;
+    const vHalf = THREE.MathUtils.degToRad(this.camera.fov / 2);
+    const hHalf = Math.atan(Math.tan(vHalf) * this.freeAspect);
+    const dist = r / Math.sin(Math.min(vHalf, hHalf)) * 1.05;
     this.camera.near = dist / 100;
     this.camera.far = dist * 100;
     this.camera.position.copy(sphere.center).add(new THREE.Vector3(0, r * 0.05, dist));

@@ -11,6 +11,7 @@
 use super::{SolveInfo, Solver};
 use crate::eval::shape_vertex_delta;
 use crate::rig::{shape_coefficient_slopes, Rig};
+use crate::skin::{transform, transform_vector, Skin};
 
 /// A point on the surface and where it should go.
 #[derive(Clone, Copy, Debug)]
@@ -57,7 +58,12 @@ pub struct DragSolver {
     /// the pins stay the same surface points (only their targets move during a drag).
     basis: Vec<f64>,
     basis_key: Vec<([u32; 3], [u32; 3])>,
+    /// The skin generation the cached basis was made with (0: none).
+    basis_skin: u64,
     first_shape: Vec<usize>,
+    /// Per target: may the drag move it (false: it keeps its weight).
+    free: Vec<bool>,
+    bounds: Vec<(f64, f64)>,
 }
 
 impl DragSolver {
@@ -85,16 +91,28 @@ impl DragSolver {
             acc += t.shapes.len();
         }
         first_shape.push(acc);
-        DragSolver { inv_scale, solver, a: Vec::new(), b: Vec::new(), coeffs: vec![0.0; rig.shape_count()], slopes: vec![0.0; 16], jac: vec![0.0; 3 * n], w_old: Vec::with_capacity(n), w_new: Vec::with_capacity(n), basis: Vec::new(), basis_key: Vec::new(), first_shape }
+        let bounds = rig.targets.iter().map(|t| (t.lo as f64, t.hi as f64)).collect();
+        DragSolver { inv_scale, solver, a: Vec::new(), b: Vec::new(), coeffs: vec![0.0; rig.shape_count()], slopes: vec![0.0; 16], jac: vec![0.0; 3 * n], w_old: Vec::with_capacity(n), w_new: Vec::with_capacity(n), basis: Vec::new(), basis_key: Vec::new(), basis_skin: 0, first_shape, free: vec![true; n], bounds }
     }
 
-    /// Caches each pin's neutral point and per-shape deltas (unless the pins are the cached ones).
-    fn prepare(&mut self, rig: &Rig, pins: &[Pin]) {
-        let same = self.basis_key.len() == pins.len()
+    /// Which targets the drag may move (one flag per target; the others keep their weights).
+    pub fn set_free(&mut self, free: &[bool]) {
+        for (f, &v) in self.free.iter_mut().zip(free) {
+            *f = v;
+        }
+    }
+
+    /// Caches each pin's neutral point and per-shape deltas (unless the pins are the cached ones),
+    /// skinned by the bone matrices of `skin` when there is one (skinning is affine per vertex).
+    fn prepare(&mut self, rig: &Rig, skin: Option<(&Skin, u64)>, pins: &[Pin]) {
+        let gen = skin.map_or(0, |s| s.1);
+        let same = self.basis_skin == gen
+            && self.basis_key.len() == pins.len()
             && pins.iter().zip(&self.basis_key).all(|(p, k)| p.vertices == k.0 && p.bary.map(f32::to_bits) == k.1);
         if same {
             return;
         }
+        self.basis_skin = gen;
         let ns = rig.shape_count();
         let stride = 3 + 3 * ns;
         self.basis.clear();
@@ -106,13 +124,17 @@ impl DragSolver {
             for c in 0..3 {
                 let v = pin.vertices[c] as usize;
                 let f = pin.bary[c] as f64;
+                let m = skin.map(|(sk, _)| sk.matrix(v));
+                let n0 = [rig.neutral[v * 3], rig.neutral[v * 3 + 1], rig.neutral[v * 3 + 2]];
+                let n0 = m.as_ref().map_or(n0, |m| transform(m, n0));
                 for a in 0..3 {
-                    b[a] += f * rig.neutral[v * 3 + a] as f64;
+                    b[a] += f * n0[a] as f64;
                 }
                 let mut s = 0;
                 for t in &rig.targets {
                     for shape in &t.shapes {
                         let d = shape_vertex_delta(&shape.delta, v);
+                        let d = m.as_ref().map_or(d, |m| transform_vector(m, d));
                         for a in 0..3 {
                             b[3 + s * 3 + a] += f * d[a] as f64;
                         }
@@ -181,14 +203,31 @@ impl DragSolver {
     /// assert!((w[0] - 0.5).abs() < 1e-3);
     /// ```
     pub fn solve(&mut self, rig: &Rig, pins: &[Pin], w0: &[f32], w: &mut [f32], opt: &DragOptions) -> SolveInfo {
+        self.solve_skinned(rig, None, pins, w0, w, opt)
+    }
+
+    /// [`solve`](Self::solve) with the pins on the skinned surface: `skin` with a generation
+    /// number that changes whenever its bone matrices do (the per-pin basis is cached by it).
+    pub fn solve_skinned(&mut self, rig: &Rig, skin: Option<(&Skin, u64)>, pins: &[Pin], w0: &[f32], w: &mut [f32], opt: &DragOptions) -> SolveInfo {
         let n = rig.targets.len();
+        for k in 0..n {
+            let (lo, hi) = self.bounds[k];
+            if self.free[k] {
+                self.solver.lo[k] = lo;
+                self.solver.hi[k] = hi;
+            } else {
+                let v = (w[k] as f64).clamp(lo, hi);
+                self.solver.lo[k] = v;
+                self.solver.hi[k] = v;
+            }
+        }
         let rows: usize = pins.iter().map(|p| if p.plane.is_some() { 2 } else { 3 }).sum();
         self.solver.anchor = opt.anchor;
         for k in 0..n {
             self.solver.l2[k] = opt.l2;
             self.solver.w0[k] = w0[k] as f64;
         }
-        self.prepare(rig, pins);
+        self.prepare(rig, skin, pins);
         let mut info = SolveInfo::default();
         for _step in 0..opt.steps.max(1) {
             rig.coefficients(w, &mut self.coeffs);
