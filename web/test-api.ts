@@ -178,6 +178,48 @@ export function exposeTestApi(s: Studio) {
       m.apply(s.pose.weights);
       return { worst, at, animations: gltf.animations.map((a) => a.name), frames: take.times.length, meshes: meshes.length, clipDuration: clip.duration, tracks: clip.tracks.map((t) => `${t.name}:${t.times.length}`) };
     },
+    /**
+     * Plays an exported take in three.js's AnimationMixer (a fresh GLTFLoader copy of the file) and
+     * compares, at `frames` of the take, every morph mesh's drawn vertices (morph + skinning + node
+     * animation) with what the studio draws for the same frame. Returns the worst distance over the
+     * face box's diagonal.
+     */
+    playbackCheck: async (bytes: number[], takeId: string, frames: number[]) => {
+      const m = s.model!;
+      const take = s.library.takes.find((t) => t.id === takeId)!;
+      const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
+      const gltf = await new Promise<import('three/examples/jsm/loaders/GLTFLoader.js').GLTF>((res, rej) => loader.parse(new Uint8Array(bytes).buffer as ArrayBuffer, '', res, rej));
+      const clip = gltf.animations.find((a) => a.name === take.name);
+      if (!clip) return { error: `no animation named ${take.name}` };
+      const mixer = new THREE.AnimationMixer(gltf.scene);
+      const action = mixer.clipAction(clip).setLoop(THREE.LoopOnce, 1);
+      action.clampWhenFinished = true;
+      action.play();
+      const size = m.faceBox().getSize(new THREE.Vector3()).length();
+      const v = new THREE.Vector3();
+      let worst = 0, moved = 0;
+      s.player.load(take);
+      const rest = new Map(m.bindings.map((b) => [b.mesh.name, api.drawn(b.mesh.name)!]));
+      for (const f of frames) {
+        const t = take.times[f];
+        s.player.seek(t);
+        mixer.setTime(t);
+        gltf.scene.updateMatrixWorld(true);
+        const rootInv = new THREE.Matrix4().copy(gltf.scene.matrixWorld).invert();
+        for (const b of m.bindings) {
+          const theirs = gltf.scene.getObjectByName(b.mesh.name) as THREE.Mesh;
+          const ours = api.drawn(b.mesh.name)!;
+          const r0 = rest.get(b.mesh.name)!;
+          const toRoot = new THREE.Matrix4().multiplyMatrices(rootInv, theirs.matrixWorld);
+          for (let i = 0; i < theirs.geometry.attributes.position.count; i++) {
+            theirs.getVertexPosition(i, v).applyMatrix4(toRoot);
+            worst = Math.max(worst, Math.hypot(v.x - ours[i * 3], v.y - ours[i * 3 + 1], v.z - ours[i * 3 + 2]));
+            moved = Math.max(moved, Math.hypot(r0[i * 3] - ours[i * 3], r0[i * 3 + 1] - ours[i * 3 + 1], r0[i * 3 + 2] - ours[i * 3 + 2]));
+          }
+        }
+      }
+      return { worst: worst / size, moved: moved / size, channels: clip.tracks.map((t) => t.name) };
+    },
     /** Tracks one image (an <img>, canvas or bitmap) and returns the fit. */
     trackImage: async (src: string) => {
       const img = new Image();

@@ -259,3 +259,81 @@ fn drag_reaches_reachable_pins_with_the_smallest_change() {
     assert!(tested > 200);
     assert!(stalled * 100 <= tested, "{stalled} of {tested} drags stalled short of a reachable goal");
 }
+
+/// A 3×4 rotation about z by `a` plus translation `t` (row-major), as a bone matrix.
+fn bone(a: f32, t: [f32; 3]) -> [f32; 12] {
+    let (s, c) = a.sin_cos();
+    [c, -s, 0.0, t[0], s, c, 0.0, t[1], 0.0, 0.0, 1.0, t[2]]
+}
+
+#[test]
+fn skinning_follows_the_morph_and_blends_bones_like_three_js() {
+    use blendface_core::eval::evaluate_skinned;
+    use blendface_core::skin::{transform, Skin};
+    let mut r = Rng::new(11);
+    let nv = 40;
+    let neutral: Vec<f32> = (0..nv * 3).map(|_| r.range(-1.0, 1.0) as f32).collect();
+    let mut rig = Rig::new(neutral.clone()).unwrap();
+    let d: Vec<f32> = (0..nv * 3).map(|_| r.range(-0.2, 0.2) as f32).collect();
+    rig.add_dense_target("t", &d).unwrap();
+    // two bones, vertices blended between them with random weights
+    let mut joints = vec![0u32; nv * 4];
+    let mut weights = vec![0.0f32; nv * 4];
+    for v in 0..nv {
+        let w = r.f() as f32;
+        joints[v * 4] = 0;
+        joints[v * 4 + 1] = 1;
+        weights[v * 4] = w;
+        weights[v * 4 + 1] = 1.0 - w;
+    }
+    let mut skin = Skin::new(nv, joints, weights.clone(), 2).unwrap();
+    let (b0, b1) = (bone(0.3, [0.1, 0.0, 0.0]), bone(-0.5, [0.0, 0.2, -0.1]));
+    skin.bones[..12].copy_from_slice(&b0);
+    skin.bones[12..].copy_from_slice(&b1);
+    skin.check_bones().unwrap();
+    let mut out = vec![0.0; nv * 3];
+    evaluate_skinned(&rig, &[0.7], Some(&skin), &Rigid::IDENTITY, &mut out);
+    for v in 0..nv {
+        // morph first, then the weighted sum of the bones' transforms of the morphed point
+        let p = [neutral[v * 3] + 0.7 * d[v * 3], neutral[v * 3 + 1] + 0.7 * d[v * 3 + 1], neutral[v * 3 + 2] + 0.7 * d[v * 3 + 2]];
+        let (q0, q1) = (transform(&b0, p), transform(&b1, p));
+        let w = weights[v * 4];
+        for a in 0..3 {
+            assert!((out[v * 3 + a] - (w * q0[a] + (1.0 - w) * q1[a])).abs() < 1e-5);
+        }
+    }
+    // bad input is refused, not drawn
+    assert!(Skin::new(nv, vec![0; nv * 4], vec![0.0; nv * 3], 1).is_err());
+    assert!(Skin::new(1, vec![5, 0, 0, 0], vec![1.0, 0.0, 0.0, 0.0], 2).is_err());
+    skin.bones[3] = f32::NAN;
+    assert!(skin.check_bones().is_err());
+}
+
+#[test]
+fn a_drag_reaches_a_goal_on_the_skinned_surface_and_leaves_locked_targets_alone() {
+    use blendface_core::eval::evaluate_skinned;
+    use blendface_core::skin::Skin;
+    let neutral = vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+    let mut rig = Rig::new(neutral).unwrap();
+    rig.add_dense_target("up", &[0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0]).unwrap();
+    rig.add_dense_target("right", &[1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0]).unwrap();
+    // the whole mesh turned 90° about z and moved: "up" in the bind pose is -x when drawn
+    let mut skin = Skin::new(3, vec![0; 12], vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0], 1).unwrap();
+    skin.bones.copy_from_slice(&bone(std::f32::consts::FRAC_PI_2, [2.0, 0.0, 0.0]));
+    let mut d = DragSolver::new(&rig);
+    let pin = Pin { vertices: [0, 1, 2], bary: [1.0, 0.0, 0.0], target: [2.0 - 0.4, 0.3, 0.0], plane: None };
+    let mut w = [0.0f32, 0.0];
+    d.solve_skinned(&rig, Some((&skin, 1)), &[pin], &[0.0, 0.0], &mut w, &DragOptions::default());
+    assert!((w[0] - 0.4).abs() < 1e-3 && (w[1] - 0.3).abs() < 1e-3, "{w:?}");
+    let mut out = [0.0f32; 9];
+    let mut c = [0.0f32; 2];
+    rig.coefficients(&w, &mut c);
+    evaluate_skinned(&rig, &c, Some(&skin), &Rigid::IDENTITY, &mut out);
+    assert!((out[0] - 1.6).abs() < 1e-3 && (out[1] - 0.3).abs() < 1e-3);
+    // "right" locked: only "up" may move, so the pin gets the nearest point it can reach
+    d.set_free(&[true, false]);
+    let mut w = [0.0f32, 0.0];
+    d.solve_skinned(&rig, Some((&skin, 1)), &[pin], &[0.0, 0.0], &mut w, &DragOptions::default());
+    assert_eq!(w[1], 0.0);
+    assert!((w[0] - 0.4).abs() < 1e-3);
+}

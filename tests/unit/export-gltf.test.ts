@@ -67,9 +67,13 @@ describe('glTF export', () => {
     expect(out[names.indexOf('jawOpen@0.25')]).toBe(0);
     // these takes hold the head still: weights only
     expect(doc.getRoot().listAnimations()[0].listChannels().map((c) => c.getTargetPath())).toEqual(['weights']);
-    // a take that turns the head exports node rotation on the Head node, composed with its rest rotation
+    // a take that turns the head exports the head's node tracks (the studio makes them with HeadRig) on that node
     const turning = syntheticTake(['jawOpen']);
-    const d3 = await io.readBinary((await exportTakes(face, [turning], { io })) as Uint8Array);
+    const headIndex = doc.getRoot().listNodes().findIndex((n) => n.getName() === 'Head');
+    expect(headIndex).toBeGreaterThanOrEqual(0);
+    const noHead = await io.readBinary((await exportTakes(face, [turning], { io })) as Uint8Array);
+    expect(noHead.getRoot().listAnimations()[0].listChannels().map((c) => c.getTargetPath())).toEqual(['weights']);
+    const d3 = await io.readBinary((await exportTakes(face, [turning], { io, nodeTracks: (t) => [{ node: headIndex, rotation: t.rotation }] })) as Uint8Array);
     const ch = d3.getRoot().listAnimations()[0].listChannels();
     expect(ch.map((c) => `${c.getTargetNode()!.getName()}.${c.getTargetPath()}`).sort()).toEqual(['Head.rotation', 'Head.weights']);
     const rot = ch.find((c) => c.getTargetPath() === 'rotation')!.getSampler()!.getOutput()!.getArray()!;

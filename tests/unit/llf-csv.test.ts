@@ -52,20 +52,52 @@ describe('Live Link Face CSV', () => {
     expect(() => parseLiveLinkCsv('Timecode,JawOpen\nxx,yy\n', 'b.csv')).toThrow(/none of its 1 rows/);
   });
 
-  it('round-trips: write then read gives the same weights, head pose and times', () => {
-    const { take } = parseLiveLinkCsv(read('MySlate_3_Jason_Millers_iPhone.csv'), 'm.csv');
-    const again = parseLiveLinkCsv(writeLiveLinkCsv(take), 'm2.csv').take;
-    expect(again.names.length).toBe(52);
+  it.each(['alex_rom_3.csv', 'MySlate_3_Jason_Millers_iPhone.csv'])('round-trips %s: import → export → import keeps every value, the timecodes and the eye angles', (file) => {
+    const text = read(file);
+    const { take } = parseLiveLinkCsv(text, file);
+    const written = writeLiveLinkCsv(take);
+    const again = parseLiveLinkCsv(written, 'again.csv').take;
+    expect(again.names).toEqual(take.names);
     expect(again.times.length).toBe(take.times.length);
+    expect(again.timecode).toEqual(take.timecode);
+    let worst = 0, worstHead = 0, worstEye = 0;
     for (let f = 0; f < take.times.length; f++) {
-      expect(Math.abs(again.times[f] - take.times[f])).toBeLessThan(1e-4);
-      for (const [k, name] of take.names.entries()) {
-        expect(Math.abs(again.weights[f * 52 + again.names.indexOf(name)] - take.weights[f * 52 + k])).toBeLessThan(1e-6);
-      }
-      for (let a = 0; a < 4; a++) expect(Math.abs(Math.abs(again.rotation[f * 4 + a]) - Math.abs(take.rotation[f * 4 + a]))).toBeLessThan(1e-5);
+      worst = Math.max(worst, Math.abs(again.times[f] - take.times[f]));
+      for (let k = 0; k < 52; k++) worst = Math.max(worst, Math.abs(again.weights[f * 52 + k] - take.weights[f * 52 + k]));
+      const d = Math.abs(again.rotation[f * 4] * take.rotation[f * 4] + again.rotation[f * 4 + 1] * take.rotation[f * 4 + 1] + again.rotation[f * 4 + 2] * take.rotation[f * 4 + 2] + again.rotation[f * 4 + 3] * take.rotation[f * 4 + 3]);
+      worstHead = Math.max(worstHead, 2 * Math.acos(Math.min(1, d)));
+      for (let k = 0; k < 6; k++) worstEye = Math.max(worstEye, Math.abs(again.eyes![f * 6 + k] - take.eyes![f * 6 + k]));
     }
-    const header = writeLiveLinkCsv(take).split('\n')[0].split(',');
-    expect(header.slice(0, 3)).toEqual(['Timecode', 'BlendShapeCount', 'EyeBlinkLeft']);
-    expect(header.length).toBe(63);
+    expect(worst).toBeLessThanOrEqual(1e-6);
+    expect(worstHead).toBeLessThan(1e-5);
+    expect(worstEye).toBeLessThanOrEqual(1e-6);
+    // the original file's eye angles come back (not zeros), and the same timecode strings for every kept row
+    const src = text.trim().split('\n');
+    const header = src[0].split(',');
+    const eyeCol = header.indexOf('LeftEyeYaw');
+    const kept = new Map(src.slice(1).map((l) => [l.split(',')[0], l.split(',')]));
+    const out = written.trim().split('\n').slice(1).map((l) => l.split(','));
+    expect(out.length).toBe(take.times.length);
+    let eyesNonZero = 0;
+    for (const row of out) {
+      const orig = kept.get(row[0]);
+      expect(orig, `timecode ${row[0]} is one of the file's`).toBeDefined();
+      expect(Math.abs(Number(row[eyeCol]) - Number(orig![eyeCol]))).toBeLessThanOrEqual(1e-6);
+      if (Number(row[eyeCol]) !== 0) eyesNonZero++;
+    }
+    expect(eyesNonZero).toBeGreaterThan(out.length / 2);
+    expect(out[0][0]).toBe(src[1].split(',')[0]);
+    // Live Link Face's own layout: 10 decimals
+    expect(out[0][2]).toMatch(/^\d\.\d{10}$/);
+  });
+
+  it('writes weights clamped to [0, 1] (key reduction can overshoot by a hair)', () => {
+    const { take } = parseLiveLinkCsv('Timecode,BlendShapeCount,JawOpen,EyeBlinkLeft\n00:00:01:00.000,61,0,1\n00:00:01:01.000,61,0.5,0.5\n', 'c.csv');
+    take.weights[0] = -1e-5;
+    take.weights[1] = 1.00002;
+    const row = writeLiveLinkCsv(take).split('\n')[1].split(',');
+    expect(row[0]).toBe('00:00:01:00.000');
+    expect(row[2]).toBe('1.0000000000'); // EyeBlinkLeft comes first in Live Link Face's order
+    expect(row[19]).toBe('0.0000000000'); // JawOpen
   });
 });

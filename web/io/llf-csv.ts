@@ -83,7 +83,8 @@ export function parseLiveLinkCsv(text: string, fileName = 'take.csv', options: {
   if (!hasHead && headCols.some((c) => c >= 0)) notes.push('head pose needs HeadYaw, HeadPitch and HeadRoll: only some are present, head pose ignored');
 
   // rows
-  const raw: { sec: number; ff: number; w: number[]; head: number[] }[] = [];
+  const hasEyes = eyeCols.every((c) => c >= 0);
+  const raw: { sec: number; ff: number; w: number[]; head: number[]; eyes: number[] }[] = [];
   let skipped = 0;
   for (let r = 1; r < lines.length; r++) {
     const cells = lines[r].split(sep);
@@ -91,14 +92,15 @@ export function parseLiveLinkCsv(text: string, fileName = 'take.csv', options: {
     const w = targetCols.map((t) => Number(cells[t.col]));
     const head = hasHead ? headCols.map((c) => Number(cells[c])) : [];
     if (!t || w.some((v) => !Number.isFinite(v)) || head.some((v) => !Number.isFinite(v))) { skipped++; continue; }
-    raw.push({ sec: t[0], ff: t[1], w, head });
+    const eyes = hasEyes ? eyeCols.map((c) => Number(cells[c])) : [];
+    raw.push({ sec: t[0], ff: t[1], w, head, eyes: eyes.every(Number.isFinite) ? eyes : eyes.map(() => 0) });
   }
   if (!raw.length) throw new CsvError(`"${fileName}": none of its ${lines.length - 1} rows could be read (bad numbers or timecodes)`);
   const maxFF = Math.max(...raw.map((r) => r.ff));
   const fps = options.fps ?? (raw[0].ff === -2 ? 60 : raw[0].ff === -1 ? 0 : RATES.find((x) => x > maxFF) ?? Math.ceil(maxFF + 1));
   const toSec = (r: (typeof raw)[number]) => (r.ff === -2 ? r.sec / (options.fps ?? 60) : r.ff === -1 ? r.sec : r.sec + r.ff / fps);
   // strictly increasing times: drop rows that go back or repeat
-  const times: number[] = [], rows: number[][] = [], rots: number[][] = [];
+  const times: number[] = [], rows: number[][] = [], rots: number[][] = [], eyeRows: number[][] = [];
   const q = new Quaternion(), e = new Euler();
   let dropped = 0;
   for (const r of raw) {
@@ -106,10 +108,18 @@ export function parseLiveLinkCsv(text: string, fileName = 'take.csv', options: {
     if (times.length && s <= times[times.length - 1]) { dropped++; continue; }
     times.push(s);
     rows.push(r.w);
+    eyeRows.push(r.eyes);
     if (hasHead) rots.push(q.setFromEuler(e.set(r.head[1], r.head[0], r.head[2], 'YXZ')).toArray());
   }
   if (dropped) notes.push(`${dropped} rows repeated or went back in time and were dropped`);
+  // ARKit weights live in [0, 1]; Live Link Face overshoots by a hair now and then
+  let clamped = 0;
+  for (const r of rows) for (let k = 0; k < r.length; k++) if (r[k] < 0 || r[k] > 1) { r[k] = Math.min(1, Math.max(0, r[k])); clamped++; }
+  if (clamped) notes.push(`${clamped} value${clamped > 1 ? 's' : ''} outside [0, 1] clamped`);
   const take = createTake(fileName.replace(/\.csv$/i, ''), targetCols.map((t) => t.name), times, rows, hasHead ? { rotation: rots } : undefined, `csv:${fileName}`);
+  // the source's clock: written back on export so the timecodes line up with the shoot's
+  if (tc >= 0 && fps > 0) take.timecode = { start: times[0], fps };
+  if (hasEyes) take.eyes = Float32Array.from(eyeRows.flat());
   const missingTargets = ARKIT_NAMES.filter((n) => !targetCols.some((t) => t.name === n));
   const notApplied = eyeCols.filter((c) => c >= 0).map((c) => header[c]);
   const report: CsvReport = {
@@ -117,7 +127,7 @@ export function parseLiveLinkCsv(text: string, fileName = 'take.csv', options: {
     summary: [
       `${times.length} rows${fps ? ` at ${fps} fps timecode` : ''}, ${targetCols.length} targets${hasHead ? ', head pose' : ''}`,
       missingTargets.length ? `missing (held at 0): ${missingTargets.join(', ')}` : '',
-      notApplied.length ? `read but not applied: ${notApplied.join(', ')} (gaze comes from eyeLook*)` : '',
+      notApplied.length ? `kept but not applied: ${notApplied.join(', ')} (gaze comes from eyeLook*; they are written back on export)` : '',
       ignored.length ? `ignored columns: ${ignored.join(', ')}` : '',
       skipped ? `skipped ${skipped} unreadable rows` : '',
       ...notes,
@@ -128,23 +138,32 @@ export function parseLiveLinkCsv(text: string, fileName = 'take.csv', options: {
 
 const pad = (n: number, w = 2) => String(Math.floor(n)).padStart(w, '0');
 
-/** Writes a take as a Live Link Face CSV (60 fps timecode from 00:00:00:00, 52 targets + head + eyes). */
+/**
+ * Writes a take as a Live Link Face CSV: the 52 targets (clamped to [0, 1], 10 decimals as Live
+ * Link Face writes them), head yaw/pitch/roll and the eye angles (the take's own, else 0), with
+ * timecodes on the take's own clock (its source's start and rate; else from 00:00:00:00 at `fps`).
+ */
 export function writeLiveLinkCsv(take: Take, fps = 60): string {
+  const rate = take.timecode?.fps ?? fps;
+  const start = take.timecode?.start ?? 0;
   const camel = LLF_ORDER.map((n) => n[0].toLowerCase() + n.slice(1));
   const cols = mapColumns(take.names, camel);
   const out = [['Timecode', 'BlendShapeCount', ...LLF_ORDER, ...HEAD, ...EYES].join(',')];
   const n = take.names.length;
   const q = new Quaternion(), e = new Euler();
+  const eyes = take.eyes && take.eyes.length === take.times.length * 6 ? take.eyes : null;
+  const num = (v: number) => (Number.isFinite(v) ? v : 0).toFixed(10);
   for (let f = 0; f < take.times.length; f++) {
     // timecode in thousandths of a frame, carried into seconds
-    const milli = Math.round(take.times[f] * fps * 1000);
-    const whole = Math.floor(milli / (fps * 1000));
-    const rem = milli - whole * fps * 1000;
+    const milli = Math.round((start + take.times[f]) * rate * 1000);
+    const whole = Math.floor(milli / (rate * 1000));
+    const rem = milli - whole * rate * 1000;
     const tcode = `${pad(whole / 3600)}:${pad((whole / 60) % 60)}:${pad(whole % 60)}:${pad(rem / 1000)}.${pad(rem % 1000, 3)}`;
-    const w = Array.from(cols, (c) => (c >= 0 ? take.weights[f * n + c] : 0).toFixed(10));
+    const w = Array.from(cols, (c) => num(c >= 0 ? Math.min(1, Math.max(0, take.weights[f * n + c])) : 0));
     q.fromArray(take.rotation, f * 4);
     e.setFromQuaternion(q, 'YXZ');
-    out.push([tcode, '61', ...w, e.y.toFixed(10), e.x.toFixed(10), e.z.toFixed(10), '0', '0', '0', '0', '0', '0'].join(','));
+    const eye = Array.from({ length: 6 }, (_, k) => num(eyes ? eyes[f * 6 + k] : 0));
+    out.push([tcode, '61', ...w, num(e.y), num(e.x), num(e.z), ...eye].join(','));
   }
   return out.join('\n') + '\n';
 }

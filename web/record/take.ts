@@ -26,6 +26,10 @@ export interface Take {
   translation: Float32Array;
   /** Keyframes after "Reduce keys" (frames are baked from them after each edit). */
   keys?: KeySet;
+  /** Where the take's time 0 sits on the source's clock (Live Link Face timecode) and at what frame rate. */
+  timecode?: { start: number; fps: number };
+  /** frames × 6: LeftEyeYaw, LeftEyePitch, LeftEyeRoll, RightEyeYaw, RightEyePitch, RightEyeRoll (radians), when the source had them. */
+  eyes?: Float32Array;
 }
 
 export type TangentMode = 'auto' | 'flat' | 'linear' | 'free';
@@ -77,6 +81,7 @@ export function duplicateTake(t: Take, name = `${t.name} copy`): Take {
   return {
     ...t, id: newTakeId(), name, created: Date.now(),
     names: [...t.names], times: t.times.slice(), weights: t.weights.slice(), rotation: t.rotation.slice(), translation: t.translation.slice(),
+    eyes: t.eyes?.slice(), timecode: t.timecode && { ...t.timecode },
     keys: t.keys && { times: t.keys.times.slice(), values: t.keys.values.slice(), inTangents: t.keys.inTangents.slice(), outTangents: t.keys.outTangents.slice(), modes: [...t.keys.modes] },
   };
 }

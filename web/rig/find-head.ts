@@ -42,14 +42,13 @@ export function findHead(root: THREE.Object3D, meshes: THREE.Mesh[]): HeadInfo {
     }
   }
   const pivot = boxCentre(meshes, rootInv);
-  // the node of each mesh: a multi-primitive glTF mesh is a Group of Meshes, the Group is the node
-  const nodeOf = (m: THREE.Mesh) => (m.parent && m.parent !== root && (m.parent as THREE.Group).isGroup && !m.parent.name.startsWith('__') && m.parent.children.every((c) => (c as THREE.Mesh).isMesh) ? m.parent : m);
-  const nodes = [...new Set(meshes.map(nodeOf))];
-  if (nodes.length === 1) return { kind: 'mesh', nodes, neck: null, pivot };
-  const lca = commonAncestor(nodes, root);
-  if (lca && lca !== root) return { kind: 'ancestor', nodes: [lca], neck: null, pivot };
-  // siblings straight under the root: each turns by the same rotation about the same pivot
-  return { kind: 'ancestor', nodes, neck: null, pivot };
+  // one node holding every morph mesh (a multi-primitive glTF mesh is a Group of its primitives)
+  const lca = commonAncestor(meshes, root);
+  const kind = meshes.length === 1 ? 'mesh' : 'ancestor';
+  if (lca && lca !== root) return { kind, nodes: [lca], neck: null, pivot };
+  // meshes straight under the root with no common node: each top-level node turns by the same rotation about the same pivot
+  const top = (m: THREE.Object3D) => { let o = m; while (o.parent && o.parent !== root) o = o.parent; return o; };
+  return { kind, nodes: [...new Set(meshes.map(top))], neck: null, pivot };
 }
 
 /** The bone with the largest summed skin weight over the mesh's vertices. */

@@ -15,6 +15,7 @@ import { CoreRig, type CoreTarget } from '../core';
 import { groupShapes } from './inbetweens';
 import { findHead } from './find-head';
 import { HeadRig, type HeadOptions } from './head-pose';
+import { emptyShapes } from './empty-targets';
 
 export interface MorphBinding {
   mesh: THREE.Mesh;
@@ -39,6 +40,8 @@ export class RigModel {
   /** The node(s) that carry the head pose (see `find-head.ts`). */
   readonly head: HeadRig;
   private bones: { mesh: THREE.Mesh; first: number }[] = [];
+  /** 1 for each core vertex that some target moves. */
+  private moving = new Uint8Array(0);
   private boneCount = 0;
 
   private constructor(
@@ -96,7 +99,7 @@ export class RigModel {
     });
     const neutral = new Float32Array(total * 3);
     const deltas = shapeOrder.map(() => new Float32Array(total * 3));
-    const moved = new Float64Array(shapeOrder.length);
+    const moving = new Uint8Array(total);
     for (const b of bindings) {
       const g = b.mesh.geometry;
       const pos = g.attributes.position;
@@ -115,22 +118,15 @@ export class RigModel {
           const y = attr.getY(i) - (relative ? 0 : pos.getY(i));
           const z = attr.getZ(i) - (relative ? 0 : pos.getZ(i));
           d[o] = x; d[o + 1] = y; d[o + 2] = z;
-          const a = Math.max(Math.abs(x), Math.abs(y), Math.abs(z));
-          if (a > moved[s]) moved[s] = a;
+          if (x !== 0 || y !== 0 || z !== 0) moving[b.offset + i] = 1;
         }
       });
     }
     // a target is empty when none of its shapes moves any vertex
-    const empty = new Set<string>();
+    const emptyShape = emptyShapes(meshes);
+    const empty = new Set(groups.filter((g) => g.shapeIdx.every((i) => emptyShape.has(shapeNames[i]))).map((g) => g.name));
     let k = 0;
-    const coreTargets: CoreTarget[] = targets.map((t) => {
-      const first = k;
-      const shapes = t.knots.map((knot) => ({ knot, delta: deltas[k++] }));
-      let m = 0;
-      for (let s = first; s < k; s++) m = Math.max(m, moved[s]);
-      if (!(m > 0)) empty.add(t.name);
-      return { name: t.name, lo: t.lo, hi: t.hi, shapes };
-    });
+    const coreTargets: CoreTarget[] = targets.map((t) => ({ name: t.name, lo: t.lo, hi: t.hi, shapes: t.knots.map((knot) => ({ knot, delta: deltas[k++] })) }));
     const core = CoreRig.create(neutral, coreTargets);
     let head: HeadRig;
     try {
@@ -140,6 +136,7 @@ export class RigModel {
       throw e;
     }
     const model = new RigModel(root, label, targets, bindings, core, empty, head);
+    model.moving = moving;
     try {
       model.setUpSkin();
     } catch (e) {
@@ -219,12 +216,19 @@ export class RigModel {
     this.syncSkeleton();
   }
 
-  /** The root-space box of the morph meshes as drawn (the face, on a full-body avatar). */
+  /**
+   * The root-space box of the face as drawn: the vertices the targets move (when there are a few
+   * dozen of them), else every vertex of the morph meshes.
+   */
   faceBox(out = new THREE.Box3()): THREE.Box3 {
     const p = this.core.evaluated();
+    const n = p.length / 3;
+    let count = 0;
+    for (let i = 0; i < n; i++) count += this.moving[i] ?? 0;
+    const all = count < Math.min(32, n);
     out.makeEmpty();
     const v = new THREE.Vector3();
-    for (let i = 0; i < p.length; i += 3) out.expandByPoint(v.set(p[i], p[i + 1], p[i + 2]));
+    for (let i = 0; i < n; i++) if (all || this.moving[i]) out.expandByPoint(v.set(p[i * 3], p[i * 3 + 1], p[i * 3 + 2]));
     return out;
   }
 

@@ -88,6 +88,8 @@ export class RigPanel {
       lines.push(p('rig-line rig-warn', `${arkit}.` + (c.empty.length ? ` ${c.empty.length} ${c.empty.length > 1 ? 'are' : 'is'} empty (${c.empty.length > 1 ? 'they move' : 'it moves'} nothing): ${list(c.empty)}.` : '') + (c.missing.length ? ` Missing: ${list(c.missing)}.` : '')));
     }
     if (r.notDriven.length) lines.push(p('rig-line', `The camera and ARKit takes cannot drive: ${list(r.notDriven, 20)}.`));
+    const own = c.other.filter((n) => !r.accepted.has(n));
+    if (own.length) lines.push(p('rig-line rig-muted', `${own.length} target${own.length > 1 ? 's' : ''} of the rig's own (sliders, drags and takes by name only): ${list(own, 20)}.`));
     const offers = c.standIns.filter((s) => r.accepted.get(s.standIn) !== s.target);
     for (const s of offers) {
       const b = el('button', { className: 'rig-standin', textContent: `Use ${s.standIn} for ${s.target}` });
