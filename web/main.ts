@@ -134,9 +134,8 @@ async function importAnimations(gltf: GLTF, label: string) {
     const choice = await messages.ask(`"${label}" has ${takes.length} animations (${names}). Import them as takes?`, ['Import', 'Skip']);
     if (choice !== 'Import' || model !== m) return;
   }
-  for (const t of takes) library.add(t, false);
-  library.select(takes[0].id);
-  messages.info(`Imported ${takes.length === 1 ? `the animation "${takes[0].name}"` : `${takes.length} animations`} of "${label}" as take${takes.length > 1 ? 's' : ''}${skipped.length ? ` (${skipped.length} animate nothing of this rig: ${skipped.join(', ')})` : ''}. Press Play.`);
+  for (const t of takes) library.add(t, true, false);
+  messages.info(`Imported ${takes.length === 1 ? `the animation "${takes[0].name}"` : `${takes.length} animations`} of "${label}" as take${takes.length > 1 ? 's' : ''}${skipped.length ? ` (${skipped.length} animate nothing of this rig: ${skipped.join(', ')})` : ''}. Select one in the takes list and press Play.`);
 }
 
 // --- which targets drags and the camera may use
@@ -200,7 +199,8 @@ const rigPanel = new RigPanel($('panel'), {
 async function openFiles(files: File[]) {
   try {
     const { gltf, label, source: from } = await loadGltfFiles(files, view.renderer);
-    if (useRig(gltf, label, from)) messages.clear();
+    messages.clear();
+    useRig(gltf, label, from);
   } catch (e) {
     const why = e instanceof RigFileError ? e.message : `Could not open the files: ${(e as Error).message}`;
     messages.error(`${why}${model ? ` "${model.label}" is still loaded.` : ''}`);

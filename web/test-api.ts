@@ -5,7 +5,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
-import { mapColumns } from './record/take';
+import { createTake, mapColumns } from './record/take';
 import { IRIS_CENTRES } from './track/face-basis';
 import { lidGaps } from './track/lid-gap';
 import type { RigModel } from './rig/rig-model';
@@ -126,6 +126,18 @@ export function exposeTestApi(s: Studio) {
     renderNow: () => s.view.renderNow(),
     takes: () => s.library.takes.map((t) => ({ id: t.id, name: t.name, frames: t.times.length, duration: t.times[t.times.length - 1] ?? 0, names: [...t.names], keys: t.keys?.times.length ?? 0, source: t.source })),
     selectedTake: () => s.library.selectedId,
+    /** Adds a take made of rows of weights (and head rotations), as a recording would; returns its id. */
+    addTake: (t: { name: string; names: string[]; times: number[]; rows: number[][]; rotation?: number[][] }) => {
+      const take = createTake(t.name, t.names, t.times, t.rows, t.rotation ? { rotation: t.rotation } : undefined);
+      s.library.add(take);
+      return take.id;
+    },
+    /** A take's head rotation at frame f. */
+    takeHead: (id: string, f: number) => Array.from(s.library.takes.find((x) => x.id === id)!.rotation.subarray(f * 4, f * 4 + 4)),
+    /** First core vertex of the morph mesh named `name`. */
+    meshOffset: (name: string) => s.model!.bindings.find((b) => b.mesh.name === name)?.offset ?? -1,
+    /** Screen position of pin k (page pixels). */
+    pinScreen: (k: number) => api.rootToScreen(s.pins.pinPosition(s.pins.pins[k]).toArray()),
     /** A take's frames: times and the weight column of `name`. */
     takeCurve: (id: string, name: string) => {
       const t = s.library.takes.find((x) => x.id === id)!;

@@ -56,7 +56,13 @@ for (const sample of readdirSync(KHRONOS).sort()) {
       });
       assert.ok(diff <= 1e-5, `max |Δ| = ${diff}`);
     }
-    assert.equal(await s.page.evaluate(() => window.blendface.message()), '');
+    // no error; a sample with animations says they came in as takes (or asks, when it has several)
+    assert.equal(await s.page.locator('#message[data-kind=error]').count(), 0);
+    const animations = JSON.parse(readFileSync(gltf, 'utf8')).animations?.length ?? 0;
+    const message = await s.page.evaluate(() => window.blendface.message());
+    if (animations === 0) assert.equal(message, '');
+    else if (animations === 1) assert.match(message, /Imported the animation/);
+    else assert.match(message, new RegExp(`has ${animations} animations`));
   });
 }
 

@@ -152,6 +152,13 @@ impl RigCore {
             d.set_free(&self.free);
             self.drag = Some(d);
         }
+        // distances in units of the mesh as drawn (skinning or a node's scale can change its size)
+        if self.skin.is_some() {
+            self.evaluate();
+            if let Some(d) = self.drag.as_mut() {
+                d.set_scale_from(&self.out);
+            }
+        }
     }
 
     /// Sets the pins of the drag problem in one call: per pin, 3 vertex indices in `vertices` and

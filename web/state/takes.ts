@@ -38,9 +38,10 @@ export class TakeLibrary {
     this.emit();
   }
 
-  add(t: Take, persist = true) {
+  /** Adds a take (saved unless `persist` is false) and selects it unless `select` is false. */
+  add(t: Take, persist = true, select = true) {
     this.takes.push(t);
-    this.selectedId = t.id;
+    if (select) this.selectedId = t.id;
     if (persist) this.save(t);
     this.emit();
   }

@@ -85,11 +85,11 @@ export class RigPanel {
     const arkit = `${c.present.length} of the 52 ARKit targets`;
     if (c.present.length === 52) lines.push(p('rig-line', `${arkit}: the camera and ARKit takes drive all of them.`));
     else {
-      lines.push(p('rig-line rig-warn', `${arkit}.` + (c.empty.length ? ` ${c.empty.length} ${c.empty.length > 1 ? 'are' : 'is'} empty (${c.empty.length > 1 ? 'they move' : 'it moves'} nothing): ${list(c.empty)}.` : '') + (c.missing.length ? ` Missing: ${list(c.missing)}.` : '')));
+      lines.push(p('rig-line rig-warn', `${arkit}.` + (c.empty.length ? ` ${c.empty.length} ${c.empty.length > 1 ? 'are' : 'is'} empty (${c.empty.length > 1 ? 'they move' : 'it moves'} nothing): ${list(c.empty)}.` : '') + (c.missing.length ? ` Missing: ${list(c.missing, 60)}.` : '')));
     }
-    if (r.notDriven.length) lines.push(p('rig-line', `The camera and ARKit takes cannot drive: ${list(r.notDriven, 20)}.`));
+    if (r.notDriven.length) lines.push(p('rig-line', `The camera and ARKit takes cannot drive: ${list(r.notDriven, 60)}.`));
     const own = c.other.filter((n) => !r.accepted.has(n));
-    if (own.length) lines.push(p('rig-line rig-muted', `${own.length} target${own.length > 1 ? 's' : ''} of the rig's own (sliders, drags and takes by name only): ${list(own, 20)}.`));
+    if (own.length) lines.push(p('rig-line rig-muted', `${own.length} target${own.length > 1 ? 's' : ''} of the rig's own (sliders, drags and takes by name only): ${list(own, 60)}.`));
     const offers = c.standIns.filter((s) => r.accepted.get(s.standIn) !== s.target);
     for (const s of offers) {
       const b = el('button', { className: 'rig-standin', textContent: `Use ${s.standIn} for ${s.target}` });

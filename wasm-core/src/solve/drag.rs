@@ -41,6 +41,24 @@ impl Default for DragOptions {
     }
 }
 
+/// 1 / the largest half-extent of the points' box (1 for an empty or flat-out degenerate set).
+fn inv_half_extent(points: &[f32]) -> f64 {
+    let mut lo = [f32::INFINITY; 3];
+    let mut hi = [f32::NEG_INFINITY; 3];
+    for p in points.chunks_exact(3) {
+        for a in 0..3 {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+    }
+    let size = (0..3).map(|a| 0.5 * (hi[a] - lo[a]) as f64).fold(0.0, f64::max);
+    if size > 0.0 && size.is_finite() {
+        1.0 / size
+    } else {
+        1.0
+    }
+}
+
 /// Solves drag problems for one rig; holds all scratch so a pointer move allocates nothing
 /// (after the first move with the largest pin count).
 pub struct DragSolver {
@@ -74,16 +92,7 @@ impl DragSolver {
             solver.lo[k] = t.lo as f64;
             solver.hi[k] = t.hi as f64;
         }
-        let mut lo = [f32::INFINITY; 3];
-        let mut hi = [f32::NEG_INFINITY; 3];
-        for p in rig.neutral.chunks_exact(3) {
-            for a in 0..3 {
-                lo[a] = lo[a].min(p[a]);
-                hi[a] = hi[a].max(p[a]);
-            }
-        }
-        let size = (0..3).map(|a| 0.5 * (hi[a] - lo[a]) as f64).fold(0.0, f64::max);
-        let inv_scale = if size > 0.0 && size.is_finite() { 1.0 / size } else { 1.0 };
+        let inv_scale = inv_half_extent(&rig.neutral);
         let mut first_shape = Vec::with_capacity(n + 1);
         let mut acc = 0;
         for t in &rig.targets {
@@ -93,6 +102,12 @@ impl DragSolver {
         first_shape.push(acc);
         let bounds = rig.targets.iter().map(|t| (t.lo as f64, t.hi as f64)).collect();
         DragSolver { inv_scale, solver, a: Vec::new(), b: Vec::new(), coeffs: vec![0.0; rig.shape_count()], slopes: vec![0.0; 16], jac: vec![0.0; 3 * n], w_old: Vec::with_capacity(n), w_new: Vec::with_capacity(n), basis: Vec::new(), basis_key: Vec::new(), basis_skin: 0, first_shape, free: vec![true; n], bounds }
+    }
+
+    /// Measures distances in units of these points' size (x y z each; e.g. the skinned, drawn
+    /// mesh, whose scale can differ from the bind-pose vertices').
+    pub fn set_scale_from(&mut self, points: &[f32]) {
+        self.inv_scale = inv_half_extent(points);
     }
 
     /// Which targets the drag may move (one flag per target; the others keep their weights).
