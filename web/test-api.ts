@@ -112,6 +112,8 @@ export function exposeTestApi(s: Studio) {
       s.pose.translation.splice(0, 3, ...t);
       s.pose.setAll(s.pose.weights, 'api');
     },
+    /** The pose's head rotation (x y z w) now. */
+    headPose: () => [...s.pose.rotation],
     /** Where the head is: how it was found, the node names, the pivot. */
     headInfo: () => {
       const h = s.model!.head.info;

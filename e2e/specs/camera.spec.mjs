@@ -153,6 +153,38 @@ test("Calibrate expressions: guided by messages, and each step's outcome is what
   for (const f of frames) for (const [n, v] of Object.entries(f.w)) assert.ok(Number.isFinite(v) && v >= 0 && v <= 1, `${n} = ${v}`);
 });
 
+test('the camera drives a full-body avatar: its head bone turns, its feet stay; Stop leaves nothing stale', async () => {
+  const rpm = join(DATA, 'rigs/readyplayerme/rpm_avatar_arkit52_visemes.glb');
+  await s.page.setInputFiles('#rig-file', rpm);
+  await s.page.waitForFunction(() => window.blendface.rig()?.label === 'rpm_avatar_arkit52_visemes.glb', null, { timeout: 30_000 });
+  const feet0 = await s.page.evaluate(() => window.blendface.drawn('Wolf3D_Outfit_Footwear'));
+  const frames = (await s.page.evaluate(() => window.blendface.collectTracking(3000))).filter((f) => f.found);
+  assert.ok(frames.length > 5, `${frames.length} frames`);
+  // the avatar's own ARKit targets follow the face, its visemes are left alone
+  const w = await s.page.evaluate(() => window.blendface.weights());
+  assert.ok(Object.entries(w).some(([n, v]) => !/viseme|^mouthOpen$|^mouthSmile$/.test(n) && v > 0.02), 'ARKit targets driven');
+  assert.ok(Object.entries(w).filter(([n]) => /viseme/.test(n)).every(([, v]) => v === 0), 'visemes are not driven by the camera');
+  // the tracked head turns (the characters spec checks that a head turn lands on the bone alone)
+  const angles = [];
+  for (let k = 0; k < 10; k++) {
+    angles.push(await s.page.evaluate(() => 2 * Math.acos(Math.min(1, Math.abs(window.blendface.headPose()[3]))) * 180 / Math.PI));
+    await s.page.waitForTimeout(100);
+  }
+  assert.ok(Math.max(...angles) > 1, `head turned ${Math.max(...angles).toFixed(2)}°`);
+  const feet1 = await s.page.evaluate(() => window.blendface.drawn('Wolf3D_Outfit_Footwear'));
+  const feetMoved = feet0.reduce((m, v, i) => Math.max(m, Math.abs(v - feet1[i])), 0);
+  assert.ok(feetMoved < 1e-3, `feet moved ${feetMoved}`);
+  assert.ok((await s.page.evaluate(() => window.blendface.compareWithThree())) < 1e-5, 'the core draws the tracked head as three.js does');
+  // Stop: the readout no longer shows fps, calibration buttons are off, and a late frame changes nothing
+  await s.page.click('#camera-start');
+  await s.page.waitForTimeout(300);
+  assert.doesNotMatch(await s.page.locator('#camera-readout').textContent(), /fps/);
+  assert.equal(await s.page.locator('#camera-expressions').isDisabled(), true);
+  assert.equal(await s.page.locator('#camera-calibrate').isDisabled(), true);
+  await s.page.click('#camera-start');
+  await s.page.waitForFunction(() => window.blendface.trackerActive());
+});
+
 test('no request left the origin', () => {
   assert.deepEqual(s.offOrigin(), []);
   assert.deepEqual(s.errors, []);

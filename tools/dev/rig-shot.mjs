@@ -13,6 +13,6 @@ if (args.length) {
 }
 if (js) console.log(JSON.stringify(await s.page.evaluate(js)));
 await s.page.waitForTimeout(500);
-await s.page.screenshot({ path: out });
+await s.page.screenshot({ path: out, ...(/\.jpe?g$/i.test(out) ? { type: 'jpeg', quality: 72 } : {}) });
 console.log('errors:', s.errors, 'message:', await s.page.evaluate(() => window.blendface.message()));
 await s.close();

@@ -144,6 +144,12 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   return [...rounds[0].map(([id, , unit]) => [id, median(across(id)), unit] as Line),
     ['track.step_vs_mediapipe_lo', Math.min(...ratios), 'x (best round)'], ['track.step_vs_mediapipe_hi', Math.max(...ratios), 'x (worst round)']];
 };
+// the skinned avatar (bytes passed in by the runner: test data is outside public/)
+(window as unknown as { runRig: unknown }).runRig = async (b64: string, name: string) => {
+  const { rigBench } = await import('./rig-bench');
+  await initCore();
+  return rigBench(Uint8Array.from(atob(b64), (c) => c.charCodeAt(0)), name);
+};
 // e2e: the clip through the tracker one frame at a time and streamed, compared
 (window as unknown as { runStreamCheck: unknown }).runStreamCheck = async (urls: string[]) => {
   const { streamCheck } = await import('./track-bench');

@@ -1,0 +1,56 @@
+/**
+ * Skinned-rig benchmark (issue: characters): the avatar's face meshes morphed and skinned per frame
+ * by the Wasm core (`CoreRig.evaluate` after new bone matrices) against three.js's CPU path for the
+ * same vertices (`Mesh.getVertexPosition`: morph targets, then `SkinnedMesh.applyBoneTransform`),
+ * both at the same weights and pose, single-threaded on the main thread, checked to agree.
+ */
+import * as THREE from 'three';
+import { loadGltfFiles } from '../io/load-gltf';
+import { RigModel } from '../rig/rig-model';
+import { timeMedian, type Line } from './timing';
+
+export async function rigBench(glb: Uint8Array, name: string): Promise<Line[]> {
+  const { gltf } = await loadGltfFiles([new File([glb as BlobPart], name)]);
+  const model = RigModel.fromObject(gltf.scene, name);
+  try {
+    let seed = 7;
+    const rnd = () => (seed = (seed * 16807) % 2147483647) / 2147483647;
+    const w = model.names.map(() => rnd() * 0.6);
+    model.apply(w);
+    const turn = (k: number) => { const a = 0.2 * Math.sin(k); model.head.apply([0, Math.sin(a / 2), 0, Math.cos(a / 2)], [0, 0, 0]); model.root.updateMatrixWorld(true); };
+    let k = 0;
+    // the core: new bone matrices, then morph + skin of every face vertex
+    const core = timeMedian(() => { turn(k++); model.syncSkeleton(); model.core.evaluate(); }, 20);
+    // three.js: the same vertices, morph + skin on the CPU, per vertex
+    const v = new THREE.Vector3();
+    const out = new Float32Array(model.core.vertexCount * 3);
+    const three = timeMedian(() => {
+      turn(k++);
+      for (const b of model.bindings) {
+        const n = b.mesh.geometry.attributes.position.count;
+        for (let i = 0; i < n; i++) { b.mesh.getVertexPosition(i, v); const o = (b.offset + i) * 3; out[o] = v.x; out[o + 1] = v.y; out[o + 2] = v.z; }
+      }
+    }, 5);
+    // both sides agree (three.js gives mesh space; the avatar's meshes sit at the root)
+    turn(1); model.syncSkeleton(); model.core.evaluate();
+    const p = model.core.positions;
+    let worst = 0;
+    const rootInv = new THREE.Matrix4().copy(model.root.matrixWorld).invert();
+    for (const b of model.bindings) {
+      const toRoot = new THREE.Matrix4().multiplyMatrices(rootInv, b.mesh.matrixWorld);
+      for (let i = 0; i < b.mesh.geometry.attributes.position.count; i++) {
+        b.mesh.getVertexPosition(i, v).applyMatrix4(toRoot);
+        const o = (b.offset + i) * 3;
+        worst = Math.max(worst, Math.abs(v.x - p[o]), Math.abs(v.y - p[o + 1]), Math.abs(v.z - p[o + 2]));
+      }
+    }
+    if (!(worst < 1e-4)) throw new Error(`skinned evaluation disagrees with three.js by ${worst}`);
+    return [
+      ['rig.skinned_eval_ms', core, `ms (${model.core.vertexCount} face vertices, ${model.names.length} targets, ${model.skinBones} bones; Wasm morph + skin)`],
+      ['rig.skinned_eval_three_ms', three, 'ms (the same through three.js getVertexPosition + applyBoneTransform)'],
+      ['rig.skinned_eval_vs_three', core / three, 'x (lower is faster; same vertices, weights and pose, main thread)'],
+    ];
+  } finally {
+    model.dispose();
+  }
+}
