@@ -6,7 +6,8 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { openStudio } from '../harness.mjs';
+import { join } from 'node:path';
+import { openStudio, DATA } from '../harness.mjs';
 import { RPM, FACE, posedAvatar, emptyTargetAvatar, separateNodesHead, faceWithTargets, stepAnimatedFace } from '../fixtures/characters.mjs';
 
 let s;
@@ -91,6 +92,57 @@ test('separate face and eye nodes: the head turns as one, about the face, eyes s
   assert.ok(Math.hypot(c0[0] - c1[0], c0[1] - c1[1], c0[2] - c1[2]) < 0.01, 'turns about the face centre');
   assert.ok(maxDiff(m0.face, m1.face) > 0.01, 'the face turned');
   await api(() => window.blendface.setHead([0, 0, 0, 1]));
+});
+
+test('separate nodes: an exported head turn plays back in three.js with the eyes in place (rotation and pivot translation on the group)', async () => {
+  const times = Array.from({ length: 20 }, (_, i) => i / 20);
+  const id = await api((t) => window.blendface.addTake({ name: 'nod', names: ['jawOpen'], times: t, rows: t.map((x) => [x]), rotation: t.map((x) => { const a = 0.3 * Math.sin(x * 5); return [Math.sin(a), 0.3 * Math.sin(a), 0, Math.cos(a)].map((v, i, q) => v / Math.hypot(...q)); }) }), times);
+  const bytes = await download('#export-glb');
+  const r = await api(([b, i]) => window.blendface.playbackCheck(b, i, [0, 5, 10, 19]), [[...bytes], id]);
+  assert.ok(!r.error, r.error);
+  assert.ok(r.channels.includes('HeadGroup.quaternion') && r.channels.includes('HeadGroup.position'), r.channels.join());
+  assert.ok(r.worst <= 1e-4, `three.js playback differs by ${r.worst} of the face size`);
+  assert.ok(r.moved > 0.05);
+});
+
+test('CUBICSPLINE exports come back as takes with the same values at every frame', async () => {
+  await open(FACE);
+  const times = Array.from({ length: 40 }, (_, i) => i / 30);
+  const id = await api((t) => window.blendface.addTake({ name: 'cubic', names: ['jawOpen', 'mouthSmileLeft'], times: t, rows: t.map((x) => [0.5 + 0.5 * Math.sin(x * 4), x / 2]) }), times);
+  await s.page.selectOption('#interpolation', 'CUBICSPLINE');
+  const bytes = await download('#export-glb');
+  await s.page.selectOption('#interpolation', 'LINEAR');
+  const n0 = (await api(() => window.blendface.takes())).length;
+  await s.page.setInputFiles('#rig-file', { name: 'cubic.glb', mimeType: 'model/gltf-binary', buffer: bytes });
+  await s.page.waitForFunction((n) => window.blendface.takes().length > n, n0);
+  const t = (await api(() => window.blendface.takes())).at(-1);
+  const orig = await api((i) => window.blendface.takeCurve(i, 'jawOpen'), id);
+  const back = await api((i) => window.blendface.takeCurve(i, 'jawOpen'), t.id);
+  assert.ok(back.times.length > orig.times.length, 'sampled between the keys');
+  let worst = 0;
+  for (let f = 0; f < orig.times.length; f++) {
+    const j = back.times.findIndex((x) => Math.abs(x - orig.times[f]) < 1e-6);
+    assert.ok(j >= 0, `frame time ${orig.times[f]} kept`);
+    worst = Math.max(worst, Math.abs(back.values[j] - orig.values[f]));
+  }
+  assert.ok(worst < 1e-5, `CUBICSPLINE keys come back within ${worst}`);
+});
+
+test('a Live Link Face take through Import CSV and Export CSV keeps its timecodes and eye angles', async () => {
+  const csv = join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv');
+  const n0 = (await api(() => window.blendface.takes())).length;
+  await s.page.setInputFiles('#csv-file', csv);
+  await s.page.waitForFunction((n) => window.blendface.takes().length > n, n0);
+  const out = (await download('#export-csv')).toString('utf8').trim().split('\n');
+  const src = readFileSync(csv, 'utf8').trim().split('\n');
+  const header = src[0].split(',');
+  assert.deepEqual(out[0].split(','), header);
+  const first = out[1].split(','), orig = src[1].split(',');
+  assert.equal(first[0], orig[0], 'start timecode kept');
+  for (const c of ['LeftEyeYaw', 'RightEyePitch', 'JawOpen', 'HeadYaw']) {
+    const k = header.indexOf(c);
+    assert.ok(Math.abs(Number(first[k]) - Number(orig[k])) <= 1e-6, `${c}: ${first[k]} vs ${orig[k]}`);
+  }
 });
 
 test('a posed skinned rig: a click pins the drawn surface (≤ 1 px) and a drag moves it', async () => {
@@ -199,6 +251,7 @@ test('a STEP animation becomes a take that holds each key until the next', async
   await s.page.waitForFunction((n) => window.blendface.takes().length > n, n0);
   const t = (await api(() => window.blendface.takes())).at(-1);
   assert.equal(t.name, 'Steps');
+  await s.page.click(`li[data-take-id="${t.id}"] .take-info`);
   for (const [time, want] of [[0.25, 0], [0.49, 0], [0.51, 1], [0.99, 1], [1, 0.25]]) {
     await api((x) => window.blendface.seek(x), time);
     const w = await api(() => window.blendface.weights().jawOpen);
