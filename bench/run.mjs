@@ -48,29 +48,27 @@ async function rigFigures(ctx, page, server) {
     console.log(`BENCH rig.load_rpm_s ${Number(loads.sort((a, b) => a - b)[1].toPrecision(4))} s (open the avatar until its sliders are live; median of 3)`);
 }
 
-if (only === 'rig') {
+/** Serves the build, opens the bench page with `suite` in headless Chromium and hands both to `fn`. */
+async function withBenchPage(suite, fn) {
   const server = await startPreview(root);
   const ctx = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'blendface-bench-')), { executablePath: '/usr/bin/chromium', headless: true, args: ['--no-sandbox'] });
   try {
     const page = ctx.pages()[0] ?? (await ctx.newPage());
-    await page.goto(`${server.url}bench.html?suite=none`);
+    await page.goto(`${server.url}bench.html?suite=${suite}`);
     await page.waitForFunction(() => window.benchResults || window.benchError, null, { timeout: 300_000 });
-    await rigFigures(ctx, page, server);
+    const err = await page.evaluate(() => window.benchError);
+    if (err) throw new Error(err);
+    await fn(ctx, page, server);
   } finally {
     await ctx.close();
     server.stop();
   }
 }
 
+if (only === 'rig') await withBenchPage('none', rigFigures);
+
 if (only === 'all' || only === 'browser') {
-  const server = await startPreview(root);
-  const ctx = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'blendface-bench-')), { executablePath: '/usr/bin/chromium', headless: true, args: ['--no-sandbox'] });
-  try {
-    const page = ctx.pages()[0] ?? (await ctx.newPage());
-    await page.goto(`${server.url}bench.html?suite=all`);
-    await page.waitForFunction(() => window.benchResults || window.benchError, null, { timeout: 300_000 });
-    const err = await page.evaluate(() => window.benchError);
-    if (err) throw new Error(err);
+  await withBenchPage('all', async (ctx, page, server) => {
     for (const [id, v, unit] of await page.evaluate(() => window.benchResults)) console.log(`BENCH ${id} ${Number(v.toPrecision(4))} ${unit}`);
     await rigFigures(ctx, page, server);
     // tracker: 150 decoded frames of the real webcam clip (ffmpeg → JPEG), and the closed-loop quality harness
@@ -80,8 +78,5 @@ if (only === 'all' || only === 'browser') {
     for (const [id, v, unit] of await page.evaluate((u) => window.runTrack(u), urls)) console.log(`BENCH ${id} ${Number(v.toPrecision(4))} ${unit}`);
     const photo = `data:image/png;base64,${readFileSync(join(DATA, 'images/astronaut.png')).toString('base64')}`;
     for (const [id, v, unit] of await page.evaluate((u) => window.runQuality(u, 240), photo)) console.log(`BENCH ${id} ${Number(v.toPrecision(4))} ${unit}`);
-  } finally {
-    await ctx.close();
-    server.stop();
-  }
+  });
 }

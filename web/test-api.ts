@@ -7,6 +7,7 @@ import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 import { createTake, mapColumns } from './record/take';
 import { IRIS_CENTRES } from './track/face-basis';
+import { maxAbsDiff, threePositions } from './rig/three-positions';
 import { lidGaps } from './track/lid-gap';
 import type { RigModel } from './rig/rig-model';
 import type { Pose } from './state/pose';
@@ -78,22 +79,7 @@ export function exposeTestApi(s: Studio) {
       return 1 / Math.hypot(b.x - a.x, b.y - a.y);
     },
     /** Max |Wasm evaluation − three.js's own morph + skinning (Mesh.getVertexPosition)| over every morph mesh, at the current pose. */
-    compareWithThree: () => {
-      const m = s.model!;
-      const P = m.core.evaluated();
-      let worst = 0;
-      const rootInv = new THREE.Matrix4().copy(m.root.matrixWorld).invert();
-      const v = new THREE.Vector3();
-      for (const b of m.bindings) {
-        const toRoot = new THREE.Matrix4().multiplyMatrices(rootInv, b.mesh.matrixWorld);
-        for (let i = 0; i < b.mesh.geometry.attributes.position.count; i++) {
-          b.mesh.getVertexPosition(i, v).applyMatrix4(toRoot);
-          const j = (b.offset + i) * 3;
-          worst = Math.max(worst, Math.abs(v.x - P[j]), Math.abs(v.y - P[j + 1]), Math.abs(v.z - P[j + 2]));
-        }
-      }
-      return worst;
-    },
+    compareWithThree: () => maxAbsDiff(threePositions(s.model!), s.model!.core.evaluated()),
     /** Root-space positions of every vertex of the mesh named `name` (any mesh of the scene, with or without targets) as three.js draws it. */
     drawn: (name: string) => {
       const m = s.model!;

@@ -180,6 +180,17 @@ test('a posed skinned rig: a click pins the drawn surface (≤ 1 px) and a drag 
   assert.ok(moved.every(([n]) => !/viseme/.test(n)), `drags leave visemes alone on an ARKit rig: ${moved.map(([n]) => n)}`);
   const after = await api(() => window.blendface.pinScreen(0));
   assert.ok(after.y - pin.y > 10, `the pin followed the pointer down (${after.y - pin.y} px)`);
+  // drags restricted to the jaw: the same drag moves jaw targets only
+  await api(() => { const b = window.blendface; b.setAll(b.names().map(() => 0)); });
+  await s.page.selectOption('#drag-set', 'region:jaw');
+  const p2 = await api(() => window.blendface.pinScreen(0));
+  await s.page.mouse.move(p2.x, p2.y);
+  await s.page.mouse.down();
+  for (let k = 1; k <= 8; k++) await s.page.mouse.move(p2.x, p2.y + k * 3);
+  await s.page.mouse.up();
+  const wj = Object.entries(await api(() => window.blendface.weights())).filter(([, x]) => x > 1e-4).map(([n]) => n);
+  assert.ok(wj.length > 0 && wj.every((n) => /^jaw/.test(n)), `jaw only: ${wj}`);
+  await s.page.selectOption('#drag-set', 'default');
   await s.page.click('#clear-pins');
 });
 

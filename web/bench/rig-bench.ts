@@ -7,6 +7,7 @@
 import * as THREE from 'three';
 import { loadGltfFiles } from '../io/load-gltf';
 import { RigModel } from '../rig/rig-model';
+import { maxAbsDiff, threePositions } from '../rig/three-positions';
 import { timeMedian, type Line } from './timing';
 
 export async function rigBench(glb: Uint8Array, name: string): Promise<Line[]> {
@@ -31,19 +32,9 @@ export async function rigBench(glb: Uint8Array, name: string): Promise<Line[]> {
         for (let i = 0; i < n; i++) { b.mesh.getVertexPosition(i, v); const o = (b.offset + i) * 3; out[o] = v.x; out[o + 1] = v.y; out[o + 2] = v.z; }
       }
     }, 5);
-    // both sides agree (three.js gives mesh space; the avatar's meshes sit at the root)
+    // both sides agree
     turn(1); model.syncSkeleton(); model.core.evaluate();
-    const p = model.core.positions;
-    let worst = 0;
-    const rootInv = new THREE.Matrix4().copy(model.root.matrixWorld).invert();
-    for (const b of model.bindings) {
-      const toRoot = new THREE.Matrix4().multiplyMatrices(rootInv, b.mesh.matrixWorld);
-      for (let i = 0; i < b.mesh.geometry.attributes.position.count; i++) {
-        b.mesh.getVertexPosition(i, v).applyMatrix4(toRoot);
-        const o = (b.offset + i) * 3;
-        worst = Math.max(worst, Math.abs(v.x - p[o]), Math.abs(v.y - p[o + 1]), Math.abs(v.z - p[o + 2]));
-      }
-    }
+    const worst = maxAbsDiff(threePositions(model), model.core.positions);
     if (!(worst < 1e-4)) throw new Error(`skinned evaluation disagrees with three.js by ${worst}`);
     return [
       ['rig.skinned_eval_ms', core, `ms (${model.core.vertexCount} face vertices, ${model.names.length} targets, ${model.skinBones} bones; Wasm morph + skin)`],
