@@ -198,9 +198,11 @@ const rigPanel = new RigPanel($('panel'), {
 
 async function openFiles(files: File[]) {
   try {
-    const { gltf, label, source: from } = await loadGltfFiles(files, view.renderer);
+    const { gltf, label, source: from, ignored } = await loadGltfFiles(files, view.renderer);
     messages.clear();
-    useRig(gltf, label, from);
+    if (useRig(gltf, label, from) && ignored.length) {
+      messages.info(`"${label}" refers to ${ignored.length} file${ignored.length > 1 ? 's' : ''} outside what you opened (${ignored.slice(0, 3).map((u) => `"${u.length > 60 ? u.slice(0, 57) + '…' : u}"`).join(', ')}${ignored.length > 3 ? ', …' : ''}); Blendface never fetches those, so it loaded without ${ignored.length > 1 ? 'them' : 'it'}`);
+    }
   } catch (e) {
     const why = e instanceof RigFileError ? e.message : `Could not open the files: ${(e as Error).message}`;
     messages.error(`${why}${model ? ` "${model.label}" is still loaded.` : ''}`);

@@ -3,7 +3,45 @@
 //! TypeScript wrapper (`web/core/`) turns into typed-array views, so a frame crosses the boundary
 //! once with no copies.
 
+use std::sync::Mutex;
 use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen]
+extern "C" {
+    #[wasm_bindgen(js_namespace = console)]
+    fn error(s: &str);
+}
+
+/// The last panic's message (a panic aborts the call with a trap; the TypeScript wrapper turns the
+/// trap into an Error carrying this text).
+static LAST_PANIC: Mutex<String> = Mutex::new(String::new());
+
+/// Installs the panic hook: the message goes to the console and to `last_panic`.
+#[wasm_bindgen(start)]
+pub fn start() {
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info.to_string();
+        error(&format!("Blendface core panicked: {msg}"));
+        if let Ok(mut last) = LAST_PANIC.lock() {
+            *last = msg;
+        }
+    }));
+}
+
+/// The message of the last panic in the core ('' if none).
+#[wasm_bindgen]
+pub fn last_panic() -> String {
+    LAST_PANIC.lock().map(|s| s.clone()).unwrap_or_default()
+}
+
+/// An error unless `len` is `want`.
+fn expect_len(what: &str, len: usize, want: usize) -> Result<(), JsError> {
+    if len == want {
+        Ok(())
+    } else {
+        Err(JsError::new(&format!("{what}: expected {want} values, got {len}")))
+    }
+}
 
 use crate::eval::{self, Rigid};
 use crate::rig::Rig;
@@ -127,9 +165,15 @@ impl RigCore {
     }
 
     /// Head pose: row-major 3×3 `r` and translation `t`.
-    pub fn set_pose(&mut self, r: &[f32], t: &[f32]) {
-        self.pose.r.copy_from_slice(&r[..9]);
-        self.pose.t.copy_from_slice(&t[..3]);
+    pub fn set_pose(&mut self, r: &[f32], t: &[f32]) -> Result<(), JsError> {
+        expect_len("set_pose: rotation", r.len(), 9)?;
+        expect_len("set_pose: translation", t.len(), 3)?;
+        if r.iter().chain(t).any(|v| !v.is_finite()) {
+            return Err(JsError::new("set_pose: the pose is not finite"));
+        }
+        self.pose.r.copy_from_slice(r);
+        self.pose.t.copy_from_slice(t);
+        Ok(())
     }
 
     /// Weights → shape coefficients (in the coefficient buffer).
@@ -214,27 +258,39 @@ impl SolverCore {
     pub fn new(n: usize) -> SolverCore {
         SolverCore { solver: Solver::new(n), w: vec![0.0; n], info: [0.0; 3] }
     }
-    pub fn set_matrix(&mut self, rows: usize, a: &[f64]) {
+    pub fn set_matrix(&mut self, rows: usize, a: &[f64]) -> Result<(), JsError> {
+        expect_len("set_matrix: A (rows × n)", a.len(), rows * self.w.len())?;
         self.solver.set_matrix(rows, a);
+        Ok(())
     }
-    pub fn set_rhs(&mut self, b: &[f64]) {
+    pub fn set_rhs(&mut self, b: &[f64]) -> Result<(), JsError> {
+        expect_len("set_rhs: b (one per row of A)", b.len(), self.solver.rows())?;
         self.solver.set_rhs(b);
+        Ok(())
     }
-    pub fn set_bounds(&mut self, lo: &[f64], hi: &[f64]) {
+    pub fn set_bounds(&mut self, lo: &[f64], hi: &[f64]) -> Result<(), JsError> {
+        expect_len("set_bounds: lo", lo.len(), self.w.len())?;
+        expect_len("set_bounds: hi", hi.len(), self.w.len())?;
         self.solver.lo.copy_from_slice(lo);
         self.solver.hi.copy_from_slice(hi);
+        Ok(())
     }
-    pub fn set_regularization(&mut self, l2: &[f64], l1: &[f64]) {
+    pub fn set_regularization(&mut self, l2: &[f64], l1: &[f64]) -> Result<(), JsError> {
+        expect_len("set_regularization: l2", l2.len(), self.w.len())?;
+        expect_len("set_regularization: l1", l1.len(), self.w.len())?;
         self.solver.l2.copy_from_slice(l2);
         self.solver.l1.copy_from_slice(l1);
+        Ok(())
     }
     /// Temporal term λt‖w − w_prev‖²; w_prev is the previous solution (see `solve`).
     pub fn set_temporal(&mut self, lambda: f64) {
         self.solver.temporal = lambda;
     }
-    pub fn set_anchor(&mut self, alpha: f64, w0: &[f64]) {
+    pub fn set_anchor(&mut self, alpha: f64, w0: &[f64]) -> Result<(), JsError> {
+        expect_len("set_anchor: w0", w0.len(), self.w.len())?;
         self.solver.anchor = alpha;
         self.solver.w0.copy_from_slice(w0);
+        Ok(())
     }
     pub fn w_ptr(&self) -> *const f32 {
         self.w.as_ptr()

@@ -1,5 +1,5 @@
 import { FaceFitCore } from './pkg/blendface_core.js';
-import { HeapView } from './memory';
+import { HeapView, guard } from './memory';
 
 export interface FaceFitBasis {
   /** 3 floats per landmark vertex. */
@@ -47,7 +47,7 @@ export class FaceFit {
     this.out = new HeapView(Float32Array, () => raw.out_ptr(), () => raw.out_len());
   }
   /** Fits a frame: 3 floats per landmark, y up, z towards the camera, any scale. Returns status bits. */
-  fit(obs: Float32Array): number { return this.raw.fit(obs); }
+  fit(obs: Float32Array): number { return guard(() => this.raw.fit(obs)); }
   get weights(): Float32Array { return this.out.get().subarray(0, this.n); }
   get scale(): number { return this.out.get()[this.n]; }
   get rotation(): Float32Array { return this.out.get().subarray(this.n + 1, this.n + 10); }

@@ -1,4 +1,4 @@
-import init from './pkg/blendface_core.js';
+import init, { last_panic } from './pkg/blendface_core.js';
 
 let memory: WebAssembly.Memory | null = null;
 let loading: Promise<void> | null = null;
@@ -9,6 +9,23 @@ export function initCore(wasmUrl?: string | URL): Promise<void> {
     memory = exports.memory;
   });
   return loading;
+}
+
+/**
+ * Runs a core call, turning a trap (a panic in the core aborts with "unreachable") into an Error
+ * with the panic's own message. Errors the core returns on purpose pass through unchanged.
+ */
+export function guard<T>(fn: () => T): T {
+  try {
+    return fn();
+  } catch (e) {
+    if (e instanceof WebAssembly.RuntimeError) {
+      let why = '';
+      try { why = last_panic(); } catch { /* the instance is gone */ }
+      throw new Error(`The Blendface core failed (${why || e.message}); reload the page to start it afresh — your takes are saved`);
+    }
+    throw e;
+  }
 }
 
 /** The core's linear memory (throws before `initCore` resolves). */

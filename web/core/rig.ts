@@ -1,5 +1,5 @@
 import { RigCore } from './pkg/blendface_core.js';
-import { HeapView } from './memory';
+import { HeapView, guard } from './memory';
 
 /** One shape of a target: the delta reached at `knot`, dense (xyz per vertex) or sparse. */
 export interface CoreShape {
@@ -51,6 +51,10 @@ export class CoreRig {
 
   /** Builds a rig; throws with the core's message on bad input (non-finite data, bad knots...). */
   static create(neutral: Float32Array, targets: CoreTarget[]): CoreRig {
+    return guard(() => CoreRig.build(neutral, targets));
+  }
+
+  private static build(neutral: Float32Array, targets: CoreTarget[]): CoreRig {
     const raw = new RigCore(neutral);
     try {
       const nv = neutral.length / 3;
@@ -90,7 +94,7 @@ export class CoreRig {
    * then call `bonesChanged()`.
    */
   setSkin(joints: Uint32Array, weights: Float32Array, boneCount: number) {
-    this.raw.set_skin(joints, weights, boneCount);
+    guard(() => this.raw.set_skin(joints, weights, boneCount));
     this.b = new HeapView(Float32Array, () => this.raw.bones_ptr(), () => this.raw.bone_count() * 12);
     this.stale = true;
   }
@@ -98,7 +102,7 @@ export class CoreRig {
   /** The bone matrices (empty without a skin). */
   get bones(): Float32Array { return this.b?.get() ?? new Float32Array(0); }
   /** Call after writing `bones`: the positions and the drag's skinned pins follow. */
-  bonesChanged() { this.raw.bones_changed(); this.stale = true; }
+  bonesChanged() { guard(() => this.raw.bones_changed()); this.stale = true; }
   /** Which targets a drag may move (one flag per target; the others keep their weights). */
   setDragFree(free: ArrayLike<boolean>) {
     this.raw.set_drag_free(Uint8Array.from(Array.from(free, (f) => (f ? 1 : 0))));
@@ -121,10 +125,10 @@ export class CoreRig {
   private stale = true;
 
   /** Head pose R (row-major 3×3) and t for evaluation. */
-  setPose(r: ArrayLike<number>, t: ArrayLike<number>) { this.raw.set_pose(Float32Array.from(r as number[]), Float32Array.from(t as number[])); this.stale = true; }
+  setPose(r: ArrayLike<number>, t: ArrayLike<number>) { guard(() => this.raw.set_pose(Float32Array.from(r as number[]), Float32Array.from(t as number[]))); this.stale = true; }
   /** Call after writing `weights`: updates the coefficients (and marks the positions stale). */
   updateCoefficients() { this.raw.update_coefficients(); this.stale = true; }
-  evaluate() { this.raw.evaluate(); this.stale = false; }
+  evaluate() { guard(() => this.raw.evaluate()); this.stale = false; }
 
   /** Remembers the current weights as the drag's anchor w0 (call on pointer down). */
   beginDrag() { this.raw.begin_drag(); }
@@ -146,9 +150,11 @@ export class CoreRig {
       d[o + 6] = p.plane ? 1 : 0;
       if (p.plane) { d.set(p.plane.u, o + 7); d.set(p.plane.v, o + 10); }
     });
-    this.raw.set_pins(this.pinVerts, this.pinData);
     this.stale = true;
-    return this.raw.drag(options.anchor ?? 1e-5, options.l2 ?? 1e-7);
+    return guard(() => {
+      this.raw.set_pins(this.pinVerts, this.pinData);
+      return this.raw.drag(options.anchor ?? 1e-5, options.l2 ?? 1e-7);
+    });
   }
   private pinVerts = new Uint32Array(0);
   private pinData = new Float32Array(0);

@@ -1,5 +1,5 @@
 import { SolverCore } from './pkg/blendface_core.js';
-import { HeapView } from './memory';
+import { HeapView, guard } from './memory';
 
 /** Status bits returned by every solve (0 = clean and exact). */
 export const SolveStatus = {
@@ -35,7 +35,7 @@ export class CoreSolver {
   setTemporal(lambda: number) { this.raw.set_temporal(lambda); }
   setAnchor(alpha: number, w0: Float64Array) { this.raw.set_anchor(alpha, w0); }
   /** Solves warm-started from `weights`; returns the status bits. */
-  solve(): number { return this.raw.solve(); }
+  solve(): number { return guard(() => this.raw.solve()); }
   get weights(): Float32Array { return this.w.get(); }
   /** [objective, iterations, status] of the last solve. */
   get lastSolve(): Float64Array { return this.info.get(); }

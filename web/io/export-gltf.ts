@@ -12,7 +12,6 @@
  */
 import { Document, Format, WebIO, type Animation, type Mesh, type Node, type PlatformIO } from '@gltf-transform/core';
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
-import { unpartition } from '@gltf-transform/functions';
 import { MeshoptDecoder, MeshoptEncoder } from 'meshoptimizer';
 import { groupShapes, shapeCoefficients } from '../rig/inbetweens';
 import { evalKeys } from '../record/reduce-keys';
@@ -166,13 +165,28 @@ export function addTakeAnimations(doc: Document, takes: Take[], interpolation: '
   return out;
 }
 
+/**
+ * Moves every accessor into the document's first buffer, as a GLB needs (what glTF-Transform's
+ * `unpartition` does; that package evaluates code strings at load, which the studio's content
+ * security policy refuses).
+ */
+function oneBuffer(doc: Document): Document {
+  const buffers = doc.getRoot().listBuffers();
+  if (buffers.length <= 1) return doc;
+  const [first, ...rest] = buffers;
+  for (const a of doc.getRoot().listAccessors()) a.setBuffer(first);
+  for (const b of rest) b.dispose();
+  first.setURI(first.getURI() || 'buffer.bin');
+  return doc;
+}
+
 /** Parsed rig documents, kept per loaded rig so repeated exports do not parse the file again. */
 const parsed = new WeakMap<RigSource, Promise<Document>>();
 
 /** The whole export path: the rig's file + the takes → GLB bytes or .gltf text. */
 export async function exportTakes(source: RigSource, takes: Take[], options: ExportOptions = {}): Promise<Uint8Array | string> {
   const io = await makeIO(options.io);
-  if (!parsed.has(source)) parsed.set(source, readRigDocument(source, io).then(async (d) => { await d.transform(unpartition()); return d; }));
+  if (!parsed.has(source)) parsed.set(source, readRigDocument(source, io).then((d) => oneBuffer(d)));
   let doc: Document;
   try {
     doc = await parsed.get(source)!;

@@ -52,8 +52,31 @@ export function checkGlbHeader(name: string, bytes: ArrayBuffer) {
 
 const baseName = (p: string) => decodeURIComponent(p.split(/[\\/]/).pop() ?? p);
 
+/** What a load gives: the parsed file, its label, its bytes, and the references it made that were not followed. */
+export interface LoadedRig {
+  gltf: GLTF;
+  label: string;
+  source: RigSource;
+  /** URIs the file names outside the files it was given (other origins, other folders): never fetched. */
+  ignored: string[];
+}
+
+/** An empty resource for a reference that is not followed (the loader then goes on without it). */
+const NOTHING = 'data:application/octet-stream;base64,';
+
+/**
+ * Whether a URL the loader asks for may be fetched: the files the user gave (blob:), data in the
+ * file itself (data:), and, for rigs loaded by URL, the studio's own origin. Nothing else: a file
+ * must never make the studio contact another host.
+ */
+function allowed(url: string, sameOrigin: boolean): boolean {
+  if (/^(data|blob):/i.test(url)) return true;
+  if (!sameOrigin || typeof location === 'undefined') return false;
+  try { return new URL(url, location.href).origin === location.origin; } catch { return false; }
+}
+
 /** Loads a rig from user-picked files (one .glb, or one .gltf plus the files it references). */
-export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRenderer): Promise<{ gltf: GLTF; label: string; source: RigSource }> {
+export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRenderer): Promise<LoadedRig> {
   const main = files.find((f) => /\.glb$/i.test(f.name)) ?? files.find((f) => /\.gltf$/i.test(f.name));
   if (!main) {
     const names = files.map((f) => f.name).join(', ') || 'nothing';
@@ -69,17 +92,26 @@ export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRendere
     } catch (e) {
       throw new RigFileError(`"${main.name}" is not valid glTF JSON (${(e as Error).message})`);
     }
-    const needed = [...(json.buffers ?? []), ...(json.images ?? [])].map((b) => b.uri).filter((u): u is string => !!u && !u.startsWith('data:'));
+    // files next to it; a URI with a scheme or host of its own is never fetched (reported after loading)
+    const needed = [...(json.buffers ?? []), ...(json.images ?? [])].map((b) => b.uri).filter((u): u is string => !!u && !/^([a-z][a-z0-9+.-]*:|\/\/)/i.test(u));
+    const remote = (json.buffers ?? []).map((b) => b.uri).filter((u): u is string => !!u && /^([a-z][a-z0-9+.-]*:|\/\/)/i.test(u) && !/^data:/i.test(u));
+    if (remote.length) throw new RigFileError(`"${main.name}" keeps its geometry at ${remote.map((u) => `"${u.slice(0, 80)}"`).join(', ')}, outside the files you opened; Blendface never fetches from other places. Download the .bin and open it together with the .gltf`);
     const missing = needed.map(baseName).filter((n) => !byName.has(n));
     if (missing.length) {
       throw new RigFileError(`"${main.name}" needs ${missing.map((m) => `"${m}"`).join(', ')}: open or drop ${missing.length > 1 ? 'them' : 'it'} together with the .gltf.`);
     }
   }
   const urls = new Map<string, string>();
+  const ignored: string[] = [];
   const manager = new LoadingManager();
   manager.setURLModifier((url) => {
-    const f = byName.get(baseName(url));
-    if (!f) return url;
+    // only the files given, by name, and the file's own data: nothing is fetched from anywhere else
+    const f = /^[a-z][a-z0-9+.-]*:\/\//i.test(url) && !url.startsWith(location.origin) ? undefined : byName.get(baseName(url));
+    if (!f) {
+      if (allowed(url, false)) return url;
+      if (!ignored.includes(url)) ignored.push(url);
+      return NOTHING;
+    }
     if (!urls.has(f.name)) urls.set(f.name, URL.createObjectURL(f));
     return urls.get(f.name)!;
   });
@@ -92,14 +124,14 @@ export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRendere
       for (const f of files) if (f !== main) resources[f.name] = new Uint8Array(await f.arrayBuffer());
       source = { kind: 'gltf', json: new TextDecoder().decode(bytes), resources };
     }
-    return { gltf, label: main.name, source };
+    return { gltf, label: main.name, source, ignored };
   } finally {
     for (const u of urls.values()) URL.revokeObjectURL(u);
   }
 }
 
 /** Loads a rig from a URL on our own origin. */
-export async function loadGltfUrl(url: string, renderer?: THREE.WebGLRenderer): Promise<{ gltf: GLTF; label: string; source: RigSource }> {
+export async function loadGltfUrl(url: string, renderer?: THREE.WebGLRenderer): Promise<LoadedRig> {
   if (!/\.glb$/i.test(url)) throw new RigFileError('loadGltfUrl takes .glb files');
   const res = await fetch(url);
   if (!res.ok) throw new RigFileError(`Could not fetch ${url}: HTTP ${res.status}`);
@@ -107,9 +139,12 @@ export async function loadGltfUrl(url: string, renderer?: THREE.WebGLRenderer): 
   const label = baseName(url);
   checkGlbHeader(label, bytes);
   const base = url.slice(0, url.lastIndexOf('/') + 1);
-  const loader = makeLoader(new LoadingManager(), renderer);
+  const ignored: string[] = [];
+  const manager = new LoadingManager();
+  manager.setURLModifier((u) => { if (allowed(u, true)) return u; if (!ignored.includes(u)) ignored.push(u); return NOTHING; });
+  const loader = makeLoader(manager, renderer);
   loader.setPath(base);
-  return { gltf: await parse(loader, bytes, label, base), label, source: { kind: 'glb', bytes: new Uint8Array(bytes) } };
+  return { gltf: await parse(loader, bytes, label, base), label, source: { kind: 'glb', bytes: new Uint8Array(bytes) }, ignored };
 }
 
 function parse(loader: GLTFLoader, bytes: ArrayBuffer, name: string, base = ''): Promise<GLTF> {

@@ -142,6 +142,11 @@ impl Solver {
         self.n
     }
 
+    /// Rows of the current A.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
     /// Sets A (`rows` × n, row-major) and caches AᵀA. Non-finite entries count as 0 (flagged).
     pub fn set_matrix(&mut self, rows: usize, a: &[f64]) {
         let n = self.n;
