@@ -4,7 +4,8 @@
 import { initCore } from './core';
 import { loadGltfFiles, loadGltfUrl, RigFileError, type RigSource } from './io/load-gltf';
 import { TakeStore } from './io/take-store';
-import { CsvError, parseLiveLinkCsv, writeLiveLinkCsv } from './io/llf-csv';
+import { CsvError, writeLiveLinkCsv } from './io/llf-csv';
+import { importCsvFile } from './io/import-csv';
 import { exportTakes } from './io/export-gltf';
 import { Recorder } from './record/recorder';
 import { Player } from './record/player';
@@ -88,6 +89,18 @@ function frameRig() {
 /** Makes a loaded glTF the current rig; on failure the previous rig stays and the user is told why. */
 function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
   let next: RigModel;
+  // three.js keeps one uniform per morph target of a mesh: beyond the GPU's count the shader fails
+  const limit = Math.max(8, view.renderer.capabilities.maxVertexUniforms - 256);
+  if (!gltf.scene) {
+    messages.error(`"${label}" has no scene to show (its scene list is empty). ${model ? `"${model.label}" is still loaded.` : ''}`);
+    return false;
+  }
+  let most = 0;
+  gltf.scene.traverse((o) => { const m = o as THREE.Mesh; if (m.isMesh) most = Math.max(most, m.geometry.morphAttributes.position?.length ?? 0); });
+  if (most > limit) {
+    messages.error(`"${label}" has ${most} morph targets on one mesh; this browser's graphics can draw at most ${limit} on a mesh, so it cannot be shown. ${model ? `"${model.label}" is still loaded.` : ''}`);
+    return false;
+  }
   try {
     next = RigModel.fromObject(gltf.scene, label);
   } catch (e) {
@@ -196,6 +209,9 @@ const rigPanel = new RigPanel($('panel'), {
   setTranslate: (on) => { if (model) { model.head.options.translate = on; applyHead(true); view.requestRender(); } },
 });
 
+/** How many file opens and CSV imports have finished (loaded or refused): tests wait on it. */
+let settled = 0;
+
 async function openFiles(files: File[]) {
   try {
     const { gltf, label, source: from, ignored } = await loadGltfFiles(files, view.renderer);
@@ -205,7 +221,9 @@ async function openFiles(files: File[]) {
     }
   } catch (e) {
     const why = e instanceof RigFileError ? e.message : `Could not open the files: ${(e as Error).message}`;
-    messages.error(`${why}${model ? ` "${model.label}" is still loaded.` : ''}`);
+    messages.error(`${Messages.sentence(why)}${model ? ` "${model.label}" is still loaded.` : ''}`);
+  } finally {
+    settled++;
   }
 }
 
@@ -296,15 +314,16 @@ async function importCsv(files: File[]) {
   const reports: string[] = [];
   for (const f of files) {
     try {
-      const { take, report } = parseLiveLinkCsv(await f.text(), f.name);
+      const { take, report } = await importCsvFile(f, (p) => messages.info(`Reading "${f.name}"… ${Math.round(p * 100)}%`));
       library.add(take);
       reports.push(`${f.name}: ${report.summary}`);
     } catch (e) {
-      const why = e instanceof CsvError ? e.message : `could not read "${f.name}": ${(e as Error).message}`;
+      const why = e instanceof CsvError ? e.message : `"${f.name}" could not be read as a Live Link Face CSV`;
       messages.error(`${why}. Your takes are unchanged.`);
     }
   }
   if (reports.length) { panel.report.textContent = reports.join(' · '); messages.info(`Imported ${reports.length} take${reports.length > 1 ? 's' : ''}: ${reports.join(' · ')}`); }
+  settled++;
 }
 
 async function exportGltf(format: 'glb' | 'gltf', interpolation: 'LINEAR' | 'CUBICSPLINE', all: boolean) {
@@ -473,4 +492,4 @@ const ready = (async () => {
   updateButtons();
 })();
 
-exposeTestApi({ ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });
+exposeTestApi({ get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });

@@ -20,6 +20,9 @@ import type { Player } from './record/player';
 import type { Timeline } from './ui/timeline';
 
 export interface Studio {
+  /** File opens and CSV imports finished so far. */
+  readonly settled: number;
+  importCsv(files: File[]): Promise<void>;
   ready: Promise<void>;
   pose: Pose;
   history: History;
@@ -53,6 +56,15 @@ export function exposeTestApi(s: Studio) {
       meshes: s.model.bindings.length,
     },
     message: () => (s.messages.hidden ? '' : s.messages.textContent ?? ''),
+    clearMessage: () => { s.messages.hidden = true; s.messages.textContent = ''; delete s.messages.dataset.kind; },
+    messageKind: () => (s.messages.hidden ? '' : s.messages.dataset.kind ?? ''),
+    settled: () => s.settled,
+    /** Imports a CSV made in the page through the studio's own import path; resolves with the milliseconds it took. */
+    importCsvText: async (text: string, name = 'take.csv') => { const t0 = performance.now(); await s.importCsv([new File([text], name, { type: 'text/csv' })]); return performance.now() - t0; },
+    /** Whether the loaded rig evaluates to finite positions at its current weights (what is drawn). */
+    finite: () => { const p = s.model?.core.evaluated(); if (!p) return null; for (let i = 0; i < p.length; i++) if (!Number.isFinite(p[i])) return false; return true; },
+    /** Every take: id, frames, and whether its numbers are all finite with increasing times. */
+    takeHealth: () => s.library.takes.map((t) => ({ id: t.id, frames: t.times.length, ok: t.weights.every(Number.isFinite) && t.rotation.every(Number.isFinite) && t.times.every((x, i) => Number.isFinite(x) && (i === 0 || x > t.times[i - 1])) })),
     pinCount: () => s.pins.pins.length,
     /** Page coordinates of a rig vertex (core index) at the current weights. */
     vertexScreen: (i: number) => {

@@ -57,7 +57,7 @@ function parseTimecode(s: string): [number, number] | null {
 }
 
 /** Reads a Live Link Face CSV into a take. Throws `CsvError` with a reason when nothing usable is in it. */
-export function parseLiveLinkCsv(text: string, fileName = 'take.csv', options: { fps?: number } = {}): { take: Take; report: CsvReport } {
+export function parseLiveLinkCsv(text: string, fileName = 'take.csv', options: { fps?: number; onProgress?: (fraction: number) => void } = {}): { take: Take; report: CsvReport } {
   const lines = text.split(/\r?\n/).filter((l) => l.trim() !== '');
   if (lines.length < 2) throw new CsvError(`"${fileName}" has ${lines.length ? 'a header but no rows' : 'nothing in it'}`);
   const sep = [',', ';', '\t'].sort((a, b) => lines[0].split(b).length - lines[0].split(a).length)[0];
@@ -75,7 +75,11 @@ export function parseLiveLinkCsv(text: string, fileName = 'take.csv', options: {
     else ignored.push(h);
   });
   if (!targetCols.length) {
-    throw new CsvError(`"${fileName}" has no ARKit blendshape columns (expected names like EyeBlinkLeft, JawOpen); its header is: ${header.slice(0, 8).join(', ')}${header.length > 8 ? ', …' : ''}`);
+    // a header of mostly unprintable characters is not text at all
+    const unprintable = (lines[0].slice(0, 400).match(/[^\x20-\x7e\u00a0-\u024f\t]/g) ?? []).length;
+    if (unprintable > Math.min(20, lines[0].length * 0.1)) throw new CsvError(`"${fileName}" is not a text CSV file (it looks like binary data)`);
+    const shown = header.slice(0, 8).map((h) => (h.length > 30 ? `${h.slice(0, 27)}…` : h));
+    throw new CsvError(`"${fileName}" has no ARKit blendshape columns (expected names like EyeBlinkLeft, JawOpen); its header is: ${shown.join(', ')}${header.length > 8 ? ', …' : ''}`);
   }
   const notes: string[] = [];
   if (tc < 0) notes.push(`no Timecode column: rows are taken as ${options.fps ?? 60} fps`);
@@ -87,6 +91,7 @@ export function parseLiveLinkCsv(text: string, fileName = 'take.csv', options: {
   const raw: { sec: number; ff: number; w: number[]; head: number[]; eyes: number[] }[] = [];
   let skipped = 0;
   for (let r = 1; r < lines.length; r++) {
+    if (options.onProgress && r % 100_000 === 0) options.onProgress(r / lines.length);
     const cells = lines[r].split(sep);
     const t = tc >= 0 ? parseTimecode(cells[tc] ?? '') : [r - 1, -2] as [number, number];
     const w = targetCols.map((t) => Number(cells[t.col]));
@@ -96,21 +101,34 @@ export function parseLiveLinkCsv(text: string, fileName = 'take.csv', options: {
     raw.push({ sec: t[0], ff: t[1], w, head, eyes: eyes.every(Number.isFinite) ? eyes : eyes.map(() => 0) });
   }
   if (!raw.length) throw new CsvError(`"${fileName}": none of its ${lines.length - 1} rows could be read (bad numbers or timecodes)`);
-  const maxFF = Math.max(...raw.map((r) => r.ff));
-  const fps = options.fps ?? (raw[0].ff === -2 ? 60 : raw[0].ff === -1 ? 0 : RATES.find((x) => x > maxFF) ?? Math.ceil(maxFF + 1));
+  // the timecode rate from the frame field (its 99th percentile: one damaged row must not set it)
+  const ffs = raw.map((r) => r.ff).filter((f) => f >= 0).sort((a, b) => a - b);
+  const typicalFF = ffs.length ? ffs[Math.min(ffs.length - 1, Math.floor(ffs.length * 0.99))] : -1;
+  const fps = options.fps ?? (raw[0].ff === -2 ? 60 : raw[0].ff === -1 ? 0 : RATES.find((x) => x > typicalFF) ?? Math.ceil(typicalFF + 1));
   const toSec = (r: (typeof raw)[number]) => (r.ff === -2 ? r.sec / (options.fps ?? 60) : r.ff === -1 ? r.sec : r.sec + r.ff / fps);
+  // rows whose frame field or time lies far outside the take's own (a damaged timecode) are dropped
+  const secs = raw.map(toSec);
+  const sorted = secs.filter(Number.isFinite).sort((a, b) => a - b);
+  const mid = sorted[sorted.length >> 1] ?? 0;
+  let step = 0;
+  for (let i = 1; i < secs.length && !step; i++) if (secs[i] > secs[i - 1]) step = secs[i] - secs[i - 1];
+  const reach = Math.max(600, 10 * raw.length * (step || 1 / 60));
+  let outliers = 0;
   // strictly increasing times: drop rows that go back or repeat
   const times: number[] = [], rows: number[][] = [], rots: number[][] = [], eyeRows: number[][] = [];
   const q = new Quaternion(), e = new Euler();
   let dropped = 0;
-  for (const r of raw) {
-    const s = toSec(r);
-    if (times.length && s <= times[times.length - 1]) { dropped++; continue; }
-    times.push(s);
+  raw.forEach((r, i) => {
+    const t = secs[i];
+    if (!Number.isFinite(t) || Math.abs(t - mid) > reach || (fps > 0 && r.ff >= fps && r.ff >= 0)) { outliers++; return; }
+    if (times.length && t <= times[times.length - 1]) { dropped++; return; }
+    times.push(t);
     rows.push(r.w);
     eyeRows.push(r.eyes);
     if (hasHead) rots.push(q.setFromEuler(e.set(r.head[1], r.head[0], r.head[2], 'YXZ')).toArray());
-  }
+  });
+  if (!times.length) throw new CsvError(`"${fileName}": none of its ${lines.length - 1} rows has a usable timecode`);
+  if (outliers) notes.push(`${outliers} row${outliers > 1 ? 's' : ''} with a timecode far outside the take's own ${outliers > 1 ? 'were' : 'was'} dropped`);
   if (dropped) notes.push(`${dropped} rows repeated or went back in time and were dropped`);
   // ARKit weights live in [0, 1]; Live Link Face overshoots by a hair now and then
   let clamped = 0;
@@ -125,7 +143,7 @@ export function parseLiveLinkCsv(text: string, fileName = 'take.csv', options: {
   const report: CsvReport = {
     rows: times.length, skippedRows: skipped, fps, targets: take.names, missingTargets, head: hasHead, notApplied, ignored, notes,
     summary: [
-      `${times.length} rows${fps ? ` at ${fps} fps timecode` : ''}, ${targetCols.length} targets${hasHead ? ', head pose' : ''}`,
+      `${times.length} row${times.length === 1 ? '' : 's'}${fps ? ` at ${fps} fps timecode` : ''}, ${targetCols.length} target${targetCols.length === 1 ? '' : 's'}${hasHead ? ', head pose' : ''}`,
       missingTargets.length ? `missing (held at 0): ${missingTargets.join(', ')}` : '',
       notApplied.length ? `kept but not applied: ${notApplied.join(', ')} (gaze comes from eyeLook*; they are written back on export)` : '',
       ignored.length ? `ignored columns: ${ignored.join(', ')}` : '',

@@ -16,7 +16,20 @@ import { KTX2Loader } from 'three/examples/jsm/loaders/KTX2Loader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 import { LoadingManager } from 'three';
 
+import { checkGltf, glbChunks } from './check-gltf';
+import { decodeText } from './decode-text';
+
 export class RigFileError extends Error {}
+
+/** Refuses a GLB or glTF JSON whose structure is broken, saying what is wrong. */
+function checkStructure(name: string, bytes: ArrayBuffer, json?: unknown) {
+  let problem: string | null;
+  if (json === undefined) {
+    const chunks = glbChunks(bytes);
+    problem = typeof chunks === 'string' ? chunks : checkGltf(chunks.json, chunks.bin);
+  } else problem = checkGltf(json);
+  if (problem) throw new RigFileError(`"${name}" cannot be opened: ${problem}`);
+}
 
 /** The bytes a rig came from, kept so exports can rewrite the same file with animations added. */
 export type RigSource =
@@ -84,14 +97,17 @@ export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRendere
   }
   const byName = new Map(files.map((f) => [f.name, f]));
   const bytes = await main.arrayBuffer();
-  if (/\.glb$/i.test(main.name)) checkGlbHeader(main.name, bytes);
-  else {
+  if (/\.glb$/i.test(main.name)) {
+    checkGlbHeader(main.name, bytes);
+    checkStructure(main.name, bytes);
+  } else {
     let json: { buffers?: { uri?: string }[]; images?: { uri?: string }[] };
     try {
-      json = JSON.parse(new TextDecoder().decode(bytes));
-    } catch (e) {
-      throw new RigFileError(`"${main.name}" is not valid glTF JSON (${(e as Error).message})`);
+      json = JSON.parse(decodeText(bytes));
+    } catch {
+      throw new RigFileError(`"${main.name}" is not valid glTF JSON: it does not parse (is it damaged, or another kind of file?)`);
     }
+    checkStructure(main.name, bytes, json);
     // files next to it; a URI with a scheme or host of its own is never fetched (reported after loading)
     const needed = [...(json.buffers ?? []), ...(json.images ?? [])].map((b) => b.uri).filter((u): u is string => !!u && !/^([a-z][a-z0-9+.-]*:|\/\/)/i.test(u));
     const remote = (json.buffers ?? []).map((b) => b.uri).filter((u): u is string => !!u && /^([a-z][a-z0-9+.-]*:|\/\/)/i.test(u) && !/^data:/i.test(u));
@@ -116,13 +132,13 @@ export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRendere
     return urls.get(f.name)!;
   });
   try {
-    const gltf = await parse(makeLoader(manager, renderer), bytes, main.name);
+    const gltf = await parse(makeLoader(manager, renderer), /\.glb$/i.test(main.name) ? bytes : decodeText(bytes), main.name);
     let source: RigSource;
     if (/\.glb$/i.test(main.name)) source = { kind: 'glb', bytes: new Uint8Array(bytes) };
     else {
       const resources: Record<string, Uint8Array> = {};
       for (const f of files) if (f !== main) resources[f.name] = new Uint8Array(await f.arrayBuffer());
-      source = { kind: 'gltf', json: new TextDecoder().decode(bytes), resources };
+      source = { kind: 'gltf', json: decodeText(bytes), resources };
     }
     return { gltf, label: main.name, source, ignored };
   } finally {
@@ -147,7 +163,7 @@ export async function loadGltfUrl(url: string, renderer?: THREE.WebGLRenderer): 
   return { gltf: await parse(loader, bytes, label, base), label, source: { kind: 'glb', bytes: new Uint8Array(bytes) }, ignored };
 }
 
-function parse(loader: GLTFLoader, bytes: ArrayBuffer, name: string, base = ''): Promise<GLTF> {
+function parse(loader: GLTFLoader, bytes: ArrayBuffer | string, name: string, base = ''): Promise<GLTF> {
   return new Promise((resolve, reject) => {
     try {
       loader.parse(bytes, base, resolve, (err) => reject(new RigFileError(`Could not open "${name}": ${describe(err)}`)));
@@ -157,7 +173,9 @@ function parse(loader: GLTFLoader, bytes: ArrayBuffer, name: string, base = ''):
   });
 }
 
+/** The loader's reason, when it is one a user can act on; otherwise a plain statement. */
 function describe(err: unknown): string {
-  const msg = err instanceof Error ? err.message : String(err);
-  return msg.replace(/^THREE\.GLTFLoader:\s*/, '') || 'the file is damaged';
+  const msg = (err instanceof Error ? err.message : typeof err === 'string' ? err : '').replace(/^THREE\.GLTFLoader:\s*/, '');
+  if (/^(Unsupported asset|Unknown extension|Failed to load|Couldn't load texture|Setting the DRACOLoader|Setting the KTX2Loader)/i.test(msg) && !/undefined|null|NaN|\[object/.test(msg)) return msg.replace(/\.$/, '');
+  return 'its data is damaged or inconsistent (three.js could not read it)';
 }

@@ -75,6 +75,11 @@ export class RigModel {
       if (m.isMesh && m.geometry?.morphAttributes?.position?.length) meshes.push(m);
     });
     if (!meshes.length) throw new Error('this file has no morph targets (blendshapes), so there is nothing to pose');
+    for (const m of meshes) {
+      const e = m.matrixWorld.elements;
+      if (!e.every(Number.isFinite) || Math.abs(m.matrixWorld.determinant()) < 1e-30) throw new Error(`its mesh "${m.name || 'unnamed'}" is scaled to nothing or has a broken transform`);
+      if (!m.geometry.attributes.position?.count) throw new Error(`its mesh "${m.name || 'unnamed'}" has no vertices`);
+    }
 
     // shape names in first-seen order, grouped into targets
     const namesOf = new Map(meshes.map((m) => [m, meshShapeNames(m)]));
@@ -122,6 +127,10 @@ export class RigModel {
         }
       });
     }
+    // numbers a file can hold but no rig can be drawn from
+    const bad = (a: Float32Array) => { for (let i = 0; i < a.length; i++) if (!(Math.abs(a[i]) <= 1e15)) return true; return false; };
+    if (bad(neutral)) throw new Error('its vertex positions hold numbers that are not finite or absurdly large (the file is damaged)');
+    deltas.forEach((d, s) => { if (bad(d)) throw new Error(`its target "${shapeOrder[s].slice(0, 60)}" holds numbers that are not finite or absurdly large (the file is damaged)`); });
     // a target is empty when none of its shapes moves any vertex
     const emptyShape = emptyShapes(meshes);
     const empty = new Set(groups.filter((g) => g.shapeIdx.every((i) => emptyShape.has(shapeNames[i]))).map((g) => g.name));
@@ -141,7 +150,7 @@ export class RigModel {
       model.setUpSkin();
     } catch (e) {
       core.dispose();
-      throw e;
+      throw new Error(`its skeleton cannot be used (${/not finite/.test((e as Error).message) ? 'a bone has a broken transform' : 'its joints or weights are damaged'})`);
     }
     return model;
   }
@@ -277,11 +286,21 @@ export function meshShapeNames(mesh: THREE.Mesh): string[] {
   return names;
 }
 
-/** Per-target weight ranges declared in `extras.blendface.ranges` (name → [lo, hi]). */
+/** Largest weight magnitude a declared range may reach (beyond it a range is taken as damaged). */
+export const MAX_RANGE = 100;
+
+/** Per-target weight ranges declared in `extras.blendface.ranges` (name → [lo, hi]); ranges that are not finite, not ordered or beyond ±MAX_RANGE are left out (the target gets [0, 1]). */
 function rangesFrom(meshes: THREE.Mesh[]): Record<string, [number, number]> {
   for (const m of meshes) {
-    const r = (m.userData?.blendface as { ranges?: Record<string, [number, number]> } | undefined)?.ranges;
-    if (r) return r;
+    const r = (m.userData?.blendface as { ranges?: Record<string, unknown> } | undefined)?.ranges;
+    if (!r || typeof r !== 'object') continue;
+    const out: Record<string, [number, number]> = {};
+    for (const [name, v] of Object.entries(r)) {
+      if (!Array.isArray(v) || v.length !== 2) continue;
+      const [lo, hi] = v as unknown[];
+      if (typeof lo === 'number' && typeof hi === 'number' && Number.isFinite(lo) && Number.isFinite(hi) && lo < hi && Math.abs(lo) <= MAX_RANGE && Math.abs(hi) <= MAX_RANGE) out[name] = [lo, hi];
+    }
+    return out;
   }
   return {};
 }

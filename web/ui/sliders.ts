@@ -81,7 +81,8 @@ export class SlidersPanel {
         }
         c.onChange((v: number) => {
           if (!this.gesture) { this.history.record(this.pose.weights); this.gesture = true; }
-          this.pose.set(name, v, 'slider');
+          // a value that is not a number (typed "abc", "Infinity") is refused: the field shows the weight again
+          if (!this.pose.set(name, v, 'slider') || this.pose.get(name) !== v) { this.values[name] = this.pose.get(name); c.updateDisplay(); }
         });
         c.onFinishChange(() => { this.gesture = false; });
         this.controllers.set(name, c);
