@@ -40,6 +40,22 @@ export interface Studio {
   readonly tracker: import('./track/tracker').Tracker | null;
 }
 
+interface TrackedFrame { found: boolean; w: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number; n: number; irises: number[] | null; lids: { left: number; right: number } | null }
+
+/** What the tests read of a tracked frame: weights, the landmarks' box, nose tip, irises, lid gaps. */
+function describeFrame(f: import('./track/tracker').TrackFrame, w: Record<string, number>): TrackedFrame {
+  let bbox: number[] | null = null;
+  const lm = f.landmarks;
+  if (lm) {
+    let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+    for (let i = 0; i < 468; i++) { x0 = Math.min(x0, lm[i * 3]); x1 = Math.max(x1, lm[i * 3]); y0 = Math.min(y0, lm[i * 3 + 1]); y1 = Math.max(y1, lm[i * 3 + 1]); }
+    bbox = [x0, y0, x1, y1];
+  }
+  // iris centres (attention model only)
+  const irises = lm && lm.length > IRIS_CENTRES[1] * 3 ? IRIS_CENTRES.flatMap((i) => [lm[i * 3], lm[i * 3 + 1]]) : null;
+  return { found: f.found, w, nose: lm ? [lm[3], lm[4]] : null, bbox, width: f.width, height: f.height, n: lm ? lm.length / 3 : 0, irises, lids: lm ? lidGaps(lm) : null };
+}
+
 export function exposeTestApi(s: Studio) {
   const api = {
     ready: s.ready.then(() => true),
@@ -244,26 +260,42 @@ export function exposeTestApi(s: Studio) {
     /** Resolves once the face models have loaded in the worker (they preload while the studio is idle). */
     trackerReady: () => s.tracker!.warmUp(),
     trackerStats: () => ({ ...s.tracker!.stats, now: performance.now() }),
-    /** Collects the tracker's frames for `ms` milliseconds: weights, landmark nose tips, found flags. */
-    collectTracking: (ms: number) => new Promise((resolve) => {
+    /**
+     * Collects the tracker's frames for `ms` milliseconds of the live camera, and on until at least
+     * `minFrames` were processed (a slow machine processes fewer), for at most a minute.
+     */
+    collectTracking: (ms: number, minFrames = 0) => new Promise((resolve) => {
       const t = s.tracker!;
-      const frames: { found: boolean; w: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number; n: number; irises: number[] | null; lids: { left: number; right: number } | null }[] = [];
+      const frames: TrackedFrame[] = [];
       const prev = t.onFrame;
+      const t0 = performance.now();
+      const finish = () => { t.onFrame = prev; resolve(frames); };
       t.onFrame = (f) => {
         prev(f);
-        let bbox: number[] | null = null;
-        if (f.landmarks) {
-          let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
-          for (let i = 0; i < 468; i++) { x0 = Math.min(x0, f.landmarks[i * 3]); x1 = Math.max(x1, f.landmarks[i * 3]); y0 = Math.min(y0, f.landmarks[i * 3 + 1]); y1 = Math.max(y1, f.landmarks[i * 3 + 1]); }
-          bbox = [x0, y0, x1, y1];
-        }
-        const lm = f.landmarks;
-        // iris centres (attention model only)
-        const irises = lm && lm.length > IRIS_CENTRES[1] * 3 ? IRIS_CENTRES.flatMap((i) => [lm[i * 3], lm[i * 3 + 1]]) : null;
-        frames.push({ found: f.found, w: t.weightsByName(), nose: lm ? [lm[3], lm[4]] : null, bbox, width: f.width, height: f.height, n: lm ? lm.length / 3 : 0, irises, lids: lm ? lidGaps(lm) : null });
+        frames.push(describeFrame(f, t.weightsByName()));
+        if (performance.now() - t0 >= ms && frames.length >= minFrames) finish();
       };
-      setTimeout(() => { t.onFrame = prev; resolve(frames); }, ms);
+      setTimeout(() => { if (frames.length >= minFrames) finish(); }, ms);
+      setTimeout(finish, Math.max(ms, 60_000));
     }),
+    /**
+     * Tracks decoded frames one after another (`Tracker.trackSequence`, each frame's time at `fps`),
+     * with the live camera paused: every frame is processed, whatever the machine's speed.
+     */
+    trackFrames: async (urls: string[], fps: number) => {
+      const t = s.tracker!;
+      const bitmaps = await Promise.all(urls.map(async (u) => { const i = new Image(); i.src = u; await i.decode(); return createImageBitmap(i); }));
+      const wasPaused = t.paused;
+      t.paused = true;
+      const t0 = performance.now();
+      try {
+        const out: TrackedFrame[] = [];
+        const prev = t.onFrame;
+        t.onFrame = (f) => { prev(f); out.push(describeFrame(f, t.weightsByName())); };
+        try { await t.trackSequence(bitmaps, bitmaps.map((_, i) => t0 + (i * 1000) / fps)); } finally { t.onFrame = prev; }
+        return out;
+      } finally { t.paused = wasPaused; }
+    },
     trackerWeights: () => s.tracker?.weightsByName() ?? null,
     trackerPersonal: () => s.tracker?.personalTargets ?? [],
     trackerShapeGains: () => Object.fromEntries(s.tracker?.shapeGains ?? []),

@@ -165,7 +165,7 @@ export class Tracker {
   focalPx: number | null = null;
   ready: Promise<number> | null = null;
   /** Counters for readouts and tests. */
-  stats = { startedAt: 0, firstFaceAt: 0, frames: 0, found: 0 };
+  stats = { startedAt: 0, firstFaceAt: 0, firstFaceFrame: -1, frames: 0, found: 0 };
   /** The last 200 landmark-network inference times (ms), for benchmarks. */
   lastInferTimes: number[] = [];
 
@@ -246,7 +246,7 @@ export class Tracker {
 
   /** Opens the camera and starts tracking. Throws CameraError with a user-facing reason. */
   async start() {
-    this.stats = { startedAt: performance.now(), firstFaceAt: 0, frames: 0, found: 0 };
+    this.stats = { startedAt: performance.now(), firstFaceAt: 0, firstFaceFrame: -1, frames: 0, found: 0 };
     if (!navigator.mediaDevices?.getUserMedia) throw new CameraError('This browser gives no camera access here (it needs a secure page: https or localhost).');
     try {
       this.stream = await navigator.mediaDevices.getUserMedia({ video: { width: { ideal: 640 }, height: { ideal: 480 } }, audio: false });
@@ -432,7 +432,7 @@ export class Tracker {
     this.stats.frames++;
     const inferMs = m.timings?.inferMs;
     if (inferMs) { this.lastInferTimes.push(inferMs); if (this.lastInferTimes.length > 200) this.lastInferTimes.shift(); }
-    if (m.found) { this.stats.found++; if (!this.stats.firstFaceAt) this.stats.firstFaceAt = now; }
+    if (m.found) { this.stats.found++; if (!this.stats.firstFaceAt) { this.stats.firstFaceAt = now; this.stats.firstFaceFrame = this.stats.frames - 1; } }
     const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs, calibrated: this.rest !== null, personal: this.shapeGains.size, capturing: this.calibration !== null || this.capture !== null };
     this.onFrame(frame);
     return frame;
