@@ -23,7 +23,7 @@ before(async () => {
 let clipFrames = [];
 after(async () => { await s?.close(); });
 
-test('a face is found within a second of asking for the camera', async () => {
+test('a face is found on the first frames the tracker processes after the camera is asked for', async () => {
   // the models preload while the studio is idle; the clock starts when the camera is asked for
   await s.page.evaluate(() => window.blendface.trackerReady());
   await s.page.click('#camera-start');
@@ -68,10 +68,8 @@ test('over the clip: landmarks stay on the face, weights are finite and in range
   console.log(`ranges over the clip: ${report}`);
   assert.ok(range('jawOpen') > 0.05, report);
   // the clip's blinks read as blinks, and the blinks follow the lids the network sees (their gap):
-  // a blink that rises while the eyes widen is a false one. The studio samples the clip at its own
-  // rate (about 10 frames/s here, the 3D view drawn in software), so a blink of ~6 clip frames is
-  // caught at 2 or 3 points: peaks seen 0.49–0.80. The correlation, averaged over both eyes, was
-  // 0.49 with FaceFit's light L1 instead of TRACK_L1 and 0.80 with it.
+  // a blink that rises while the eyes widen is a false one. Every clip frame is tracked (25 frames/s):
+  // peaks seen 1.00 / 0.78, r = 0.82 / 0.82.
   const peak = (n) => Math.max(...found.map((f) => f.w[n]));
   for (const n of ['eyeBlinkLeft', 'eyeBlinkRight']) assert.ok(peak(n) >= 0.35, `${n} peaks at ${peak(n).toFixed(2)}; ${report}`);
   const follows = ['Left', 'Right'].map((side) => correlation(found.map((f) => f.w[`eyeBlink${side}`]), found.map((f) => -f.lids[side.toLowerCase()])));
