@@ -214,9 +214,14 @@ let settled = 0;
 
 async function openFiles(files: File[]) {
   try {
-    const { gltf, label, source: from, ignored } = await loadGltfFiles(files, view.renderer);
+    const { gltf, label, source: from, ignored, failed } = await loadGltfFiles(files, view.renderer);
     messages.clear();
-    if (useRig(gltf, label, from) && ignored.length) {
+    const used = useRig(gltf, label, from);
+    if (used && failed.length && !ignored.length) {
+      const list = [...new Set(failed)];
+      messages.info(`"${label}" loaded, but ${list.length} of its image${list.length > 1 ? 's' : ''} could not be read (${list.slice(0, 3).map((u) => `"${u.slice(0, 60)}"`).join(', ')}${list.length > 3 ? ', …' : ''}): it is shown without ${list.length > 1 ? 'them' : 'it'}`);
+    }
+    if (used && ignored.length) {
       messages.info(`"${label}" refers to ${ignored.length} file${ignored.length > 1 ? 's' : ''} outside what you opened (${ignored.slice(0, 3).map((u) => `"${u.length > 60 ? u.slice(0, 57) + '…' : u}"`).join(', ')}${ignored.length > 3 ? ', …' : ''}); Blendface never fetches those, so it loaded without ${ignored.length > 1 ? 'them' : 'it'}`);
     }
   } catch (e) {

@@ -287,13 +287,17 @@ export function exposeTestApi(s: Studio) {
       const bitmaps = await Promise.all(urls.map(async (u) => { const i = new Image(); i.src = u; await i.decode(); return createImageBitmap(i); }));
       const wasPaused = t.paused;
       t.paused = true;
+      // let a live frame still in flight land first (one that lands later is left out below)
+      await new Promise((r) => setTimeout(r, 300));
       const t0 = performance.now();
       try {
-        const out: TrackedFrame[] = [];
+        // a live frame already in flight when pausing also arrives here: keep only this sequence's
+        const seen = new Map<object, Record<string, number>>();
         const prev = t.onFrame;
-        t.onFrame = (f) => { prev(f); out.push(describeFrame(f, t.weightsByName())); };
-        try { await t.trackSequence(bitmaps, bitmaps.map((_, i) => t0 + (i * 1000) / fps)); } finally { t.onFrame = prev; }
-        return out;
+        t.onFrame = (f) => { prev(f); seen.set(f, t.weightsByName()); };
+        let frames: import('./track/tracker').TrackFrame[];
+        try { frames = await t.trackSequence(bitmaps, bitmaps.map((_, i) => t0 + (i * 1000) / fps)); } finally { t.onFrame = prev; }
+        return frames.map((f) => describeFrame(f, seen.get(f) ?? t.weightsByName()));
       } finally { t.paused = wasPaused; }
     },
     trackerWeights: () => s.tracker?.weightsByName() ?? null,

@@ -116,12 +116,13 @@ fn main() {
     assert!(sink.is_finite());
 
     drag_bench(&mut r);
-    println!("BENCH solve.track936_native_ms {ours:.4} ms");
+    println!("BENCH solve.track936_native_ms {ours:.4} ms (synthetic 936 × 52, no L1)");
     println!("BENCH solve.track936_native_iterations {:.1} iterations", median(iters));
     println!("BENCH solve.dense_clamp_native_ms {dense:.4} ms");
     println!("BENCH solve.dense_clamp_cached_native_ms {cached:.4} ms");
-    println!("BENCH solve.speedup_vs_dense_clamp {:.2} x", dense / ours);
-    println!("BENCH solve.speedup_vs_dense_clamp_cached {:.2} x", cached / ours);
+    // the fair baseline keeps its normal matrix across frames, as ours does
+    println!("BENCH solve.speedup_vs_dense_clamp {:.2} x (vs nalgebra's normal-equation solve + clamping with AᵀA cached, as ours caches it)", cached / ours);
+    println!("BENCH solve.speedup_vs_dense_clamp_rebuilt {:.2} x (extra: that baseline rebuilding AᵀA every frame)", dense / ours);
 }
 
 /// Drag solves on a face-sized synthetic rig (3000 vertices, 52 targets, 4 of them with 4 shapes).

@@ -40,11 +40,18 @@ export function evalBench(): Line[] {
   for (let i = 0; i < out.length; i++) worst = Math.max(worst, Math.abs(out[i] - p[i]));
   rig.dispose();
   if (worst > 1e-3) throw new Error(`eval mismatch ${worst}`);
+  // bytes moved, counted once each: the evaluation reads every delta and the neutral and writes the
+  // output (the output itself stays in cache between targets); the copy reads and writes the deltas
+  const evalBytes = 4 * (nt * nv * 3 + 2 * nv * 3);
+  const copyBytes = 4 * 2 * nt * nv * 3;
+  const gbps = evalBytes / (wasm * 1e6), copyGbps = copyBytes / (copy * 1e6);
   return [
     ['eval.wasm_ms', wasm, 'ms'],
     ['eval.ts_ms', ts, 'ms'],
     ['eval.copy_ms', copy, 'ms'],
     ['eval.speedup_vs_ts', ts / wasm, 'x'],
-    ['eval.bandwidth_fraction', copy / wasm, 'of memcpy (same bytes)'],
+    ['eval.gbps', gbps, 'GB/s (deltas + neutral read, positions written, each byte once)'],
+    ['eval.copy_gbps', copyGbps, 'GB/s (memcpy of the deltas: read + write)'],
+    ['eval.bandwidth_fraction', gbps / copyGbps, 'of memcpy\'s GB/s (both sides counted in bytes moved)'],
   ];
 }

@@ -23,12 +23,20 @@ export async function exportBench(): Promise<Line[]> {
     rows.push(Float32Array.from(names, (_, k) => 0.5 + 0.5 * Math.sin(f * 0.01 * (1 + (k % 7)) + k)));
   }
   const take = createTake('ten minutes', names, times, rows);
-  const ours: number[] = [];
+  // cold: the first export after a load parses the rig's file too (a fresh copy of the bytes, so no
+  // cached document); warm: the studio's later exports reuse the parsed document
+  const cold: number[] = [], ours: number[] = [];
   let size = 0;
+  for (let r = 0; r < 3; r++) {
+    const fresh = { kind: 'glb' as const, bytes: (source as { bytes: Uint8Array }).bytes.slice() };
+    const t0 = performance.now();
+    await exportTakes(fresh, [take], { format: 'glb', interpolation: 'LINEAR' });
+    cold.push(performance.now() - t0);
+  }
   for (let r = 0; r < 5; r++) {
     const t0 = performance.now();
     const bytes = (await exportTakes(source, [take], { format: 'glb', interpolation: 'LINEAR' })) as Uint8Array;
-    ours.push(performance.now() - t0);
+    if (r > 0) ours.push(performance.now() - t0);
     size = bytes.byteLength;
   }
   // baseline: GLTFExporter with one pre-merged NumberKeyframeTrack per mesh (coefficients per shape)
@@ -46,6 +54,7 @@ export async function exportBench(): Promise<Line[]> {
   });
   const clip = new THREE.AnimationClip('ten minutes', -1, tracks);
   const exporter = new GLTFExporter();
+  // GLTFExporter has nothing to cache: each of its runs is cold
   const theirs: number[] = [];
   for (let r = 0; r < 3; r++) {
     const t0 = performance.now();
@@ -53,11 +62,12 @@ export async function exportBench(): Promise<Line[]> {
     theirs.push(performance.now() - t0);
   }
   model.dispose();
-  const a = median(ours) / 1000, b = median(theirs) / 1000;
+  const a = median(ours) / 1000, c = median(cold) / 1000, b = median(theirs) / 1000;
   return [
-    ['export.take10min_s', a, 's'],
+    ['export.take10min_s', a, 's (warm: the rig file already parsed by an earlier export)'],
+    ['export.take10min_cold_s', c, 's (the first export after load: parsing the rig file included)'],
     ['export.exporter_merged_s', b, 's'],
-    ['export.vs_exporter', a / b, 'x (lower is faster)'],
+    ['export.vs_exporter', c / b, 'x (cold to cold; lower is faster)'],
     ['export.size_mb', size / 1e6, 'MB'],
   ];
 }

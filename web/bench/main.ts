@@ -121,10 +121,10 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   const rounds: Line[][] = [];
   for (let r = 0; r < ROUNDS; r++) {
     const ours = await trackBench(frames);
-    if (r === 0) {
-      const single = await trackBench(frames.slice(0, 80), 1);
-      ours.push(['track.landmarks_1thread_ms', single.find((l) => l[0] === 'track.landmarks_ms')![1], 'ms (same network, one ort thread)']);
-    }
+    // one ort thread, as MediaPipe's runtime has: the like-for-like ratio
+    const single = await trackBench(frames.slice(0, 80), 1);
+    ours.push(['track.landmarks_1thread_ms', single.find((l) => l[0] === 'track.landmarks_ms')![1], 'ms (same network, one ort thread)']);
+    ours.push(['track.step_1thread_ms', single.find((l) => l[0] === 'track.step_ms')![1], 'ms (whole step, one ort thread)']);
     // the plain 468-point mesh model, for comparison (no irises, no refined lips/eyes)
     const mesh = await trackBench(frames, undefined, 'mesh');
     for (const id of ['track.landmarks_ms', 'track.step_ms', 'track.fps']) ours.push([id.replace('track.', 'track.mesh_'), mesh.find((l) => l[0] === id)![1], `${mesh.find((l) => l[0] === id)![2]} (plain mesh model)`]);
@@ -136,7 +136,8 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     } catch (e) { return [...ours, ['track.mediapipe_error', NaN, String(e)]]; }
     const get = (l: Line[], id: string) => l.find((x) => x[0] === id)?.[1] ?? NaN;
     rounds.push([...ours, ...theirs,
-      ['track.step_vs_mediapipe', get(ours, 'track.step_ms') / get(theirs, 'track.mediapipe_step_ms'), `x (attention model, both; lower is faster; median of ${ROUNDS} side-by-side rounds)`],
+      ['track.step_vs_mediapipe', get(ours, 'track.step_ms') / get(theirs, 'track.mediapipe_step_ms'), `x (attention model, both; ours on ${get(ours, 'track.threads')} ort threads, MediaPipe's runtime on one; median of ${ROUNDS} side-by-side rounds)`],
+      ['track.step_vs_mediapipe_1t', get(ours, 'track.step_1thread_ms') / get(theirs, 'track.mediapipe_step_ms'), `x (attention model, one thread each; median of ${ROUNDS} rounds)`],
       ['track.mesh_step_vs_mediapipe', get(ours, 'track.mesh_step_ms') / get(theirs, 'track.mediapipe_mesh_step_ms'), `x (plain mesh model, both; median of ${ROUNDS} rounds)`]]);
   }
   const across = (id: string) => rounds.map((l) => l.find((x) => x[0] === id)?.[1]).filter((v): v is number => v !== undefined);

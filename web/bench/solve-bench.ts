@@ -52,7 +52,7 @@ export async function solveBench(): Promise<Line[]> {
   s.setRegularization(new Float64Array(n).fill(1e-3), new Float64Array(n));
   s.setTemporal(1e-3);
   let f = 0;
-  lines.push(['solve.track936_ms', timeMedian(() => { s.setRhs(bs[f++ % frames]); s.solve(); }, 50), 'ms']);
+  lines.push(['solve.track936_ms', timeMedian(() => { s.setRhs(bs[f++ % frames]); s.solve(); }, 50), 'ms (synthetic 936 × 52, no L1, A fixed: see solve.facefit_ms for the tracker\'s own fit)']);
   s.dispose();
   return lines;
 }

@@ -5,7 +5,7 @@
  * frame queued in the worker while one is fitted) and one frame at a time (the live loop).
  */
 import { benchTracker } from './bench-tracker';
-import { median, type Line } from './timing';
+import { median, timeMedian, type Line } from './timing';
 
 /** `model`: the landmark network (default the attention model, as the studio runs it). */
 export async function trackBench(frames: ImageBitmap[], threads?: number, model: 'attention' | 'mesh' = 'attention'): Promise<Line[]> {
@@ -15,6 +15,8 @@ export async function trackBench(frames: ImageBitmap[], threads?: number, model:
   // lowest latency), then as a stream (the next frame queued while one is fitted: throughput)
   for (const f of frames.slice(0, 10)) await tracker.trackImage(f);
   const step: number[] = [], fit: number[] = [];
+  const observed: Float32Array[] = [];
+  tracker.onObservation = (o) => observed.push(o.slice());
   let found = 0;
   const t0 = performance.now();
   for (const f of frames) {
@@ -24,17 +26,26 @@ export async function trackBench(frames: ImageBitmap[], threads?: number, model:
     if (r.found) found++;
   }
   const wall = performance.now() - t0;
+  tracker.onObservation = null;
   const infer = tracker.lastInferTimes.slice(-frames.length);
   const t1 = performance.now();
   const streamed = await tracker.trackSequence(frames);
   const streamWall = performance.now() - t1;
   const streamFound = streamed.filter((r) => r.found).length;
+  // the tracker's own fit (1410 rows × 92 columns with L1, the active set changing) on the clip's
+  // recorded observations, replayed in order through a fresh tracker's FaceFit, alone
+  const replay = (await benchTracker({ model })).tracker;
+  let k = 0;
+  const facefit = observed.length ? timeMedian(() => { replay.faceFit.fit(observed[k++ % observed.length]); }, Math.min(50, observed.length), 9) : NaN;
+  replay.dispose();
+  if (!Number.isFinite(facefit)) throw new Error('solve.facefit_ms: no observations were recorded (no face found in the clip)');
   // its worker would go on competing for the cores with whatever runs next
   tracker.dispose();
   return [
     ['track.landmarks_ms', median(infer), 'ms'],
     ['track.step_ms', median(step), 'ms'],
     ['track.fit_ms', median(fit), 'ms'],
+    ['solve.facefit_ms', facefit, `ms (the tracker's own FaceFit on ${observed.length} recorded observations of the clip, replayed in order)`],
     ['track.fps', (frames.length * 1000) / streamWall, 'frames/s (whole loop incl. fit, the next frame queued while one is fitted)'],
     ['track.fps_one_in_flight', (frames.length * 1000) / wall, 'frames/s (one frame at a time, as the live camera loop)'],
     ['track.found_fraction', Math.min(found, streamFound) / frames.length, 'of frames (the lower of the two passes)'],

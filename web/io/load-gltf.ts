@@ -72,6 +72,8 @@ export interface LoadedRig {
   source: RigSource;
   /** URIs the file names outside the files it was given (other origins, other folders): never fetched. */
   ignored: string[];
+  /** Images that could not be read (broken or missing data): the rig is shown without them. */
+  failed: string[];
 }
 
 /** An empty resource for a reference that is not followed (the loader then goes on without it). */
@@ -119,7 +121,9 @@ export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRendere
   }
   const urls = new Map<string, string>();
   const ignored: string[] = [];
+  const failed: string[] = [];
   const manager = new LoadingManager();
+  manager.onError = (url) => { if (url !== NOTHING && !failed.includes(url)) failed.push(url); };
   manager.setURLModifier((url) => {
     // only the files given, by name, and the file's own data: nothing is fetched from anywhere else
     const f = /^[a-z][a-z0-9+.-]*:\/\//i.test(url) && !url.startsWith(location.origin) ? undefined : byName.get(baseName(url));
@@ -140,7 +144,10 @@ export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRendere
       for (const f of files) if (f !== main) resources[f.name] = new Uint8Array(await f.arrayBuffer());
       source = { kind: 'gltf', json: decodeText(bytes), resources };
     }
-    return { gltf, label: main.name, source, ignored };
+    // a texture that failed to decode reports after the scene is built: give it a moment
+    await new Promise((r) => setTimeout(r, 0));
+    const names = new Map([...urls].map(([n, u]) => [u, n]));
+    return { gltf, label: main.name, source, ignored, failed: failed.map((u) => names.get(u) ?? (u.startsWith('blob:') ? 'an embedded image' : u.startsWith('data:') ? 'an embedded image' : u)) };
   } finally {
     for (const u of urls.values()) URL.revokeObjectURL(u);
   }
@@ -160,7 +167,7 @@ export async function loadGltfUrl(url: string, renderer?: THREE.WebGLRenderer): 
   manager.setURLModifier((u) => { if (allowed(u, true)) return u; if (!ignored.includes(u)) ignored.push(u); return NOTHING; });
   const loader = makeLoader(manager, renderer);
   loader.setPath(base);
-  return { gltf: await parse(loader, bytes, label, base), label, source: { kind: 'glb', bytes: new Uint8Array(bytes) }, ignored };
+  return { gltf: await parse(loader, bytes, label, base), label, source: { kind: 'glb', bytes: new Uint8Array(bytes) }, ignored, failed: [] };
 }
 
 function parse(loader: GLTFLoader, bytes: ArrayBuffer | string, name: string, base = ''): Promise<GLTF> {

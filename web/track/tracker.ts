@@ -140,6 +140,10 @@ export class Tracker {
   readonly video = document.createElement('video');
   private worker: Worker | null = null;
   private fit: FaceFit;
+  /** Called with each frame's observations (3 per landmark) before they are fitted: benchmarks record them. */
+  onObservation: ((obs: Float32Array) => void) | null = null;
+  /** The Wasm fit this tracker runs (benchmarks replay recorded observations through it). */
+  get faceFit(): FaceFit { return this.fit; }
   private busy = false;
   private stream: MediaStream | null = null;
   private nextId = 0;
@@ -451,6 +455,7 @@ export class Tracker {
    */
   fitLandmarks(lm: Float32Array, width: number, height: number, frameTimeMs = performance.now()): number {
     this.toObs(lm, width, height, this.focalPx, this.obs);
+    this.onObservation?.(this.obs);
     this.frameTime = frameTimeMs / 1000;
     const t0 = performance.now();
     const c = this.calibration;

@@ -160,7 +160,8 @@ export class PinTool {
     e.preventDefault();
     e.stopImmediatePropagation();
     this.view.controls.enabled = false;
-    this.view.canvas.setPointerCapture(e.pointerId);
+    // synthetic or already-ended pointers cannot be captured; the drag works without it
+    try { this.view.canvas.setPointerCapture(e.pointerId); } catch { /* no active pointer */ }
     this.startDrag(pin, ndc);
   }
 
@@ -227,7 +228,7 @@ export class PinTool {
     if (pin.twin) pin.twin.sphere.material = this.material;
     this.dragging = null;
     this.view.controls.enabled = true;
-    if (this.view.canvas.hasPointerCapture(e.pointerId)) this.view.canvas.releasePointerCapture(e.pointerId);
+    try { if (this.view.canvas.hasPointerCapture(e.pointerId)) this.view.canvas.releasePointerCapture(e.pointerId); } catch { /* already released */ }
     this.view.requestRender();
   }
 }
