@@ -24,9 +24,9 @@ import { Viewport } from './view/viewport';
 import { PinTool } from './view/pins';
 import { SlidersPanel } from './ui/sliders';
 import { Messages } from './ui/messages';
-import { RigPanel, type TargetSet } from './ui/rig-panel';
-import { arkitCoverage, isViseme } from './rig/coverage';
-import { matchArkitName, regionOf } from './rig/arkit';
+import { RigPanel } from './ui/rig-panel';
+import { arkitCoverage } from './rig/coverage';
+import { inTargetSet, notDriven, type TargetSet } from './rig/target-sets';
 import { takesFromClips } from './io/import-animations';
 import { exposeTestApi } from './test-api';
 import * as THREE from 'three';
@@ -154,36 +154,15 @@ async function importAnimations(gltf: GLTF, label: string) {
 // --- which targets drags and the camera may use
 let dragSet: TargetSet = { kind: 'default' };
 let cameraSet: TargetSet = { kind: 'default' };
-function inSet(set: TargetSet, name: string, forDrag: boolean): boolean {
-  if (!model || model.empty.has(name)) return false;
-  const arkit = !!matchArkitName(name);
-  switch (set.kind) {
-    case 'all': return true;
-    case 'arkit': return arkit;
-    case 'region': return regionOf(name) === set.region;
-    case 'picked': return (set.names ?? []).includes(name);
-    default: {
-      const hasArkit = model.names.some((n) => matchArkitName(n) && !model!.empty.has(n));
-      if (forDrag) return !(hasArkit && isViseme(name));
-      // the camera: ARKit names and accepted stand-ins
-      return arkit || pose.standIns.has(name);
-    }
-  }
-}
+const targetRig = () => ({ names: model!.names, empty: model!.empty, standIns: pose.standIns });
 function applyDragSet() {
   if (!model) return;
-  model.core.setDragFree(model.names.map((n) => inSet(dragSet, n, true)));
+  model.core.setDragFree(model.names.map((n) => inTargetSet(dragSet, n, targetRig(), 'drag')));
 }
 function applyCameraSet() {
   if (!model) return;
-  pose.cameraOnly = cameraSet.kind === 'default' ? null : new Set(model.names.filter((n) => inSet(cameraSet, n, false)));
+  pose.cameraOnly = cameraSet.kind === 'default' ? null : new Set(model.names.filter((n) => inTargetSet(cameraSet, n, targetRig(), 'camera')));
   tracker?.remap();
-}
-function notDriven(): string[] {
-  if (!model) return [];
-  const c = arkitCoverage(model.names, model.empty);
-  const covered = new Set(pose.standIns.values());
-  return [...c.empty, ...c.missing].filter((n) => !covered.has(n));
 }
 function showRigPanel(keep: boolean) {
   if (!model) return;
@@ -191,7 +170,7 @@ function showRigPanel(keep: boolean) {
   const headName = info.kind === 'bone' ? `bone "${info.nodes[0].name}"${info.neck ? ` (neck "${info.neck.name}")` : ''}` : info.nodes.length === 1 ? `node "${info.nodes[0].name || 'unnamed'}", turning about the face's centre` : `${info.nodes.length} nodes, turning about the face's centre`;
   rigPanel.show({
     label: model.label, targets: model.names, meshes: model.bindings.length, vertices: model.core.vertexCount, skinned: model.skinned, head: headName, hasNeck: !!info.neck,
-    coverage: arkitCoverage(model.names, model.empty), accepted: pose.standIns, notDriven: notDriven(),
+    coverage: arkitCoverage(model.names, model.empty), accepted: pose.standIns, notDriven: notDriven(targetRig()),
   }, keep);
   camera?.setUnmatched(tracker?.unmatched() ?? []);
 }

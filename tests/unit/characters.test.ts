@@ -9,6 +9,7 @@ import { emptyShapes } from '../../web/rig/empty-targets';
 import { arkitCoverage } from '../../web/rig/coverage';
 import { ARKIT_NAMES } from '../../web/rig/arkit';
 import { sampleTimes } from '../../web/io/import-animations';
+import { inTargetSet, notDriven, type TargetSet } from '../../web/rig/target-sets';
 
 /** A mesh of `n` vertices on a small grid around `centre`, with morph targets named `names` (deltas given per name). */
 function morphMesh(name: string, n: number, centre: THREE.Vector3, targets: Record<string, number>, skinned?: { skeleton: THREE.Skeleton; joints: number[][]; weights: number[][] }) {
@@ -179,5 +180,28 @@ describe('animation sampling', () => {
     const cubic = sampleTimes([{ times: [0, 1], interpolation: 'CUBICSPLINE' }], 1);
     expect(cubic.length).toBe(61);
     for (let i = 1; i < cubic.length; i++) expect(cubic[i]).toBeGreaterThan(cubic[i - 1]);
+  });
+});
+
+describe('which targets drags and the camera use', () => {
+  const rig = { names: ['jawOpen', 'mouthSmileLeft', 'viseme_aa', 'mouthOpen', 'eyeBlinkLeft'], empty: new Set(['eyeBlinkLeft']), standIns: new Map([['mouthOpen', 'jawOpen']]) };
+  const pick = (set: TargetSet, writer: 'drag' | 'camera') => rig.names.filter((n) => inTargetSet(set, n, rig, writer));
+  it('by default: drags leave visemes (on a rig with ARKit targets) and empty targets alone; the camera drives ARKit names and stand-ins', () => {
+    expect(pick({ kind: 'default' }, 'drag')).toEqual(['jawOpen', 'mouthSmileLeft', 'mouthOpen']);
+    expect(pick({ kind: 'default' }, 'camera')).toEqual(['jawOpen', 'mouthSmileLeft', 'mouthOpen']);
+    // a viseme-only rig: drags may use its visemes
+    expect(inTargetSet({ kind: 'default' }, 'viseme_aa', { names: ['viseme_aa', 'viseme_O'], empty: new Set(), standIns: new Map() }, 'drag')).toBe(true);
+  });
+  it('by choice: ARKit only, a region, a hand-picked list, never an empty target', () => {
+    expect(pick({ kind: 'arkit' }, 'drag')).toEqual(['jawOpen', 'mouthSmileLeft']);
+    expect(pick({ kind: 'region', region: 'mouth' }, 'drag')).toEqual(['mouthSmileLeft', 'mouthOpen']);
+    expect(pick({ kind: 'picked', names: ['viseme_aa', 'eyeBlinkLeft'] }, 'camera')).toEqual(['viseme_aa']);
+    expect(pick({ kind: 'all' }, 'drag')).not.toContain('eyeBlinkLeft');
+  });
+  it('says which ARKit names nothing shows', () => {
+    const n = notDriven(rig);
+    expect(n).toContain('eyeBlinkLeft');
+    expect(n).not.toContain('jawOpen');
+    expect(n.length).toBe(52 - 2);
   });
 });

@@ -7,8 +7,7 @@
 import { REGIONS } from '../rig/arkit';
 import type { Coverage, StandIn } from '../rig/coverage';
 
-/** Which targets a writer (drags, camera) may use. */
-export type TargetSet = { kind: 'default' | 'arkit' | 'all' | 'picked'; names?: string[] } | { kind: 'region'; region: string };
+import type { TargetSet } from '../rig/target-sets';
 
 export interface RigPanelActions {
   acceptStandIn(s: StandIn): void;
