@@ -80,7 +80,7 @@ describe('glTF export', () => {
     expect(Array.from(rot.subarray(40, 44)).map((v) => (v as number).toFixed(5))).toEqual(Array.from(turning.rotation.subarray(40, 44)).map((v) => v.toFixed(5)));
   });
 
-  it('exports CUBICSPLINE from reduced keys and as .gltf, both validator-clean', async () => {
+  it('on a rig with in-betweens, CUBICSPLINE keeps a key per frame (reduced keys are not used there), and .gltf export; both validator-clean', async () => {
     const { take } = parseLiveLinkCsv(readFileSync(join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv'), 'utf8'), 'slate.csv');
     take.keys = reduceKeys(take, { tolerance: 0.01 });
     // the built-in face has in-betweens: CUBICSPLINE keeps a key per frame so the coefficients stay exact
