@@ -224,7 +224,7 @@ test('an empty jawOpen is greyed, left out of drags, and its stand-in can be acc
   const id = await api(() => window.blendface.addTake({ name: 'talk', names: ['jawOpen'], times: [0, 0.5, 1], rows: [[0], [0.8], [0.2]] }));
   await api(() => window.blendface.seek(0.5));
   assert.equal(await api(() => window.blendface.weights().mouthOpen), 0);
-  await s.page.click('.rig-standin[data-target="jawOpen"]');
+  await s.page.click('.rig-standin[data-stand-in="jawOpen"]');
   await api(() => window.blendface.seek(0.5));
   assert.ok(Math.abs((await api(() => window.blendface.weights().mouthOpen)) - 0.8) < 1e-6);
   assert.match(await s.page.locator('#rig-panel').innerText(), /mouthOpen stands in for jawOpen/);

@@ -92,7 +92,7 @@ export class RigPanel {
     const offers = c.standIns.filter((s) => r.accepted.get(s.standIn) !== s.target);
     for (const s of offers) {
       const b = el('button', { className: 'rig-standin', textContent: `Use ${s.standIn} for ${s.target}` });
-      b.dataset.target = s.target;
+      b.dataset.standIn = s.target;
       b.addEventListener('click', () => this.a.acceptStandIn(s));
       lines.push(p('rig-line', `${s.target} is ${c.empty.includes(s.target) ? 'empty' : 'missing'} in this rig; its own ${s.standIn} looks like it. `, b));
     }
