@@ -19,7 +19,7 @@ function emit(id, v, unit) {
     process.exitCode = 1;
     return;
   }
-  emit(id, v, unit);
+  console.log(`BENCH ${id} ${Number(v.toPrecision(4))} ${unit}`);
 }
 /** Passes on the BENCH lines another process printed, through `emit`. */
 function relay(text) {
