@@ -49,9 +49,11 @@ function showStatus(extra = '') {
   if (!model) return;
   status.textContent = `${model.label}: ${model.targets.length} targets, ${model.core.shapeCount} shapes, ${model.core.vertexCount} vertices${extra ? ' · ' + extra : ''}`;
 }
-/** A length in the rig's own units, with enough digits for its size. */
+/** The loaded face's size (its box diagonal, rig units), measured when it loads. */
+let faceSize = 1;
+/** A length in the rig's own units, with enough digits for the face's size. */
 function rigLength(v: number): string {
-  const size = model ? model.faceBox().getSize(new THREE.Vector3()).length() : 1;
+  const size = faceSize;
   const digits = Math.max(0, Math.min(8, 3 - Math.floor(Math.log10(size || 1))));
   return `${v.toFixed(digits)} rig units`;
 }
@@ -81,10 +83,16 @@ let wholeBody = false;
 function frameRig() {
   if (!model) return;
   const face = model.faceBox();
+  faceSize = face.getSize(new THREE.Vector3()).length() || 1;
   if (wholeBody) view.frame();
   else view.frame(face);
   view.rigRadius = face.getBoundingSphere(new THREE.Sphere()).radius || view.rigRadius;
 }
+
+/** What a refusal adds: the rig that stays. */
+const stillLoaded = () => (model ? ` "${model.label}" is still loaded.` : '');
+/** Up to three names or URIs, quoted and shortened, for a message. */
+const quoted = (items: string[]) => `${items.slice(0, 3).map((u) => `"${u.length > 60 ? u.slice(0, 57) + '…' : u}"`).join(', ')}${items.length > 3 ? ', …' : ''}`;
 
 /** Makes a loaded glTF the current rig; on failure the previous rig stays and the user is told why. */
 function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
@@ -92,19 +100,19 @@ function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
   // three.js keeps one uniform per morph target of a mesh: beyond the GPU's count the shader fails
   const limit = Math.max(8, view.renderer.capabilities.maxVertexUniforms - 256);
   if (!gltf.scene) {
-    messages.error(`"${label}" has no scene to show (its scene list is empty). ${model ? `"${model.label}" is still loaded.` : ''}`);
+    messages.error(`"${label}" has no scene to show (its scene list is empty).${stillLoaded()}`);
     return false;
   }
   let most = 0;
   gltf.scene.traverse((o) => { const m = o as THREE.Mesh; if (m.isMesh) most = Math.max(most, m.geometry.morphAttributes.position?.length ?? 0); });
   if (most > limit) {
-    messages.error(`"${label}" has ${most} morph targets on one mesh; this browser's graphics can draw at most ${limit} on a mesh, so it cannot be shown. ${model ? `"${model.label}" is still loaded.` : ''}`);
+    messages.error(`"${label}" has ${most} morph targets on one mesh; this browser's graphics can draw at most ${limit} on a mesh, so it cannot be shown.${stillLoaded()}`);
     return false;
   }
   try {
     next = RigModel.fromObject(gltf.scene, label);
   } catch (e) {
-    messages.error(`Could not use "${label}" as a rig: ${(e as Error).message}. ${model ? `"${model.label}" is still loaded.` : ''}`);
+    messages.error(`Could not use "${label}" as a rig: ${(e as Error).message}.${stillLoaded()}`);
     return false;
   }
   pins.clear();
@@ -198,14 +206,14 @@ async function openFiles(files: File[]) {
     const used = useRig(gltf, label, from);
     if (used && failed.length && !ignored.length) {
       const list = [...new Set(failed)];
-      messages.info(`"${label}" loaded, but ${list.length} of its image${list.length > 1 ? 's' : ''} could not be read (${list.slice(0, 3).map((u) => `"${u.slice(0, 60)}"`).join(', ')}${list.length > 3 ? ', …' : ''}): it is shown without ${list.length > 1 ? 'them' : 'it'}`);
+      messages.info(`"${label}" loaded, but ${list.length} of its image${list.length > 1 ? 's' : ''} could not be read (${quoted(list)}): it is shown without ${list.length > 1 ? 'them' : 'it'}`);
     }
     if (used && ignored.length) {
-      messages.info(`"${label}" refers to ${ignored.length} file${ignored.length > 1 ? 's' : ''} outside what you opened (${ignored.slice(0, 3).map((u) => `"${u.length > 60 ? u.slice(0, 57) + '…' : u}"`).join(', ')}${ignored.length > 3 ? ', …' : ''}); Blendface never fetches those, so it loaded without ${ignored.length > 1 ? 'them' : 'it'}`);
+      messages.info(`"${label}" refers to ${ignored.length} file${ignored.length > 1 ? 's' : ''} outside what you opened (${quoted(ignored)}); Blendface never fetches those, so it loaded without ${ignored.length > 1 ? 'them' : 'it'}`);
     }
   } catch (e) {
     const why = e instanceof RigFileError ? e.message : `Could not open the files: ${(e as Error).message}`;
-    messages.error(`${Messages.sentence(why)}${model ? ` "${model.label}" is still loaded.` : ''}`);
+    messages.error(`${Messages.sentence(why)}${stillLoaded()}`);
   } finally {
     settled++;
   }

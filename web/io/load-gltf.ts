@@ -76,6 +76,9 @@ export interface LoadedRig {
   failed: string[];
 }
 
+/** A URI with a scheme or host of its own (http:, file:, data:, //host…), as opposed to a file name next to the .gltf. */
+const HAS_SCHEME = /^([a-z][a-z0-9+.-]*:|\/\/)/i;
+
 /** An empty resource for a reference that is not followed (the loader then goes on without it). */
 const NOTHING = 'data:application/octet-stream;base64,';
 
@@ -111,8 +114,8 @@ export async function loadGltfFiles(files: File[], renderer?: THREE.WebGLRendere
     }
     checkStructure(main.name, bytes, json);
     // files next to it; a URI with a scheme or host of its own is never fetched (reported after loading)
-    const needed = [...(json.buffers ?? []), ...(json.images ?? [])].map((b) => b.uri).filter((u): u is string => !!u && !/^([a-z][a-z0-9+.-]*:|\/\/)/i.test(u));
-    const remote = (json.buffers ?? []).map((b) => b.uri).filter((u): u is string => !!u && /^([a-z][a-z0-9+.-]*:|\/\/)/i.test(u) && !/^data:/i.test(u));
+    const needed = [...(json.buffers ?? []), ...(json.images ?? [])].map((b) => b.uri).filter((u): u is string => !!u && !HAS_SCHEME.test(u));
+    const remote = (json.buffers ?? []).map((b) => b.uri).filter((u): u is string => !!u && HAS_SCHEME.test(u) && !/^data:/i.test(u));
     if (remote.length) throw new RigFileError(`"${main.name}" keeps its geometry at ${remote.map((u) => `"${u.slice(0, 80)}"`).join(', ')}, outside the files you opened; Blendface never fetches from other places. Download the .bin and open it together with the .gltf`);
     const missing = needed.map(baseName).filter((n) => !byName.has(n));
     if (missing.length) {

@@ -111,6 +111,7 @@ export class HeadRig {
     const nodes = this.nodes;
     const rot = nodes.map(() => new Float32Array(F * 4)), pos = nodes.map(() => new Float32Array(F * 3));
     const moved = nodes.map(() => false);
+    const restAt = nodes.map((n) => (n === this.neck?.node ? this.neck.position : this.heads.find((h) => h.node === n)!.position));
     const q = [0, 0, 0, 1], t = [0, 0, 0];
     for (let f = 0; f < F; f++) {
       for (let a = 0; a < 4; a++) q[a] = take.rotation[f * 4 + a];
@@ -118,7 +119,7 @@ export class HeadRig {
       this.transforms(q, t).forEach((x, i) => {
         x.quaternion.toArray(rot[i], f * 4);
         x.position.toArray(pos[i], f * 3);
-        if (x.position.distanceTo(x.node === this.neck?.node ? this.neck.position : this.heads.find((h) => h.node === x.node)!.position) > 1e-7) moved[i] = true;
+        if (x.position.distanceTo(restAt[i]) > 1e-7) moved[i] = true;
       });
     }
     return nodes.map((n, i) => {

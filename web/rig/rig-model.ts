@@ -40,8 +40,9 @@ export class RigModel {
   /** The node(s) that carry the head pose (see `find-head.ts`). */
   readonly head: HeadRig;
   private bones: { mesh: THREE.Mesh; first: number }[] = [];
-  /** 1 for each core vertex that some target moves. */
+  /** 1 for each core vertex that some target moves, and how many there are. */
   private moving = new Uint8Array(0);
+  private movingCount = 0;
   private boneCount = 0;
 
   private constructor(
@@ -146,6 +147,7 @@ export class RigModel {
     }
     const model = new RigModel(root, label, targets, bindings, core, empty, head);
     model.moving = moving;
+    model.movingCount = moving.reduce((a, b) => a + b, 0);
     try {
       model.setUpSkin();
     } catch (e) {
@@ -232,9 +234,7 @@ export class RigModel {
   faceBox(out = new THREE.Box3()): THREE.Box3 {
     const p = this.core.evaluated();
     const n = p.length / 3;
-    let count = 0;
-    for (let i = 0; i < n; i++) count += this.moving[i] ?? 0;
-    const all = count < Math.min(32, n);
+    const all = this.movingCount < Math.min(32, n);
     out.makeEmpty();
     const v = new THREE.Vector3();
     for (let i = 0; i < n; i++) if (all || this.moving[i]) out.expandByPoint(v.set(p[i * 3], p[i * 3 + 1], p[i * 3 + 2]));

@@ -8,6 +8,7 @@ import { REGIONS } from '../rig/arkit';
 import type { Coverage, StandIn } from '../rig/coverage';
 
 import type { TargetSet } from '../rig/target-sets';
+import { el } from './el';
 
 export interface RigPanelActions {
   acceptStandIn(s: StandIn): void;
@@ -32,11 +33,6 @@ export interface RigSummary {
   notDriven: string[];
 }
 
-const el = <K extends keyof HTMLElementTagNameMap>(tag: K, props: Record<string, unknown> = {}, ...kids: (Node | string)[]): HTMLElementTagNameMap[K] => {
-  const e = Object.assign(document.createElement(tag), props) as HTMLElementTagNameMap[K];
-  e.append(...kids);
-  return e;
-};
 
 const list = (names: string[], max = 12) => names.length <= max ? names.join(', ') : `${names.slice(0, max).join(', ')} and ${names.length - max} more`;
 

@@ -4,6 +4,7 @@
  * It only calls the callbacks it is given; main.ts wires them to the recorder, player and IO.
  */
 import { duration, type Take } from '../record/take';
+import { el } from './el';
 
 export interface TakesActions {
   toggleRecord(): void;
@@ -21,14 +22,6 @@ export interface TakesActions {
   reduceKeys(tolerance: number): void;
 }
 
-const el = <K extends keyof HTMLElementTagNameMap>(tag: K, props: Partial<HTMLElementTagNameMap[K]> & { dataset?: Record<string, string> } = {}, ...kids: (Node | string)[]) => {
-  const e = document.createElement(tag);
-  const { dataset, ...rest } = props;
-  Object.assign(e, rest);
-  if (dataset) Object.assign(e.dataset, dataset);
-  e.append(...kids);
-  return e;
-};
 const fmt = (t: number) => `${Math.floor(t / 60)}:${(t % 60).toFixed(2).padStart(5, '0')}`;
 
 export class TakesPanel {
