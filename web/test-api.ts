@@ -142,9 +142,9 @@ export function exposeTestApi(s: Studio) {
     renderNow: () => s.view.renderNow(),
     takes: () => s.library.takes.map((t) => ({ id: t.id, name: t.name, frames: t.times.length, duration: t.times[t.times.length - 1] ?? 0, names: [...t.names], keys: t.keys?.times.length ?? 0, source: t.source })),
     selectedTake: () => s.library.selectedId,
-    /** Adds a take made of rows of weights (and head rotations), as a recording would; returns its id. */
-    addTake: (t: { name: string; names: string[]; times: number[]; rows: number[][]; rotation?: number[][] }) => {
-      const take = createTake(t.name, t.names, t.times, t.rows, t.rotation ? { rotation: t.rotation } : undefined);
+    /** Adds a take made of rows of weights (and head rotations and translations), as a recording would; returns its id. */
+    addTake: (t: { name: string; names: string[]; times: number[]; rows: number[][]; rotation?: number[][]; translation?: number[][] }) => {
+      const take = createTake(t.name, t.names, t.times, t.rows, t.rotation || t.translation ? { rotation: t.rotation, translation: t.translation } : undefined);
       s.library.add(take);
       return take.id;
     },

@@ -76,6 +76,26 @@ test('avatar: an exported take with head motion plays in three.js AnimationMixer
   assert.ok(Math.abs(Math.abs(h0.reduce((a, v, k) => a + v * h1[k], 0)) - 1) < 1e-5, `head rotation round-trips: ${h0} vs ${h1}`);
 });
 
+test('avatar: with a neck share and head translation on, an exported take still plays back in three.js as in the studio', async () => {
+  await open(RPM);
+  await s.page.locator('#neck-share').fill('0.3');
+  await s.page.check('#head-translate');
+  const times = Array.from({ length: 20 }, (_, i) => i / 20);
+  // the head turns and moves (translation in rig units, as a recording would carry it)
+  const id = await api((t) => window.blendface.addTake({
+    name: 'lean', names: ['jawOpen'], times: t, rows: t.map((x) => [x]),
+    rotation: t.map((x) => { const a = 0.3 * Math.sin(x * 5); return [0, Math.sin(a), 0, Math.cos(a)]; }),
+    translation: t.map((x) => [0.02 * x, 0.01 * Math.sin(x * 3), 0]),
+  }), times);
+  const bytes = await download('#export-glb');
+  const r = await api(([b, i]) => window.blendface.playbackCheck(b, i, [0, 6, 13, 19]), [[...bytes], id]);
+  assert.ok(!r.error, r.error);
+  assert.ok(r.channels.includes('Neck.quaternion') && r.channels.includes('Head.quaternion') && r.channels.includes('Head.position'), r.channels.join());
+  assert.ok(r.worst <= 1e-4, `three.js playback differs by ${r.worst} of the face size`);
+  await s.page.locator('#neck-share').fill('0');
+  await s.page.uncheck('#head-translate');
+});
+
 test('separate face and eye nodes: the head turns as one, about the face, eyes stay in their sockets', async () => {
   await open(await separateNodesHead());
   const info = await api(() => window.blendface.headInfo());
