@@ -3,21 +3,11 @@
 import { chromium } from 'playwright-core';
 import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join, dirname } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { join } from 'node:path';
 
-export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..');
-/** Shared third-party test data (read-only): ../shared/data from the project root. */
-export const DATA = process.env.BLENDFACE_DATA ?? join(ROOT, '..', 'shared', 'data');
+export { ROOT, DATA } from '../tests/support/fixtures.mjs';
+export { correlation } from '../tests/support/stats.mjs';
 export const URL_ = process.env.BLENDFACE_URL ?? 'http://127.0.0.1:5173/';
-
-/** Pearson correlation of two equally long number arrays. */
-export function correlation(x, y) {
-  const mean = (v) => v.reduce((a, b) => a + b, 0) / v.length, mx = mean(x), my = mean(y);
-  let sxy = 0, sxx = 0, syy = 0;
-  x.forEach((v, i) => { sxy += (v - mx) * (y[i] - my); sxx += (v - mx) ** 2; syy += (y[i] - my) ** 2; });
-  return sxy / Math.sqrt(sxx * syy);
-}
 
 export async function openStudio({ args = [], viewport = { width: 1280, height: 800 }, query = '', page: which = 'studio' } = {}) {
   const context = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'blendface-e2e-')), {

@@ -2,7 +2,8 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseLiveLinkCsv } from '../../web/io/llf-csv';
-import { maxKeyError, reduceKeys } from '../../web/record/reduce-keys';
+import { reduceKeys } from '../../web/record/reduce-keys';
+import { maxKeyError } from '../../web/record/bake-keys';
 import { resample } from '@gltf-transform/functions';
 import { Document } from '@gltf-transform/core';
 

@@ -9,16 +9,12 @@ import { readFileSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { Document, NodeIO } from '@gltf-transform/core';
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
-import { DATA, ROOT } from '../../e2e/harness.mjs';
+import { DATA, ROOT } from '../support/fixtures.mjs';
+import { seededRandom } from '../support/random.mjs';
 
 const io = new NodeIO().registerExtensions(ALL_EXTENSIONS);
 const file = (name, buffer) => ({ name, mimeType: 'application/octet-stream', buffer: Buffer.from(buffer) });
 
-/** A small deterministic random source. */
-function rng(seed) {
-  let s = seed >>> 0 || 1;
-  return () => ((s = (s * 1664525 + 1013904223) >>> 0) / 2 ** 32);
-}
 
 /** Splits a GLB into its JSON and BIN chunks. */
 function unpackGlb(bytes) {
@@ -76,7 +72,7 @@ async function rigCases() {
   for (const [b, bytes] of [...bases, ['avatar', new Uint8Array(rpm)]]) {
     const jsonLen = new DataView(bytes.buffer, bytes.byteOffset).getUint32(12, true);
     for (let seed = 1; seed <= (b === 'avatar' ? 4 : 12); seed++) {
-      const r = rng(seed * 7919 + b.length);
+      const r = seededRandom(seed * 7919 + b.length);
       const json = Uint8Array.from(bytes);
       for (let k = 0; k < 1 + (seed % 4); k++) json[20 + Math.floor(r() * jsonLen)] ^= 1 << Math.floor(r() * 8);
       add(`${b} JSON byte flips #${seed}`, file(`${b}-jflip.glb`, json));
@@ -280,7 +276,7 @@ function csvCases() {
   add('100,000 rows', `${head}\n${body(100_000, (f) => [(f % 60) / 60, 0.5, 0.25].map(String))}`);
   add('1,000,000 rows', `Timecode,JawOpen\n${Array.from({ length: 1_000_000 }, (_, f) => `${String(Math.floor(f / 216000)).padStart(2, '0')}:${String(Math.floor(f / 3600) % 60).padStart(2, '0')}:${String(Math.floor(f / 60) % 60).padStart(2, '0')}:${String(f % 60).padStart(2, '0')}.000,${(f % 100) / 100}`).join('\n')}`);
   add('the real take truncated mid-row', real.slice(0, Math.floor(real.length * 0.37)));
-  add('the real take with flipped bytes', (() => { const b = Buffer.from(real); const r = rng(5); for (let k = 0; k < 200; k++) b[Math.floor(r() * b.length)] ^= 0x55; return b; })());
+  add('the real take with flipped bytes', (() => { const b = Buffer.from(real); const r = seededRandom(5); for (let k = 0; k < 200; k++) b[Math.floor(r() * b.length)] ^= 0x55; return b; })());
   add('a .txt that is a CSV', lines.slice(0, 30).join('\n'), 'take.txt');
   return cases;
 }

@@ -268,7 +268,7 @@ fn bone(a: f32, t: [f32; 3]) -> [f32; 12] {
 
 #[test]
 fn skinning_follows_the_morph_and_blends_bones_like_three_js() {
-    use blendface_core::eval::evaluate_skinned;
+    use blendface_core::eval::{evaluate_point, evaluate_skinned};
     use blendface_core::skin::{transform, Skin};
     let mut r = Rng::new(11);
     let nv = 40;
@@ -300,6 +300,20 @@ fn skinning_follows_the_morph_and_blends_bones_like_three_js() {
         let w = weights[v * 4];
         for a in 0..3 {
             assert!((out[v * 3 + a] - (w * q0[a] + (1.0 - w) * q1[a])).abs() < 1e-5);
+        }
+    }
+    // one surface point as drawn (the drag step's pins) is the barycentric blend of the full
+    // evaluation, with the skin and a head pose on top
+    let pose = Rigid { r: random_rotation(&mut r), t: [0.3, -0.2, 0.5] };
+    evaluate_skinned(&rig, &[0.7], Some(&skin), &pose, &mut out);
+    for k in 0..20 {
+        let vs = [(k * 7) % nv as u32, (k * 3 + 1) % nv as u32, (k * 11 + 5) % nv as u32];
+        let (a, b) = (r.f() as f32, r.f() as f32);
+        let bary = [a * 0.5, b * 0.5, 1.0 - a * 0.5 - b * 0.5];
+        let got = evaluate_point(&rig, &[0.7], Some(&skin), &pose, vs, bary);
+        for c in 0..3 {
+            let want: f32 = (0..3).map(|j| bary[j] * out[vs[j] as usize * 3 + c]).sum();
+            assert!((got[c] - want).abs() < 1e-5, "point {k} axis {c}: {} vs {want}", got[c]);
         }
     }
     // bad input is refused, not drawn

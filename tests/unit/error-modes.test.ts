@@ -1,9 +1,10 @@
 import { describe, expect, it } from 'vitest';
-import { ERROR_MODES, ERROR_MODE_PREFIX, decodeErrorModes, encodeErrorModes, errorModes, withErrorModes } from '../../web/track/error-modes';
+import { ERROR_MODES, ERROR_MODE_PREFIX, decodeErrorModes, withErrorModes } from '../../web/track/error-modes';
+import { encodeErrorModes, errorModes } from '../../bench/web/learn/error-modes';
 import * as L from '../../web/rig/default-face/landmarks';
+import { seededRandom } from '../support/random.mjs';
 
-let seed = 11;
-const rnd = () => ((seed = (seed * 16807) % 2147483647) / 2147483647);
+const rnd = seededRandom(11);
 const gauss = () => Math.sqrt(-2 * Math.log(rnd() + 1e-12)) * Math.cos(2 * Math.PI * rnd());
 const N = 60, ROWS = N * 3;
 const unit = (v: Float64Array, w: ArrayLike<number>) => { let n = 0; v.forEach((x, r) => (n += w[r] * x * x)); return v.map((x) => x / Math.sqrt(n)); };

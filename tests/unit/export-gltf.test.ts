@@ -8,7 +8,8 @@ import { MeshoptDecoder, MeshoptEncoder } from 'meshoptimizer';
 import validator from 'gltf-validator';
 import { exportTakes } from '../../web/io/export-gltf';
 import { parseLiveLinkCsv } from '../../web/io/llf-csv';
-import { reduceKeys, evalKeys } from '../../web/record/reduce-keys';
+import { reduceKeys } from '../../web/record/reduce-keys';
+import { evalKeys } from '../../web/record/key-curves';
 import { createTake, type Take } from '../../web/record/take';
 import type { RigSource } from '../../web/io/load-gltf';
 

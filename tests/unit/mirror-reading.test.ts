@@ -4,10 +4,10 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { faceBasisFromGltf } from '../../web/track/face-basis';
 import { AlternateMirror, fitAffine, flipX, IRIS_TWINS, landmarkTwins, unflip } from '../../web/track/mirror-reading';
+import { seededRandom } from '../support/random.mjs';
 
 let neutral: Float32Array;
-let seed = 3;
-const rnd = () => ((seed = (seed * 16807) % 2147483647) / 2147483647);
+const rnd = seededRandom(3);
 beforeAll(async () => {
   const bytes = readFileSync(join(__dirname, '../../public/generated/canonical-face.glb'));
   const gltf = await new GLTFLoader().parseAsync(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength), '');

@@ -1,10 +1,11 @@
 import { describe, expect, it } from 'vitest';
-import { NETWORK_RESPONSE, RESPONSE_COLUMNS, responseColumns, responseGains, withNetworkResponse, withResponseColumns } from '../../web/track/network-response';
+import { NETWORK_RESPONSE, RESPONSE_COLUMNS, withNetworkResponse, withResponseColumns } from '../../web/track/network-response';
+import { responseColumns, responseGains } from '../../bench/web/learn/network-response';
+import { seededRandom } from '../support/random.mjs';
 
 // a small random rig: 3 targets over 470 landmarks (468 mesh + 2 pupils)
 const N = 470, ROWS = N * 3, T = 3;
-let seed = 5;
-const rnd = () => ((seed = (seed * 16807) % 2147483647) / 2147483647);
+const rnd = seededRandom(5);
 const basis = Float32Array.from({ length: T * ROWS }, (_, i) => (i % ROWS < 300 * 3 ? rnd() - 0.5 : 0));
 const truth = Array.from({ length: 400 }, () => Array.from({ length: T }, () => (rnd() < 0.5 ? 0 : rnd())));
 

@@ -1,11 +1,12 @@
 import { describe, expect, it } from 'vitest';
 import { OneEuro } from '../../web/track/one-euro';
+import { seededRandom } from '../support/random.mjs';
 
 describe('One-Euro filter', () => {
   it('removes jitter at rest and follows a fast move with little lag', () => {
     const f = new OneEuro(1, { minCutoff: 1, beta: 2 });
-    let seed = 1;
-    const noise = () => ((seed = (seed * 16807) % 2147483647) / 2147483647 - 0.5) * 0.02;
+    const uniform = seededRandom(1);
+    const noise = () => (uniform() - 0.5) * 0.02;
     let rawVar = 0, outVar = 0;
     for (let i = 0; i < 120; i++) {
       const raw = 0.5 + noise();

@@ -2,7 +2,10 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { parseLiveLinkCsv } from '../../web/io/llf-csv';
-import { bakeKeys, deleteKey, evalKeys, insertKey, maxKeyError, moveKey, reduceKeys } from '../../web/record/reduce-keys';
+import { reduceKeys } from '../../web/record/reduce-keys';
+import { evalKeys } from '../../web/record/key-curves';
+import { deleteKey, insertKey, moveKey } from '../../web/record/edit-keys';
+import { bakeKeys, maxKeyError } from '../../web/record/bake-keys';
 import { createTake, duplicateTake } from '../../web/record/take';
 
 const DATA = process.env.BLENDFACE_DATA ?? join(__dirname, '../../../shared/data');

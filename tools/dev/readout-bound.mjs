@@ -5,9 +5,11 @@
 // tongueOut free to move (as the tracker must assume), it bounds what learning the network's
 // response on the judged face could give; with --only-quality the training frames move only the
 // judged targets, as the closed loop's do (a prior no tracker has).
-// Run against `vite preview` on :4173: node tools/dev/readout-bound.mjs [runs=6] [frames=900] [--only-quality]
+// Run against `vite preview --config bench/web/vite.config.ts` on :4173 (vite-node, for the
+// project's TypeScript solve): npx vite-node tools/dev/readout-bound.mjs [runs=6] [frames=900] [--only-quality]
 // (about 15 minutes with the defaults).
 import { openBenchPage, photoUrl } from './bench-page.mjs';
+import { solveDense } from '../../web/math/solve-dense.ts';
 
 const args = process.argv.slice(2).filter((a) => !a.startsWith('--'));
 const runs = Number(args[0] ?? 6), frames = Number(args[1] ?? 900), onlyQuality = process.argv.includes('--only-quality');
@@ -50,23 +52,11 @@ for (const f of train) {
   }
 }
 for (let a = 0; a < q; a++) { for (let b = 0; b < a; b++) A[a * q + b] = A[b * q + a]; if (a < p) A[a * q + a] += ALPHA; }
-// Cholesky, then each target's coefficients
-for (let j = 0; j < q; j++) {
-  let s = A[j * q + j];
-  for (let k = 0; k < j; k++) s -= A[j * q + k] ** 2;
-  A[j * q + j] = Math.sqrt(Math.max(s, 1e-12));
-  for (let i = j + 1; i < q; i++) {
-    let t = A[i * q + j];
-    for (let k = 0; k < j; k++) t -= A[i * q + k] * A[j * q + k];
-    A[i * q + j] = t / A[j * q + j];
-  }
-}
-const coef = Y.map((y) => {
-  const v = Float64Array.from(y);
-  for (let i = 0; i < q; i++) { for (let k = 0; k < i; k++) v[i] -= A[i * q + k] * v[k]; v[i] /= A[i * q + i]; }
-  for (let i = q - 1; i >= 0; i--) { for (let k = i + 1; k < q; k++) v[i] -= A[k * q + i] * v[k]; v[i] /= A[i * q + i]; }
-  return v;
-});
+// each target's coefficients: one solve with a right-hand side per target
+const T = targets.length, B = new Float64Array(q * T);
+Y.forEach((y, k) => { for (let a = 0; a < q; a++) B[a * T + k] = y[a]; });
+if (!solveDense(A, B, q, T)) throw new Error('the readout\'s normal equations are singular');
+const coef = targets.map((_, k) => Float64Array.from({ length: q }, (_, a) => B[a * T + k]));
 
 const mae = (frames, pick) => targets.map((t, k) => frames.reduce((s, f) => s + Math.abs(pick(f, k) - f.truth[t]), 0) / frames.length);
 const avg = (v) => v.reduce((s, x) => s + x, 0) / v.length;

@@ -1,14 +1,14 @@
 // Learns web/track/network-response.json: how much of each landmark's motion the landmark network
 // reports (see web/track/network-response.ts), and web/track/error-modes.json: the network's
 // usual errors (see web/track/error-modes.ts), for both landmark models, on the closed-loop
-// harness textured with four frames of the webcam clip (not the astronaut photo the harness is
+// harness (bench/web/learn/) textured with four frames of the webcam clip (not the astronaut photo the harness is
 // judged on). Run: node tools/models/learn-network-response.mjs (builds, then about 4 minutes).
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { DATA } from '../../e2e/harness.mjs';
+import { DATA } from '../../tests/support/fixtures.mjs';
 import { buildDist, startPreview } from '../../e2e/server.mjs';
 import { openBenchPage } from '../dev/bench-page.mjs';
 

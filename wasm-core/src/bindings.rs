@@ -64,6 +64,8 @@ pub struct RigCore {
     /// Bumped whenever the bone matrices change (the drag caches skinned pin bases by it).
     skin_gen: u64,
     free: Vec<bool>,
+    /// Surface points as drawn (x y z each): the pins' after `drag_pins`, or those of `points`.
+    points: Vec<f32>,
 }
 
 #[wasm_bindgen]
@@ -73,7 +75,7 @@ impl RigCore {
     pub fn new(neutral: &[f32]) -> Result<RigCore, JsError> {
         let rig = Rig::new(neutral.to_vec()).map_err(|e| JsError::new(&e.to_string()))?;
         let nv = neutral.len();
-        Ok(RigCore { rig, weights: Vec::new(), coeffs: Vec::new(), out: vec![0.0; nv], pose: Rigid::IDENTITY, drag: None, pins: Vec::new(), anchor: Vec::new(), info: [0.0; 3], skin: None, skin_gen: 0, free: Vec::new() })
+        Ok(RigCore { rig, weights: Vec::new(), coeffs: Vec::new(), out: vec![0.0; nv], pose: Rigid::IDENTITY, drag: None, pins: Vec::new(), anchor: Vec::new(), info: [0.0; 3], skin: None, skin_gen: 0, free: Vec::new(), points: Vec::new() })
     }
 
     /// Adds a target: `knots[j]` is shape j's weight; shape j has `counts[j]` vertices, whose
@@ -241,6 +243,50 @@ impl RigCore {
         let info = d.solve_skinned(&self.rig, skin, &self.pins, &self.anchor, &mut self.weights, &opt);
         self.info = [info.objective, info.iterations as f64, info.status as f64];
         info.status
+    }
+
+    /// One drag step in one call: sets the pins (as `set_pins`), solves (as `drag`), updates the
+    /// shape coefficients, and writes each pin's position as drawn at the new weights into the
+    /// points buffer (`points_ptr`, 3 per pin). Returns the solver status bits.
+    pub fn drag_pins(&mut self, vertices: &[u32], data: &[f32], anchor: f64, l2: f64) -> Result<u32, JsError> {
+        self.set_pins(vertices, data)?;
+        let status = self.drag(anchor, l2);
+        self.update_coefficients();
+        self.points.clear();
+        for k in 0..self.pins.len() {
+            let p = &self.pins[k];
+            let q = eval::evaluate_point(&self.rig, &self.coeffs, self.skin.as_ref(), &self.pose, p.vertices, p.bary);
+            self.points.extend_from_slice(&q);
+        }
+        Ok(status)
+    }
+
+    /// Surface points as drawn at the current coefficients (call `update_coefficients` after
+    /// writing weights): per point 3 vertex indices in `vertices` and 3 barycentric weights in
+    /// `bary`; the positions go to the points buffer (`points_ptr`, 3 per point).
+    pub fn points(&mut self, vertices: &[u32], bary: &[f32]) -> Result<(), JsError> {
+        if vertices.len() % 3 != 0 || bary.len() != vertices.len() {
+            return Err(JsError::new("points: 3 vertex indices and 3 barycentric weights per point"));
+        }
+        let nv = self.rig.vertex_count() as u32;
+        if vertices.iter().any(|&v| v >= nv) {
+            return Err(JsError::new("points: vertex index out of range"));
+        }
+        self.points.clear();
+        for (v, b) in vertices.chunks_exact(3).zip(bary.chunks_exact(3)) {
+            let q = eval::evaluate_point(&self.rig, &self.coeffs, self.skin.as_ref(), &self.pose, [v[0], v[1], v[2]], [b[0], b[1], b[2]]);
+            self.points.extend_from_slice(&q);
+        }
+        Ok(())
+    }
+
+    /// Pointer to the points buffer (valid until the next `drag_pins` or `points`).
+    pub fn points_ptr(&self) -> *const f32 {
+        self.points.as_ptr()
+    }
+    /// Length of the points buffer (3 per point).
+    pub fn points_len(&self) -> usize {
+        self.points.len()
     }
 }
 

@@ -122,6 +122,30 @@ pub fn evaluate_vertex(rig: &Rig, coeffs: &[f32], vertex: usize, out: &mut [f32;
     }
 }
 
+/// Evaluates one surface point as drawn: the barycentric blend of three vertices, each morphed
+/// (coefficients `coeffs`), skinned (if `skin`) and posed, without a full-mesh pass.
+///
+/// ```
+/// use blendface_core::{eval::{evaluate_point, Rigid}, rig::Rig};
+/// let mut rig = Rig::new(vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]).unwrap();
+/// rig.add_dense_target("up", &[0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]).unwrap();
+/// let p = evaluate_point(&rig, &[0.5], None, &Rigid::IDENTITY, [0, 1, 2], [0.5, 0.5, 0.0]);
+/// assert_eq!(p, [0.5, 0.0, 0.5]);
+/// ```
+pub fn evaluate_point(rig: &Rig, coeffs: &[f32], skin: Option<&Skin>, pose: &Rigid, vertices: [u32; 3], bary: [f32; 3]) -> [f32; 3] {
+    let mut out = [0.0f32; 3];
+    let mut v = [0.0f32; 3];
+    for c in 0..3 {
+        let i = vertices[c] as usize;
+        evaluate_vertex(rig, coeffs, i, &mut v);
+        let q = skin.map_or(v, |s| s.apply(i, v));
+        for a in 0..3 {
+            out[a] += bary[c] * q[a];
+        }
+    }
+    pose.apply(out)
+}
+
 /// The delta of one shape at one vertex (zero where a sparse shape does not touch it).
 pub fn shape_vertex_delta(delta: &Delta, vertex: usize) -> [f32; 3] {
     match delta {

@@ -1,5 +1,5 @@
 import { RigCore } from './pkg/blendface_core.js';
-import { HeapView, guard } from './memory';
+import { HeapView, coreMemory, guard } from './memory';
 
 /** One shape of a target: the delta reached at `knot`, dense (xyz per vertex) or sparse. */
 export interface CoreShape {
@@ -47,6 +47,7 @@ export class CoreRig {
     this.c = new HeapView(Float32Array, () => raw.coeffs_ptr(), () => raw.shape_count());
     this.out = new HeapView(Float32Array, () => raw.out_ptr(), () => raw.vertex_count() * 3);
     this.info = new HeapView(Float64Array, () => raw.info_ptr(), () => 3);
+    this.coeffsFor = new Float32Array(raw.target_count()).fill(NaN);
   }
 
   /** Builds a rig; throws with the core's message on bad input (non-finite data, bad knots...). */
@@ -127,14 +128,34 @@ export class CoreRig {
   /** Head pose R (row-major 3×3) and t for evaluation. */
   setPose(r: ArrayLike<number>, t: ArrayLike<number>) { guard(() => this.raw.set_pose(Float32Array.from(r as number[]), Float32Array.from(t as number[]))); this.stale = true; }
   /** Call after writing `weights`: updates the coefficients (and marks the positions stale). */
-  updateCoefficients() { this.raw.update_coefficients(); this.stale = true; }
-  evaluate() { guard(() => this.raw.evaluate()); this.stale = false; }
+  updateCoefficients() { this.raw.update_coefficients(); this.coeffsFor.set(this.w.get()); this.stale = true; }
+  evaluate() { guard(() => this.raw.evaluate()); this.coeffsFor.set(this.w.get()); this.stale = false; }
+  /** The weights the coefficients were last computed from. */
+  private coeffsFor: Float32Array;
+
+  /**
+   * Sets the weights and updates the coefficients, crossing into the core only if the weights
+   * differ from the ones the coefficients were computed from (after a drag they already match).
+   * Returns whether anything changed.
+   */
+  setWeights(weights: ArrayLike<number>): boolean {
+    const f = this.coeffsFor;
+    let same = true;
+    for (let i = 0; i < f.length; i++) if (f[i] !== Math.fround(weights[i])) { same = false; break; }
+    if (same) return false;
+    const w = this.w.get();
+    for (let i = 0; i < w.length; i++) w[i] = weights[i];
+    this.updateCoefficients();
+    return true;
+  }
 
   /** Remembers the current weights as the drag's anchor w0 (call on pointer down). */
   beginDrag() { this.raw.begin_drag(); }
   /**
-   * Solves Eq 4.1 for the pins: the weights (updated in place) that bring them to their targets
-   * with the smallest change from the anchor. Returns the solver status bits.
+   * One drag step, one call into the core: solves Eq 4.1 for the pins (the weights, updated in
+   * place, that bring them to their targets with the smallest change from the anchor), updates the
+   * coefficients, and leaves each pin's position as drawn at the new weights in `dragPoints`.
+   * Returns the solver status bits.
    */
   drag(pins: CorePin[], options: { anchor?: number; l2?: number } = {}): number {
     if (this.pinVerts.length !== pins.length * 3) {
@@ -151,13 +172,42 @@ export class CoreRig {
       if (p.plane) { d.set(p.plane.u, o + 7); d.set(p.plane.v, o + 10); }
     });
     this.stale = true;
-    return guard(() => {
-      this.raw.set_pins(this.pinVerts, this.pinData);
-      return this.raw.drag(options.anchor ?? 1e-5, options.l2 ?? 1e-7);
-    });
+    const status = guard(() => this.raw.drag_pins(this.pinVerts, this.pinData, options.anchor ?? 1e-5, options.l2 ?? 1e-7));
+    this.coeffsFor.set(this.w.get());
+    this.pointCount = pins.length;
+    return status;
   }
   private pinVerts = new Uint32Array(0);
   private pinData = new Float32Array(0);
+
+  /** The pins' positions as drawn after the last `drag` (x y z per pin, in its order); a heap view. */
+  get dragPoints(): Float32Array { return this.pointsView(); }
+
+  /**
+   * Surface points as drawn at the current coefficients and pose, without a full-mesh pass: 3
+   * vertex indices and 3 barycentric weights per point. One call into the core; a heap view
+   * (valid until the next `points` or `drag`).
+   *
+   * @example
+   * const p = rig.points(Uint32Array.of(a, b, c), Float32Array.of(0.2, 0.3, 0.5)); // [x, y, z]
+   */
+  points(vertices: Uint32Array, bary: Float32Array): Float32Array {
+    guard(() => this.raw.points(vertices, bary));
+    this.pointCount = vertices.length / 3;
+    return this.pointsView();
+  }
+  private pointCount = 0;
+  private pts: { buffer: ArrayBuffer | null; n: number; view: Float32Array } = { buffer: null, n: -1, view: new Float32Array(0) };
+  /** The points buffer's view: its address only changes when it grows, i.e. when the count changes. */
+  private pointsView(): Float32Array {
+    const buffer = coreMemory().buffer as ArrayBuffer, n = this.pointCount, p = this.pts;
+    if (p.buffer !== buffer || p.n !== n) {
+      p.buffer = buffer;
+      p.n = n;
+      p.view = new Float32Array(buffer, this.raw.points_ptr(), n * 3);
+    }
+    return p.view;
+  }
   /** [objective, iterations, status] of the last drag solve. */
   get lastSolve(): Float64Array { return this.info.get(); }
 

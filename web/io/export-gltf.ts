@@ -14,7 +14,7 @@ import { Document, Format, WebIO, type Animation, type Mesh, type Node, type Pla
 import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
 import { MeshoptDecoder, MeshoptEncoder } from 'meshoptimizer';
 import { groupShapes, shapeCoefficients } from '../rig/inbetweens';
-import { evalKeys } from '../record/reduce-keys';
+import { evalKeys } from '../record/key-curves';
 import { mapColumns, type Take } from '../record/take';
 import type { RigSource } from './load-gltf';
 import { bytesToBase64 } from './base64';

@@ -2,8 +2,7 @@
  * "Reduce keys": turns a dense take into one shared key set (glTF keeps all of a mesh's weights in
  * one sampler, so a key exists for every target at once) with cubic Hermite tangents fitted per
  * target — glTF CUBICSPLINE. Keys are added where the fit misses most until every target of every
- * frame is within `tolerance`. Also: evaluating and editing key sets (insert, delete, move, tangent
- * modes) and baking them back into frames.
+ * frame is within `tolerance`. Evaluating: key-curves.ts; editing: edit-keys.ts; baking: bake-keys.ts.
  *
  * @example
  * const keys = reduceKeys(take, { tolerance: 0.01 });
@@ -11,6 +10,9 @@
  * bakeKeys(take, keys);                    // frames ← curves
  */
 import type { KeySet, Take, TangentMode } from './take';
+import { evalKeys, h00, h01, h10, h11 } from './key-curves';
+import { deleteKey } from './edit-keys';
+import { solveDense } from '../math/solve-dense';
 
 export interface ReduceOptions {
   /** Largest allowed |curve − frame| for any target at any frame (default 0.01). */
@@ -19,23 +21,6 @@ export interface ReduceOptions {
   smoothing?: number;
 }
 
-const h00 = (s: number) => (1 + 2 * s) * (1 - s) * (1 - s);
-const h10 = (s: number) => s * (1 - s) * (1 - s);
-const h01 = (s: number) => s * s * (3 - 2 * s);
-const h11 = (s: number) => s * s * (s - 1);
-
-/** Cubic Hermite value of target k at time t (glTF CUBICSPLINE semantics). */
-export function evalKeys(keys: KeySet, n: number, k: number, t: number): number {
-  const T = keys.times;
-  const K = T.length;
-  if (K === 0) return 0;
-  if (t <= T[0]) return keys.values[k];
-  if (t >= T[K - 1]) return keys.values[(K - 1) * n + k];
-  let lo = 0, hi = K - 1;
-  while (hi - lo > 1) { const m = (lo + hi) >> 1; if (T[m] <= t) lo = m; else hi = m; }
-  const h = T[hi] - T[lo], s = (t - T[lo]) / h;
-  return h00(s) * keys.values[lo * n + k] + h10(s) * h * keys.outTangents[lo * n + k] + h01(s) * keys.values[hi * n + k] + h11(s) * h * keys.inTangents[hi * n + k];
-}
 
 /**
  * Least-squares fit of every key's value and tangent (per target) to all frames, for keys at the
@@ -161,26 +146,6 @@ export function reduceKeys(take: Take, options: ReduceOptions = {}): KeySet {
   return keys;
 }
 
-/** Small dense solve of the normal equations (m ≤ 4 unknowns, many right-hand sides); false if singular. */
-function solveSmall(A: Float64Array, B: Float64Array, m: number, n: number): boolean {
-  for (let c = 0; c < m; c++) {
-    let p = c;
-    for (let r = c + 1; r < m; r++) if (Math.abs(A[r * m + c]) > Math.abs(A[p * m + c])) p = r;
-    if (Math.abs(A[p * m + c]) < 1e-300) return false;
-    for (let k = 0; k < m; k++) [A[c * m + k], A[p * m + k]] = [A[p * m + k], A[c * m + k]];
-    for (let k = 0; k < n; k++) [B[c * n + k], B[p * n + k]] = [B[p * n + k], B[c * n + k]];
-    for (let r = 0; r < m; r++) {
-      if (r === c) continue;
-      const f = A[r * m + c] / A[c * m + c];
-      if (f === 0) continue;
-      for (let k = 0; k < m; k++) A[r * m + k] -= f * A[c * m + k];
-      for (let k = 0; k < n; k++) B[r * n + k] -= f * B[c * n + k];
-    }
-  }
-  for (let c = 0; c < m; c++) for (let k = 0; k < n; k++) B[c * n + k] /= A[c * m + c];
-  return true;
-}
-
 /**
  * Removes key i if, with its neighbours' values and tangents refitted (the keys two away held
  * fixed), every frame between those stays within tolerance. Returns whether it was removed.
@@ -225,7 +190,7 @@ function tryRemoveKey(times: Float64Array, w: Float32Array, n: number, keys: Key
       }
     }
     for (let d = 0; d < m; d++) A[d * m + d] += 1e-12;
-    if (!solveSmall(A, B, m, n)) return false;
+    if (!solveDense(A, B, m, n)) return false;
   }
   const val = (j: number, k: number) => (col(j) >= 0 ? B[col(j) * 2 * n + k] : keys.values[j * n + k]);
   const tin = (j: number, k: number) => (col(j) >= 0 ? B[(col(j) * 2 + 1) * n + k] : keys.inTangents[j * n + k]);
@@ -244,77 +209,4 @@ function tryRemoveKey(times: Float64Array, w: Float32Array, n: number, keys: Key
   }
   deleteKey(keys, n, i);
   return true;
-}
-
-/** Largest |curve − frame| over every target and frame. */
-export function maxKeyError(take: Take, keys: KeySet): number {
-  const n = take.names.length;
-  let worst = 0;
-  for (let f = 0; f < take.times.length; f++) for (let k = 0; k < n; k++) worst = Math.max(worst, Math.abs(evalKeys(keys, n, k, take.times[f]) - take.weights[f * n + k]));
-  return worst;
-}
-
-/** Rewrites the take's frames from its key curves. */
-export function bakeKeys(take: Take, keys = take.keys) {
-  if (!keys) return;
-  const n = take.names.length;
-  for (let f = 0; f < take.times.length; f++) for (let k = 0; k < n; k++) take.weights[f * n + k] = evalKeys(keys, n, k, take.times[f]);
-}
-
-/** Recomputes key i's tangents (every target) from its mode: auto (Catmull-Rom), flat, linear; free keeps them. */
-export function applyTangentMode(keys: KeySet, n: number, i: number) {
-  const K = keys.times.length, mode = keys.modes[i];
-  if (mode === 'free') return;
-  const T = keys.times, V = keys.values;
-  for (let k = 0; k < n; k++) {
-    let tin = 0, tout = 0;
-    const slope = (a: number, b: number) => (V[b * n + k] - V[a * n + k]) / (T[b] - T[a] || 1);
-    if (mode === 'auto') {
-      const a = Math.max(0, i - 1), b = Math.min(K - 1, i + 1);
-      tin = tout = a === b ? 0 : slope(a, b);
-    } else if (mode === 'linear') {
-      tin = i > 0 ? slope(i - 1, i) : 0;
-      tout = i + 1 < K ? slope(i, i + 1) : 0;
-    }
-    keys.inTangents[i * n + k] = tin;
-    keys.outTangents[i * n + k] = tout;
-  }
-}
-
-/** Inserts a key at time t with the curve's current values and auto tangents; returns its index. */
-export function insertKey(keys: KeySet, n: number, t: number): number {
-  const T = keys.times;
-  let i = 0;
-  while (i < T.length && T[i] < t) i++;
-  if (i < T.length && Math.abs(T[i] - t) < 1e-9) return i;
-  const vals = Array.from({ length: n }, (_, k) => evalKeys(keys, n, k, t));
-  const splice = (a: Float32Array, v: number[]) => { const o = new Float32Array(a.length + n); o.set(a.subarray(0, i * n)); o.set(v, i * n); o.set(a.subarray(i * n), (i + 1) * n); return o; };
-  keys.times = Float64Array.from([...T.subarray(0, i), t, ...T.subarray(i)]);
-  keys.values = splice(keys.values, vals);
-  keys.inTangents = splice(keys.inTangents, new Array(n).fill(0));
-  keys.outTangents = splice(keys.outTangents, new Array(n).fill(0));
-  keys.modes.splice(i, 0, 'auto');
-  applyTangentMode(keys, n, i);
-  return i;
-}
-
-/** Deletes key i (the first and last keys stay: they bound the take). */
-export function deleteKey(keys: KeySet, n: number, i: number): boolean {
-  const K = keys.times.length;
-  if (i <= 0 || i >= K - 1) return false;
-  const cut = (a: Float32Array) => { const o = new Float32Array(a.length - n); o.set(a.subarray(0, i * n)); o.set(a.subarray((i + 1) * n), i * n); return o; };
-  keys.times = Float64Array.from([...keys.times.subarray(0, i), ...keys.times.subarray(i + 1)]);
-  keys.values = cut(keys.values);
-  keys.inTangents = cut(keys.inTangents);
-  keys.outTangents = cut(keys.outTangents);
-  keys.modes.splice(i, 1);
-  return true;
-}
-
-/** Moves key i to time t (kept between its neighbours) and sets target k's value there to v. */
-export function moveKey(keys: KeySet, n: number, i: number, t: number, k: number, v: number) {
-  const T = keys.times, K = T.length;
-  if (i > 0 && i < K - 1) T[i] = Math.min(T[i + 1] - 1e-4, Math.max(T[i - 1] + 1e-4, t));
-  keys.values[i * n + k] = v;
-  for (const j of [i - 1, i, i + 1]) if (j >= 0 && j < K) applyTangentMode(keys, n, j);
 }

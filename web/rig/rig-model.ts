@@ -257,9 +257,8 @@ export class RigModel {
 
   /** Sets the weights (one per target) and pushes the core's coefficients into every mesh. */
   apply(weights: ArrayLike<number>) {
-    const w = this.core.weights;
-    for (let i = 0; i < w.length; i++) w[i] = weights[i];
-    this.core.updateCoefficients();
+    // no call into the core when the coefficients already follow these weights (after a drag)
+    this.core.setWeights(weights);
     const c = this.core.coefficients;
     for (const b of this.bindings) {
       const inf = b.mesh.morphTargetInfluences!;

@@ -5,7 +5,9 @@
  * time and value, double-click to insert one, Delete to remove the selected one, and a tangent
  * mode (auto, flat, linear, free) per key. Frames are re-baked from the curves after each edit.
  */
-import { applyTangentMode, bakeKeys, deleteKey, evalKeys, insertKey, moveKey } from '../record/reduce-keys';
+import { evalKeys } from '../record/key-curves';
+import { applyTangentMode, deleteKey, insertKey, moveKey } from '../record/edit-keys';
+import { bakeKeys } from '../record/bake-keys';
 import { duration, type Take, type TangentMode } from '../record/take';
 
 export interface TimelineEvents {

@@ -53,27 +53,31 @@ export class PinTool {
   /** Rig-root space ↔ world. */
   private get root() { return this.model()?.root ?? null; }
 
-  /** Position of a pinned surface point at the current weights (rig root space). */
+  /** Position of a pinned surface point at the current weights, as drawn (rig root space). */
   pinPosition(pin: Pin, out = new THREE.Vector3()): THREE.Vector3 {
-    const p = this.model()!.core.evaluated();
-    out.set(0, 0, 0);
-    for (let c = 0; c < 3; c++) {
-      const i = pin.vertices[c] * 3;
-      out.x += pin.bary[c] * p[i];
-      out.y += pin.bary[c] * p[i + 1];
-      out.z += pin.bary[c] * p[i + 2];
-    }
-    return out;
+    const p = this.model()!.core.points(Uint32Array.from(pin.vertices), Float32Array.from(pin.bary));
+    return out.set(p[0], p[1], p[2]);
   }
+
+  /** Every pin's position as drawn, in one call into the core (x y z per pin, in `pins` order). */
+  private pinPositions(): Float32Array {
+    const n = this.pins.length;
+    if (this.pinVerts.length !== n * 3) { this.pinVerts = new Uint32Array(n * 3); this.pinBary = new Float32Array(n * 3); }
+    this.pins.forEach((p, k) => { this.pinVerts.set(p.vertices, k * 3); this.pinBary.set(p.bary, k * 3); });
+    return this.model()!.core.points(this.pinVerts, this.pinBary);
+  }
+  private pinVerts = new Uint32Array(0);
+  private pinBary = new Float32Array(0);
 
   private follow() {
     const m = this.model();
     if (!m || !this.pins.length) return;
     const root = m.root;
-    for (const pin of this.pins) {
-      pin.sphere.position.copy(root.localToWorld(this.pinPosition(pin, tmp)));
+    const p = this.pinPositions();
+    this.pins.forEach((pin, k) => {
+      pin.sphere.position.copy(root.localToWorld(tmp.set(p[k * 3], p[k * 3 + 1], p[k * 3 + 2])));
       pin.sphere.scale.setScalar(this.view.rigRadius * 0.025);
-    }
+    });
   }
 
   private hitPin(ndc: THREE.Vector2): Pin | null {
@@ -168,7 +172,8 @@ export class PinTool {
   /** Begins dragging `pin` from the pointer at `ndc`. */
   startDrag(pin: Pin, ndc: THREE.Vector2) {
     const m = this.model()!;
-    for (const p of this.pins) this.pinPosition(p, p.hold);
+    const held = this.pinPositions();
+    this.pins.forEach((p, k) => p.hold.set(held[k * 3], held[k * 3 + 1], held[k * 3 + 2]));
     const world = m.root.localToWorld(pin.hold.clone());
     const normal = this.view.camera.getWorldDirection(new THREE.Vector3());
     const plane = new THREE.Plane().setFromNormalAndCoplanarPoint(normal, world);
@@ -214,8 +219,8 @@ export class PinTool {
       else list.push({ vertices: p.vertices, bary: p.bary, target: [p.hold.x, p.hold.y, p.hold.z] });
     }
     const status = m.core.drag(list);
-    const got = this.pinPosition(pin);
-    const miss = got.sub(target);
+    const at = m.core.dragPoints, k = this.pins.indexOf(pin) * 3;
+    const miss = new THREE.Vector3(at[k], at[k + 1], at[k + 2]).sub(target);
     const inPlane = Math.hypot(miss.dot(u), miss.dot(v));
     this.pose.setAll(m.core.weights, 'drag');
     this.onSolve(status, inPlane);

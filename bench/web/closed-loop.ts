@@ -9,11 +9,13 @@
  * r.mae.jawOpen; r.maeMean; r.headDeg;
  */
 import * as THREE from 'three';
-import { loadGltfUrl } from '../io/load-gltf';
-import { GUIDED_EXPRESSIONS } from '../track/tracker';
+import { loadGltfUrl } from '../../web/io/load-gltf';
+import { GUIDED_EXPRESSIONS } from '../../web/track/tracker';
 import { benchTracker } from './bench-tracker';
-import { FaceRender, type FaceRenderOptions } from '../track/face-render';
-import * as L from '../rig/default-face/landmarks';
+import { FaceRender, type FaceRenderOptions } from './face-render';
+import * as L from '../../web/rig/default-face/landmarks';
+import { seededRandom } from '../../tests/support/random.mjs';
+import { mean } from '../../tests/support/stats.mjs';
 
 /** Gaze targets, measured with `gaze: true` (the rig's own eyeballs, turning). */
 export const GAZE_TARGETS = ['eyeLookInLeft', 'eyeLookOutLeft', 'eyeLookUpLeft', 'eyeLookDownLeft', 'eyeLookInRight', 'eyeLookOutRight', 'eyeLookUpRight', 'eyeLookDownRight'] as const;
@@ -112,8 +114,7 @@ const deg = Math.PI / 180;
 export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {}): Promise<ClosedLoopResult> {
   const frames = opt.frames ?? 240, yawMax = (opt.yawDeg ?? 30) * deg, prMax = (opt.pitchRollDeg ?? 10) * deg;
   const [W, H] = opt.size ?? [640, 480];
-  let seed = opt.seed ?? 7;
-  const rnd = () => ((seed = (seed * 16807) % 2147483647) / 2147483647);
+  const rnd = seededRandom(opt.seed ?? 7);
   const gauss = () => Math.sqrt(-2 * Math.log(rnd() + 1e-12)) * Math.cos(2 * Math.PI * rnd());
 
   // the tracker, on its own pose
@@ -275,7 +276,6 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     const axis = new THREE.Vector3(qErr.x, qErr.y, qErr.z).multiplyScalar(Math.sign(qErr.w) || 1).normalize();
     trace.push({ truth: idx.map((i) => w[i]), got: targets.map((n) => got[n]), all: Array.from(tracker.basis.names, (n) => got[n]), delta: opt.deltas ? tracker.residualDelta() : undefined, yaw: yaw / deg, headErr: axis.multiplyScalar(angle).toArray(), pose: [yaw / deg, pitch / deg, roll / deg] });
   }
-  const mean = (v: number[]) => (v.length ? v.reduce((s, x) => s + x, 0) / v.length : NaN);
   const mae = Object.fromEntries(targets.map((n, k) => [n, mean(err[k])]));
   const slope = Object.fromEntries(targets.map((n, k) => {
     const x = trace.map((t) => t.truth[k]), y = trace.map((t) => t.got[k]), mx = mean(x), my = mean(y);

@@ -1,3 +1,5 @@
+import { median } from '../../tests/support/stats.mjs';
+
 /** Median of `batches` timings of `reps` calls of `fn`, in ms per call (batched past the timer's resolution). */
 export function timeMedian(fn: () => void, reps: number, batches = 15): number {
   for (let i = 0; i < reps * 3; i++) fn(); // warm-up (lets the Wasm tier up)
@@ -10,10 +12,6 @@ export function timeMedian(fn: () => void, reps: number, batches = 15): number {
   return median(t);
 }
 
-/** The median of `a` (not modified). */
-export function median(a: number[]): number {
-  const s = [...a].sort((x, y) => x - y);
-  return s[s.length >> 1];
-}
+export { median };
 
 export type Line = [id: string, value: number, unit: string];

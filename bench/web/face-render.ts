@@ -12,9 +12,9 @@
  */
 import * as THREE from 'three';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
-import { loadGltfUrl } from '../io/load-gltf';
-import { RigModel } from '../rig/rig-model';
-import * as L from '../rig/default-face/landmarks';
+import { loadGltfUrl } from '../../web/io/load-gltf';
+import { RigModel } from '../../web/rig/rig-model';
+import * as L from '../../web/rig/default-face/landmarks';
 
 export interface FaceRenderOptions {
   /** Frame size in pixels (default 640×480). */

@@ -7,11 +7,11 @@
  * await tracker.trackImage(frame); pose.weights;
  */
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
-import { loadGltfUrl } from '../io/load-gltf';
-import { Pose } from '../state/pose';
-import { Tracker, type TrackerOptions } from '../track/tracker';
-import { faceBasisFromGltf } from '../track/face-basis';
-import type { FaceFitBasis } from '../core';
+import { loadGltfUrl } from '../../web/io/load-gltf';
+import { Pose } from '../../web/state/pose';
+import { Tracker, type TrackerOptions } from '../../web/track/tracker';
+import { faceBasisFromGltf } from '../../web/track/face-basis';
+import type { FaceFitBasis } from '../../web/core';
 
 const base = () => `${import.meta.env.BASE_URL}generated/`;
 let procrustes: Promise<{ id: number; weight: number }[]> | null = null;

@@ -5,10 +5,10 @@
  */
 import * as THREE from 'three';
 import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
-import { exportTakes } from '../io/export-gltf';
-import { loadGltfUrl } from '../io/load-gltf';
-import { RigModel } from '../rig/rig-model';
-import { createTake } from '../record/take';
+import { exportTakes } from '../../web/io/export-gltf';
+import { loadGltfUrl } from '../../web/io/load-gltf';
+import { RigModel } from '../../web/rig/rig-model';
+import { createTake } from '../../web/record/take';
 import { median, type Line } from './timing';
 
 export async function exportBench(): Promise<Line[]> {

@@ -2,13 +2,14 @@
  * Eval benchmark (issue: foundation): Wasm evaluation of 52 dense targets on a 10k-vertex rig vs a
  * plain TypeScript loop over the same data, with a memory copy of the same bytes as the ceiling.
  */
-import { CoreRig } from '../core';
+import { CoreRig } from '../../web/core';
 import { timeMedian, type Line } from './timing';
+import { seededRandom } from '../../tests/support/random.mjs';
 
 export function evalBench(): Line[] {
   const nv = 10_000, nt = 52;
-  let seed = 1;
-  const rnd = () => ((seed = (seed * 16807) % 2147483647) / 2147483647) - 0.5;
+  const uniform = seededRandom(1);
+  const rnd = () => uniform() - 0.5;
   const neutral = Float32Array.from({ length: nv * 3 }, rnd);
   const deltas = Array.from({ length: nt }, () => Float32Array.from({ length: nv * 3 }, rnd));
   const rig = CoreRig.create(neutral, deltas.map((d, k) => ({ name: `t${k}`, shapes: [{ knot: 1, delta: d }] })));

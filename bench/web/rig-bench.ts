@@ -5,17 +5,17 @@
  * both at the same weights and pose, single-threaded on the main thread, checked to agree.
  */
 import * as THREE from 'three';
-import { loadGltfFiles } from '../io/load-gltf';
-import { RigModel } from '../rig/rig-model';
-import { maxAbsDiff, threePositions } from '../rig/three-positions';
+import { loadGltfFiles } from '../../web/io/load-gltf';
+import { RigModel } from '../../web/rig/rig-model';
+import { maxAbsDiff, threePositions } from '../../web/rig/three-positions';
 import { timeMedian, type Line } from './timing';
+import { seededRandom } from '../../tests/support/random.mjs';
 
 export async function rigBench(glb: Uint8Array, name: string): Promise<Line[]> {
   const { gltf } = await loadGltfFiles([new File([glb as BlobPart], name)]);
   const model = RigModel.fromObject(gltf.scene, name);
   try {
-    let seed = 7;
-    const rnd = () => (seed = (seed * 16807) % 2147483647) / 2147483647;
+    const rnd = seededRandom(7);
     const w = model.names.map(() => rnd() * 0.6);
     model.apply(w);
     const turn = (k: number) => { const a = 0.2 * Math.sin(k); model.head.apply([0, Math.sin(a / 2), 0, Math.cos(a / 2)], [0, 0, 0]); model.root.updateMatrixWorld(true); };

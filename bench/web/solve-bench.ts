@@ -2,10 +2,11 @@
  * Solver benchmarks in the browser (issue: solver): per-drag solves on the built-in rig with 1, 4
  * and 16 pins, and a tracking-sized warm-started solve (52 targets, 936 rows).
  */
-import { CoreSolver, type CorePin } from '../core';
-import { RigModel } from '../rig/rig-model';
-import { loadGltfUrl } from '../io/load-gltf';
+import { CoreSolver, type CorePin } from '../../web/core';
+import { RigModel } from '../../web/rig/rig-model';
+import { loadGltfUrl } from '../../web/io/load-gltf';
 import { timeMedian, type Line } from './timing';
+import { seededRandom } from '../../tests/support/random.mjs';
 
 export async function solveBench(): Promise<Line[]> {
   const { gltf } = await loadGltfUrl(`${import.meta.env.BASE_URL}generated/canonical-face.glb`);
@@ -14,8 +15,7 @@ export async function solveBench(): Promise<Line[]> {
   core.evaluate();
   const P = core.positions.slice();
   const tri = (i: number): [number, number, number] => [i, i + 1, i + 2];
-  let seed = 3;
-  const rnd = () => ((seed = (seed * 16807) % 2147483647) / 2147483647);
+  const rnd = seededRandom(3);
   const lines: Line[] = [];
   for (const count of [1, 4, 16]) {
     // pins on skin vertices; the first is dragged in the view plane, the rest hold

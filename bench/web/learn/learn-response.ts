@@ -1,17 +1,19 @@
 /**
- * Learns the landmark network's response (network-response.ts) on the closed-loop harness: each
+ * Learns the landmark network's response (web/track/network-response.ts) on the closed-loop harness: each
  * photo's face rendered at known weights (every target but gaze and tongueOut, a few at a time,
  * head turning ±30°), tracked with the rig's own shapes, and the seen motion regressed on the true
  * motion landmark by landmark (the gains), and on every target's weight at once for the targets
  * learnt whole (the columns); what the resulting tracking shapes leave unexplained gives the
- * network's error modes (error-modes.ts).
+ * network's error modes (web/track/error-modes.ts).
  *
  * @example
  * const gains = await learnResponse([clipFrameUrl], { model: 'attention', frames: 600 });
  */
-import { runClosedLoop } from './closed-loop';
-import { replacedColumns, responseColumns, responseGains, scaledRows, type ResponseGainOptions } from '../track/network-response';
-import { errorModes, type ErrorModes } from '../track/error-modes';
+import { runClosedLoop } from '../closed-loop';
+import { replacedColumns, scaledRows } from '../../../web/track/network-response';
+import type { ErrorModes } from '../../../web/track/error-modes';
+import { responseColumns, responseGains, type ResponseGainOptions } from './network-response';
+import { errorModes } from './error-modes';
 
 export interface LearnResponseOptions extends ResponseGainOptions {
   /** Targets to learn whole shapes for (`responseColumns`; default ['jawOpen']) and the prior's strength (default 0.15). */
@@ -27,7 +29,7 @@ export interface LearnResponseOptions extends ResponseGainOptions {
   /** The landmark network (default attention). */
   model?: 'attention' | 'mesh';
   /**
-   * Error modes (error-modes.ts): how many (default 40), the prior's strength (default 200), and the
+   * Error modes (./error-modes.ts): how many (default 40), the prior's strength (default 200), and the
    * targets whose landmarks they leave out (wherever these move the face over a tenth of their
    * largest motion; default the blinks and cheekPuff).
    */

@@ -1,10 +1,10 @@
 /** The browser half of `npm run bench`: runs each suite and publishes `BENCH` lines on window. */
-import { initCore } from '../core';
+import { initCore } from '../../web/core';
 import { evalBench } from './eval-bench';
 import { solveBench } from './solve-bench';
 import { exportBench } from './export-bench';
 import { median, type Line } from './timing';
-import { bytesToBase64 } from '../io/base64';
+import { bytesToBase64 } from '../../web/io/base64';
 
 const out = document.getElementById('out')!;
 const results: Line[] = [];
@@ -84,10 +84,10 @@ const results: Line[] = [];
   ];
 };
 (window as unknown as { learnResponse: unknown }).learnResponse = async (urls: string[], opt: object) => {
-  const { learnResponse } = await import('./learn-response');
+  const { learnResponse } = await import('./learn/learn-response');
   await initCore();
   const r = await learnResponse(urls, opt);
-  const { encodeErrorModes } = await import('../track/error-modes');
+  const { encodeErrorModes } = await import('./learn/error-modes');
   return { gains: Array.from(r.gains), columns: Object.fromEntries(Object.entries(r.columns).map(([n, c]) => [n, Array.from(c)])), errorModes: encodeErrorModes(r.errorModes), frames: r.frames };
 };
 /** Float32 data as base64, for results that leave the page (typed arrays would cross as objects of numbers). */

@@ -8,9 +8,10 @@
  * @example
  * const r = await clipWeights(frames, { poseDepth: 0.5 }); r.range.eyeBlinkLeft; r.coactive['eyeWideLeft/eyeSquintLeft']; r.blinkFollows.left;
  */
-import type { TrackerOptions } from '../track/tracker';
+import type { TrackerOptions } from '../../web/track/tracker';
 import { benchTracker } from './bench-tracker';
-import { lidGaps } from '../track/lid-gap';
+import { lidGaps } from '../../web/track/lid-gap';
+import { correlation, mean } from '../../tests/support/stats.mjs';
 
 const PAIRS = [['eyeWideLeft', 'eyeSquintLeft'], ['eyeWideRight', 'eyeSquintRight'], ['eyeWideLeft', 'eyeBlinkLeft'], ['mouthRollLower', 'mouthShrugLower'], ['mouthRollUpper', 'mouthShrugUpper'], ['mouthLeft', 'mouthRight'], ['mouthSmileLeft', 'mouthFrownLeft'], ['browDownLeft', 'browInnerUp'], ['mouthPucker', 'mouthStretchLeft'], ['jawLeft', 'jawRight']];
 
@@ -32,10 +33,8 @@ export async function clipWeights(frames: ImageBitmap[], fit: TrackerOptions = {
   tracker.dispose();
   const pct = (v: number[], p: number) => { const s = [...v].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.floor(p * s.length))]; };
   const range = Object.fromEntries(tracker.basis.names.map((n) => { const v = rows.map((r) => r[n]); return [n, pct(v, 0.95) - pct(v, 0.05)]; }));
-  const mean = (v: number[]) => v.reduce((s, x) => s + x, 0) / v.length;
   const coactive = Object.fromEntries(PAIRS.map(([a, b]) => [`${a}/${b}`, mean(rows.map((r) => Math.min(r[a], r[b])))]));
   // how closely each blink follows its eye's closing (correlation with minus the lid gap)
-  const corr = (x: number[], y: number[]) => { const mx = mean(x), my = mean(y); let sxy = 0, sxx = 0, syy = 0; x.forEach((v, i) => { sxy += (v - mx) * (y[i] - my); sxx += (v - mx) ** 2; syy += (y[i] - my) ** 2; }); return sxy / Math.sqrt(sxx * syy || 1); };
-  const blinkFollows = { left: corr(rows.map((r) => r.eyeBlinkLeft), open.map((o) => -o.left)), right: corr(rows.map((r) => r.eyeBlinkRight), open.map((o) => -o.right)) };
+  const blinkFollows = { left: correlation(rows.map((r) => r.eyeBlinkLeft), open.map((o) => -o.left)), right: correlation(rows.map((r) => r.eyeBlinkRight), open.map((o) => -o.right)) };
   return { frames: rows.length, range, coactive, blinkFollows, summed: mean(rows.map((r) => Object.values(r).reduce((s, x) => s + x, 0))), mean: Object.fromEntries(tracker.basis.names.map((n) => [n, mean(rows.map((r) => r[n]))])) };
 }

@@ -1,0 +1,36 @@
+/**
+ * Image landmarks → the fit's observations: x right, y up, z towards the camera, in pixels, with
+ * the camera's perspective undone.
+ *
+ * The network reports where each point projects plus its relative depth z; a point z further away
+ * than the face's centre projects (f + z)/f times closer to the principal point than it would at the
+ * centre's depth, so scaling its offset from the principal point by (f + z)/f gives the
+ * scaled-orthographic view the rigid fit assumes (exact for a pinhole camera of focal length f px).
+ *
+ * @example
+ * toObservations(landmarks, 640, 480, null, obs); // obs: FIT_LANDMARKS × 3
+ */
+import { FIT_LANDMARKS, IRIS_CENTRES } from './face-basis';
+
+/** The focal length (px) of a camera with a 60° horizontal field of view, the default when none is known. */
+export const defaultFocalPx = (width: number): number => width / 2 / Math.tan(Math.PI / 6);
+
+/**
+ * Writes the observations of `lm` (468 landmarks, or the attention model's 478 with irises, image
+ * pixels of a `width`×`height` image) into `out` (FIT_LANDMARKS × 3: the mesh, then the iris
+ * centres, zero without irises) and returns it. `focalPx` null: `defaultFocalPx`.
+ */
+export function toObservations(lm: Float32Array, width: number, height: number, focalPx: number | null, out: Float32Array): Float32Array {
+  const f = focalPx ?? defaultFocalPx(width);
+  const cx = width / 2, cy = height / 2;
+  const irises = lm.length >= 478 * 3;
+  for (let i = 0; i < FIT_LANDMARKS; i++) {
+    const j = i < 468 ? i : irises ? IRIS_CENTRES[i - 468] : -1;
+    if (j < 0) { out.fill(0, i * 3, i * 3 + 3); continue; }
+    const z = lm[j * 3 + 2], k = (f + z) / f;
+    out[i * 3] = cx + (lm[j * 3] - cx) * k;
+    out[i * 3 + 1] = -(cy + (lm[j * 3 + 1] - cy) * k);
+    out[i * 3 + 2] = -z;
+  }
+  return out;
+}
