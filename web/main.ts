@@ -95,6 +95,9 @@ const stillLoaded = () => (model ? ` "${model.label}" is still loaded.` : '');
 /** Up to three names or URIs, quoted and shortened, for a message. */
 const quoted = (items: string[]) => `${items.slice(0, 3).map((u) => `"${u.length > 60 ? u.slice(0, 57) + '…' : u}"`).join(', ')}${items.length > 3 ? ', …' : ''}`;
 
+/** Switches for tests: draw every rig loaded from now on by CPU morphing (to compare it with the GPU's). */
+const studioOptions = { morphOnCpu: false };
+
 /** Makes a loaded glTF the current rig; on failure the previous rig stays and the user is told why. */
 function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
   let next: RigModel;
@@ -106,12 +109,10 @@ function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
   }
   let most = 0;
   gltf.scene.traverse((o) => { const m = o as THREE.Mesh; if (m.isMesh) most = Math.max(most, m.geometry.morphAttributes.position?.length ?? 0); });
-  if (most > limit) {
-    messages.error(`"${label}" has ${most} morph targets on one mesh; this browser's graphics can draw at most ${limit} on a mesh, so it cannot be shown.${stillLoaded()}`);
-    return false;
-  }
+  // beyond it the rig is drawn by morphing on the CPU (slower, same result)
+  const morphOnCpu = most > limit || studioOptions.morphOnCpu;
   try {
-    next = RigModel.fromObject(gltf.scene, label);
+    next = RigModel.fromObject(gltf.scene, label, { morphOnCpu });
   } catch (e) {
     messages.error(`Could not use "${label}" as a rig: ${(e as Error).message}.${stillLoaded()}`);
     return false;
@@ -140,7 +141,8 @@ function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
   player.remap();
   tracker?.remap();
   showRigPanel(false);
-  showStatus();
+  showStatus(morphOnCpu ? 'morphed on the CPU' : '');
+  if (morphOnCpu && most > limit) messages.info(`"${label}" has ${most} morph targets on one mesh, more than this browser's graphics can morph at once (${limit}): it is drawn by morphing on the CPU, which is slower but looks the same.`);
   importAnimations(gltf, label);
   return true;
 }
@@ -485,4 +487,4 @@ const ready = (async () => {
   updateButtons();
 })();
 
-exposeTestApi({ get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });
+exposeTestApi({ options: studioOptions, get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });

@@ -21,6 +21,8 @@ import type { Timeline } from './ui/timeline';
 
 export interface Studio {
   /** File opens and CSV imports finished so far. */
+  /** Studio switches for tests (`morphOnCpu`: draw the next rigs loaded by CPU morphing). */
+  options: { morphOnCpu: boolean };
   readonly settled: number;
   importCsv(files: File[]): Promise<void>;
   ready: Promise<void>;
@@ -60,6 +62,9 @@ export function exposeTestApi(s: Studio) {
   const api = {
     ready: s.ready.then(() => true),
     names: () => [...s.pose.names],
+    /** Draw the rigs loaded from now on by CPU morphing (true) or GPU morph targets (false, the default unless a rig needs it). */
+    setMorphOnCpu: (on: boolean) => { s.options.morphOnCpu = on; },
+    morphOnCpu: () => s.model?.morphOnCpu ?? false,
     weights: () => Object.fromEntries(s.pose.names.map((n, i) => [n, s.pose.weights[i]])),
     weightArray: () => Array.from(s.pose.weights),
     set: (name: string, v: number) => s.pose.set(name, v, 'api'),
@@ -70,6 +75,7 @@ export function exposeTestApi(s: Studio) {
       vertices: s.model.core.vertexCount,
       shapes: s.model.core.shapeCount,
       meshes: s.model.bindings.length,
+      meshNames: s.model.bindings.map((b) => b.mesh.name),
     },
     message: () => (s.messages.hidden ? '' : s.messages.textContent ?? ''),
     clearMessage: () => { s.messages.hidden = true; s.messages.textContent = ''; delete s.messages.dataset.kind; },

@@ -1,10 +1,11 @@
 /**
  * Export benchmark (issue: takes/export): a 10-minute, 60 fps take of 52 targets exported with
- * the built-in ~3k-vertex rig, through the whole path (rig file + take → GLB bytes) against
- * three.js's GLTFExporter given one pre-merged morph track per mesh (the fast way to use it).
+ * the built-in ~3k-vertex rig, through the whole path (rig file + take → GLB bytes), against
+ * three.js doing the same from the same input: GLTFLoader, one morph track per mesh, GLTFExporter.
  */
 import * as THREE from 'three';
 import { GLTFExporter } from 'three/examples/jsm/exporters/GLTFExporter.js';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { exportTakes } from '../../web/io/export-gltf';
 import { loadGltfUrl } from '../../web/io/load-gltf';
 import { RigModel } from '../../web/rig/rig-model';
@@ -39,26 +40,28 @@ export async function exportBench(): Promise<Line[]> {
     if (r > 0) ours.push(performance.now() - t0);
     size = bytes.byteLength;
   }
-  // baseline: GLTFExporter with one pre-merged NumberKeyframeTrack per mesh (coefficients per shape)
-  const S = model.core.shapeCount;
-  const coeffs = new Float32Array(frames * S);
-  for (let f = 0; f < frames; f++) {
-    model.core.weights.set(take.weights.subarray(f * names.length, (f + 1) * names.length));
-    model.core.updateCoefficients();
-    coeffs.set(model.core.coefficients, f * S);
-  }
-  const tracks = model.bindings.map((b) => {
-    const values = new Float32Array(frames * S);
-    for (let f = 0; f < frames; f++) for (let s = 0; s < S; s++) if (b.influence[s] >= 0) values[f * S + b.influence[s]] = coeffs[f * S + s];
-    return new THREE.NumberKeyframeTrack(`${b.mesh.uuid}.morphTargetInfluences`, Float32Array.from(times), values);
-  });
-  const clip = new THREE.AnimationClip('ten minutes', -1, tracks);
-  const exporter = new GLTFExporter();
-  // GLTFExporter has nothing to cache: each of its runs is cold
+  // baseline, from the same input (the rig file's bytes and the take): three.js's GLTFLoader
+  // parses the file, one NumberKeyframeTrack per morph mesh is built from the take by
+  // morphTargetDictionary (the fast way: one track per mesh, not one per target), and
+  // GLTFExporter writes the GLB
+  const bytes = (source as { bytes: Uint8Array }).bytes;
   const theirs: number[] = [];
   for (let r = 0; r < 3; r++) {
     const t0 = performance.now();
-    await exporter.parseAsync(gltf.scene, { binary: true, animations: [clip] });
+    const fresh = bytes.slice();
+    const loaded = await new GLTFLoader().parseAsync(fresh.buffer, '');
+    const tracks: THREE.KeyframeTrack[] = [];
+    loaded.scene.traverse((o) => {
+      const mesh = o as THREE.Mesh;
+      const dict = mesh.morphTargetDictionary;
+      if (!mesh.isMesh || !dict || !mesh.morphTargetInfluences) return;
+      const M = mesh.morphTargetInfluences.length;
+      const cols = names.map((n) => dict[n] ?? -1);
+      const values = new Float32Array(frames * M);
+      for (let f = 0; f < frames; f++) for (let k = 0; k < names.length; k++) if (cols[k] >= 0) values[f * M + cols[k]] = take.weights[f * names.length + k];
+      tracks.push(new THREE.NumberKeyframeTrack(`${mesh.uuid}.morphTargetInfluences`, times, values));
+    });
+    await new GLTFExporter().parseAsync(loaded.scene, { binary: true, animations: [new THREE.AnimationClip('ten minutes', -1, tracks)] });
     theirs.push(performance.now() - t0);
   }
   model.dispose();
@@ -66,8 +69,8 @@ export async function exportBench(): Promise<Line[]> {
   return [
     ['export.take10min_s', a, 's (warm: the rig file already parsed by an earlier export)'],
     ['export.take10min_cold_s', c, 's (the first export after load: parsing the rig file included)'],
-    ['export.exporter_merged_s', b, 's'],
-    ['export.vs_exporter', c / b, 'x (cold to cold; lower is faster)'],
+    ['export.exporter_merged_s', b, 's (three.js from the same input: GLTFLoader + one track per mesh + GLTFExporter)'],
+    ['export.vs_exporter', c / b, 'x (ours cold vs three.js, both from the file\'s bytes and the take; lower is faster)'],
     ['export.size_mb', size / 1e6, 'MB'],
   ];
 }

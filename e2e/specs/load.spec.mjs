@@ -110,6 +110,66 @@ test('a .gltf without its .bin names the missing file', async () => {
   assert.equal((await s.page.evaluate(() => window.blendface.rig())).label, 'AnimatedMorphCube.gltf');
 });
 
+test('a rig with more targets on a mesh than the GPU can morph is drawn by morphing on the CPU, exactly', async () => {
+  // 6,000 targets on one 60-vertex mesh: target t lifts vertex t mod 60 by 0.001 × (1 + t div 60)
+  const T = 6000, N = 60;
+  const doc = new Document();
+  const buf = doc.createBuffer();
+  const pos = Float32Array.from({ length: N * 3 }, (_, i) => (i % 3 === 0 ? Math.floor(i / 3) % 10 : i % 3 === 1 ? Math.floor(i / 30) : 0));
+  const prim = doc.createPrimitive().setAttribute('POSITION', doc.createAccessor().setType('VEC3').setArray(pos).setBuffer(buf));
+  for (let t = 0; t < T; t++) {
+    const d = new Float32Array(N * 3);
+    d[(t % N) * 3 + 2] = 0.001 * (1 + Math.floor(t / N));
+    // glTF-Transform writes extras.targetNames from the targets' own names
+    prim.addTarget(doc.createPrimitiveTarget(`t${t}`).setAttribute('POSITION', doc.createAccessor().setType('VEC3').setArray(d).setBuffer(buf)));
+  }
+  const mesh = doc.createMesh('many').addPrimitive(prim).setWeights(new Array(T).fill(0));
+  doc.createScene().addChild(doc.createNode('many').setMesh(mesh));
+  await s.page.evaluate(() => window.blendface.clearMessage());
+  await uploadBuffer('six-thousand.glb', await new NodeIO().writeBinary(doc));
+  await waitLabel('six-thousand.glb');
+  assert.match(await s.page.evaluate(() => window.blendface.message()), /6000 morph targets on one mesh.*drawn by morphing on the CPU/);
+  const before = await s.page.evaluate(() => window.blendface.drawn('many'));
+  await s.page.evaluate(() => { window.blendface.set('t5999', 1); window.blendface.set('t100', 0.5); });
+  await s.page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
+  const after = await s.page.evaluate(() => window.blendface.drawn('many'));
+  // vertex 59 rises by target 5999's 0.1, vertex 40 by half of target 100's 0.002; nothing else moves
+  for (let v = 0; v < N; v++) {
+    const want = v === 59 ? 0.1 : v === 40 ? 0.001 : 0;
+    assert.ok(Math.abs(after[v * 3 + 2] - before[v * 3 + 2] - want) < 1e-6, `vertex ${v}: ${after[v * 3 + 2] - before[v * 3 + 2]} (want ${want})`);
+  }
+  assert.ok(await s.page.evaluate(() => window.blendface.compareWithThree()) < 1e-6);
+  await upload(files(join(KHRONOS, 'AnimatedMorphCube')));
+  await waitLabel('AnimatedMorphCube.gltf');
+});
+
+test('the built-in face drawn by CPU morphing matches GPU morph targets vertex for vertex', async () => {
+  const face = readFileSync(join(ROOT, 'public/generated/canonical-face.glb'));
+  const pose = { jawOpen: 1, eyeBlinkLeft: 1, mouthSmileRight: 0.6, browInnerUp: 0.5 };
+  const drawnAt = async (name, cpu) => {
+    await s.page.evaluate((on) => window.blendface.setMorphOnCpu(on), cpu);
+    await uploadBuffer(name, face);
+    await waitLabel(name);
+    assert.equal(await s.page.evaluate(() => window.blendface.morphOnCpu()), cpu);
+    await s.page.evaluate((w) => { for (const [n, v] of Object.entries(w)) window.blendface.set(n, v); window.blendface.renderNow(); }, pose);
+    const meshes = (await s.page.evaluate(() => window.blendface.rig())).meshNames;
+    await s.page.locator('#canvas').screenshot({ path: join(ROOT, `test-results/morph-${cpu ? 'cpu' : 'gpu'}.png`) });
+    return s.page.evaluate((ms) => ms.map((m) => window.blendface.drawn(m)), meshes);
+  };
+  const gpu = await drawnAt('face-gpu.glb', false);
+  const cpu = await drawnAt('face-cpu.glb', true);
+  await s.page.evaluate(() => window.blendface.setMorphOnCpu(false));
+  assert.equal(cpu.length, gpu.length);
+  let worst = 0, moved = 0;
+  gpu.forEach((g, m) => g.forEach((v, i) => { worst = Math.max(worst, Math.abs(v - cpu[m][i])); }));
+  // the pose moves the face (so the comparison is not of two neutral faces)
+  const neutral = await (async () => { await s.page.evaluate(() => window.blendface.setAll(window.blendface.names().map(() => 0))); return s.page.evaluate(() => window.blendface.drawn(window.blendface.rig().meshNames[0])); })();
+  neutral.forEach((v, i) => { moved = Math.max(moved, Math.abs(v - cpu[0][i])); });
+  console.log(`CPU vs GPU morphing: worst ${worst.toExponential(2)} (the pose moves vertices up to ${moved.toFixed(3)})`);
+  assert.ok(moved > 0.01, `the pose moved the face by ${moved}`);
+  assert.ok(worst < 1e-5, `CPU and GPU morphing differ by ${worst}`);
+});
+
 test('nothing left the origin while loading', () => {
   assert.deepEqual(s.offOrigin(), []);
 });

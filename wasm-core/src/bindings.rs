@@ -66,6 +66,9 @@ pub struct RigCore {
     free: Vec<bool>,
     /// Surface points as drawn (x y z each): the pins' after `drag_pins`, or those of `points`.
     points: Vec<f32>,
+    /// The morphed positions in the meshes' own bind-pose space (`evaluate_morph`), for drawing
+    /// without GPU morph targets.
+    morphed: Vec<f32>,
 }
 
 #[wasm_bindgen]
@@ -75,7 +78,7 @@ impl RigCore {
     pub fn new(neutral: &[f32]) -> Result<RigCore, JsError> {
         let rig = Rig::new(neutral.to_vec()).map_err(|e| JsError::new(&e.to_string()))?;
         let nv = neutral.len();
-        Ok(RigCore { rig, weights: Vec::new(), coeffs: Vec::new(), out: vec![0.0; nv], pose: Rigid::IDENTITY, drag: None, pins: Vec::new(), anchor: Vec::new(), info: [0.0; 3], skin: None, skin_gen: 0, free: Vec::new(), points: Vec::new() })
+        Ok(RigCore { rig, weights: Vec::new(), coeffs: Vec::new(), out: vec![0.0; nv], pose: Rigid::IDENTITY, drag: None, pins: Vec::new(), anchor: Vec::new(), info: [0.0; 3], skin: None, skin_gen: 0, free: Vec::new(), points: Vec::new(), morphed: vec![0.0; nv] })
     }
 
     /// Adds a target: `knots[j]` is shape j's weight; shape j has `counts[j]` vertices, whose
@@ -187,6 +190,17 @@ impl RigCore {
     pub fn evaluate(&mut self) {
         self.rig.coefficients(&self.weights, &mut self.coeffs);
         eval::evaluate_skinned(&self.rig, &self.coeffs, self.skin.as_ref(), &self.pose, &mut self.out);
+    }
+
+    /// Evaluates the morph alone (Eq 2.3 at the current weights, no skin, no pose) into the morphed
+    /// buffer (`morphed_ptr`): what a mesh drawn without GPU morph targets shows in its own space.
+    pub fn evaluate_morph(&mut self) {
+        self.rig.coefficients(&self.weights, &mut self.coeffs);
+        eval::evaluate_coefficients(&self.rig, &self.coeffs, &Rigid::IDENTITY, &mut self.morphed);
+    }
+    /// Pointer to the morphed buffer (x y z per vertex; fixed for the rig's life).
+    pub fn morphed_ptr(&self) -> *const f32 {
+        self.morphed.as_ptr()
     }
 
     /// Starts a drag: remembers the current weights as the anchor w0.

@@ -47,6 +47,7 @@ export class CoreRig {
     this.c = new HeapView(Float32Array, () => raw.coeffs_ptr(), () => raw.shape_count());
     this.out = new HeapView(Float32Array, () => raw.out_ptr(), () => raw.vertex_count() * 3);
     this.info = new HeapView(Float64Array, () => raw.info_ptr(), () => 3);
+    this.m = new HeapView(Float32Array, () => raw.morphed_ptr(), () => raw.vertex_count() * 3);
     this.coeffsFor = new Float32Array(raw.target_count()).fill(NaN);
   }
 
@@ -118,6 +119,17 @@ export class CoreRig {
   get coefficients(): Float32Array { return this.c.get(); }
   /** The evaluated positions (x y z per vertex) after `evaluate()`. */
   get positions(): Float32Array { return this.out.get(); }
+  /**
+   * The morph alone at the current weights (no skin, no pose): each mesh's vertices in its own
+   * bind-pose space, for drawing a rig without GPU morph targets. One call into the core; a heap view.
+   */
+  morphed(): Float32Array {
+    guard(() => this.raw.evaluate_morph());
+    this.coeffsFor.set(this.w.get());
+    return this.m.get();
+  }
+  private m: HeapView<Float32Array>;
+
   /** The positions at the current weights and pose, evaluating only if something changed since the last evaluation. */
   evaluated(): Float32Array {
     if (this.stale) this.evaluate();

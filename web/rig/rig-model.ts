@@ -34,6 +34,12 @@ export interface RigTargetInfo {
 
 export { parseShapeName } from './inbetweens';
 
+/** How a rig is built (head options, and how it is drawn). */
+export interface RigModelOptions extends HeadOptions {
+  /** Draw from the core's morphed positions instead of GPU morph targets (default false). */
+  morphOnCpu?: boolean;
+}
+
 export class RigModel {
   /** Targets whose deltas are all zero (they move nothing), by name. */
   readonly empty: Set<string>;
@@ -68,7 +74,7 @@ export class RigModel {
    * deltas, skinned by its bones (a mesh without a skin by its node's matrix), so the core's
    * positions are the drawn ones in root space. Throws when there are no morph targets.
    */
-  static fromObject(root: THREE.Object3D, label: string, options: HeadOptions = {}): RigModel {
+  static fromObject(root: THREE.Object3D, label: string, options: RigModelOptions = {}): RigModel {
     root.updateMatrixWorld(true);
     const meshes: THREE.Mesh[] = [];
     root.traverse((o) => {
@@ -146,6 +152,7 @@ export class RigModel {
       throw e;
     }
     const model = new RigModel(root, label, targets, bindings, core, empty, head);
+    if (options.morphOnCpu) model.drawWithoutMorphTargets();
     model.moving = moving;
     model.movingCount = moving.reduce((a, b) => a + b, 0);
     try {
@@ -259,10 +266,50 @@ export class RigModel {
   apply(weights: ArrayLike<number>) {
     // no call into the core when the coefficients already follow these weights (after a drag)
     this.core.setWeights(weights);
+    if (this.cpuMorph) { this.drawMorphed(weights); return; }
     const c = this.core.coefficients;
     for (const b of this.bindings) {
       const inf = b.mesh.morphTargetInfluences!;
       for (let s = 0; s < c.length; s++) if (b.influence[s] >= 0) inf[b.influence[s]] = c[s];
+    }
+  }
+
+  /** Whether the meshes are drawn from the core's morphed positions instead of GPU morph targets. */
+  get morphOnCpu(): boolean { return this.cpuMorph; }
+  private cpuMorph = false;
+  private drawnFor: Float32Array | null = null;
+
+  /**
+   * Draws the rig without GPU morph targets (for rigs with more targets on a mesh than the GPU's
+   * uniforms allow): the meshes lose their morph attributes and get plain float positions, which
+   * `apply` fills with the core's morph (in bind-pose space, so skinning still runs on the GPU),
+   * normals recomputed.
+   */
+  private drawWithoutMorphTargets() {
+    this.cpuMorph = true;
+    const p = this.core.morphed();
+    for (const b of this.bindings) {
+      const g = b.mesh.geometry;
+      const n = g.attributes.position.count;
+      g.morphAttributes = {};
+      g.setAttribute('position', new THREE.Float32BufferAttribute(p.slice(b.offset * 3, (b.offset + n) * 3), 3));
+      g.deleteAttribute('normal');
+      g.computeVertexNormals();
+    }
+  }
+
+  private drawMorphed(weights: ArrayLike<number>) {
+    const last = this.drawnFor;
+    if (last && last.every((v, i) => v === Math.fround(weights[i]))) return;
+    this.drawnFor = Float32Array.from(this.core.weights);
+    const p = this.core.morphed();
+    for (const b of this.bindings) {
+      const g = b.mesh.geometry;
+      const attr = g.attributes.position as THREE.BufferAttribute;
+      (attr.array as Float32Array).set(p.subarray(b.offset * 3, (b.offset + attr.count) * 3));
+      attr.needsUpdate = true;
+      g.computeVertexNormals();
+      g.computeBoundingSphere();
     }
   }
 

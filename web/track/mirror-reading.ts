@@ -7,11 +7,9 @@
  * Two readings per frame would double the network's time, so the tracker alternates: one frame
  * direct, the next mirrored, each averaged with the last frame's reading (the other way round),
  * moved on by half the head motion seen over the last two frames (readings the same way round
- * share a bias, so their difference is motion). Measured on the closed loop (six seeds, with the
- * network response learnt the same way): weight error 0.139 → 0.129, blinks 0.115 / 0.117 →
- * 0.097 / 0.104, brow 0.148 → 0.127, jitter 0.0051 → 0.0025, head error unchanged (1.99°); the
- * smiles about as before (0.178 / 0.137 → 0.180 / 0.144). Without the motion step the head lagged half a frame (2.8° against 2.2°
- * on seed 7). Frames further apart than 50 ms are read direct (see `AlternateMirror.next`).
+ * share a bias, so their difference is motion; without that step the head would lag half a
+ * frame). Frames further apart than 50 ms are read direct (see `AlternateMirror.next`). The
+ * measurements are in docs/tracking.md.
  *
  * @example
  * const twins = landmarkTwins(neutral);          // once, from the canonical face

@@ -88,8 +88,11 @@ pub struct Solver {
     sign: Vec<f64>,
     free: Vec<usize>,
     chol: Vec<f64>,
+    /// The free targets in the factor's order, and which targets are in it.
     chol_free: Vec<usize>,
+    in_chol: Vec<bool>,
     chol_valid: bool,
+    col: Vec<f64>,
     params_key: Vec<f64>,
     ridge: f64,
     blo: Vec<f64>,
@@ -129,7 +132,9 @@ impl Solver {
             free: Vec::with_capacity(n),
             chol: vec![0.0; n * n],
             chol_free: Vec::with_capacity(n),
+            in_chol: vec![false; n],
             chol_valid: false,
+            col: vec![0.0; n],
             params_key: vec![f64::NAN; n + 1],
             ridge: 0.0,
             blo: vec![0.0; n],
@@ -383,7 +388,36 @@ impl Solver {
             }
             let nf = self.free.len();
             if nf > 0 {
-                for (a, &i) in self.free.iter().enumerate() {
+                // the factor of the free block: kept up to date by a column added or removed when
+                // the free set changed by a few targets, else made afresh
+                if !(self.chol_valid && self.update_factor(scale * 1e-12)) {
+                    loop {
+                        for (a, &i) in self.free.iter().enumerate() {
+                            for (b, &j) in self.free.iter().enumerate().take(a + 1) {
+                                self.chol[a * n + b] = self.gram[i * n + j];
+                            }
+                            self.chol[a * n + a] += self.h_diag[i] + self.ridge;
+                        }
+                        if cholesky::factor_strided(&mut self.chol, nf, n, scale * 1e-12) {
+                            break;
+                        }
+                        // singular block: make the problem strictly convex with a tiny ridge
+                        self.ridge = if self.ridge == 0.0 { scale * 1e-10 } else { self.ridge * 100.0 };
+                        status |= Status::RANK_DEFICIENT;
+                    }
+                    self.chol_free.clear();
+                    self.chol_free.extend_from_slice(&self.free);
+                    self.in_chol.iter_mut().for_each(|f| *f = false);
+                    for &i in &self.free {
+                        self.in_chol[i] = true;
+                    }
+                    self.chol_valid = true;
+                }
+                if self.ridge > 0.0 {
+                    status |= Status::RANK_DEFICIENT;
+                }
+                // the right-hand side in the factor's order
+                for (a, &i) in self.chol_free.iter().enumerate() {
                     let mut r = self.g[i] - 0.5 * self.l1c[i] * self.sign[i];
                     let gi = &self.gram[i * n..(i + 1) * n];
                     for j in 0..n {
@@ -393,35 +427,13 @@ impl Solver {
                     }
                     self.z[a] = r;
                 }
-                if !(self.chol_valid && self.chol_free == self.free) {
-                    loop {
-                        for (a, &i) in self.free.iter().enumerate() {
-                            for (b, &j) in self.free.iter().enumerate() {
-                                self.chol[a * nf + b] = self.gram[i * n + j];
-                            }
-                            self.chol[a * nf + a] += self.h_diag[i] + self.ridge;
-                        }
-                        if cholesky::factor(&mut self.chol[..nf * nf], nf, scale * 1e-12) {
-                            break;
-                        }
-                        // singular block: make the problem strictly convex with a tiny ridge
-                        self.ridge = if self.ridge == 0.0 { scale * 1e-10 } else { self.ridge * 100.0 };
-                        status |= Status::RANK_DEFICIENT;
-                    }
-                    self.chol_free.clear();
-                    self.chol_free.extend_from_slice(&self.free);
-                    self.chol_valid = true;
-                }
-                if self.ridge > 0.0 {
-                    status |= Status::RANK_DEFICIENT;
-                }
-                cholesky::solve(&self.chol[..nf * nf], nf, &mut self.z[..nf]);
+                cholesky::solve_strided(&self.chol, nf, n, &mut self.z[..nf]);
 
                 // --- step towards the free minimiser, stopping at the first bound in the way
                 let mut step = 1.0f64;
                 let mut block = usize::MAX;
                 let mut block_state = State::Free;
-                for (a, &i) in self.free.iter().enumerate() {
+                for (a, &i) in self.chol_free.iter().enumerate() {
                     let (lo, hi) = self.segment(i);
                     let (from, to) = (w[i], self.z[a]);
                     if to < lo {
@@ -440,7 +452,7 @@ impl Solver {
                         }
                     }
                 }
-                for (a, &i) in self.free.iter().enumerate() {
+                for (a, &i) in self.chol_free.iter().enumerate() {
                     w[i] += step * (self.z[a] - w[i]);
                     let (lo, hi) = self.segment(i);
                     w[i] = w[i].max(lo).min(hi);
@@ -515,6 +527,49 @@ impl Solver {
             };
         }
         SolveInfo { objective: self.objective(w), iterations, status }
+    }
+
+    /// Brings the factor of the free block (`chol`, in `chol_free`'s order) to the current free
+    /// set by removing the targets that left it and appending the ones that joined, when that is
+    /// at most a few changes; false (the caller refactors) otherwise or when a pivot is too small.
+    fn update_factor(&mut self, min_pivot: f64) -> bool {
+        let n = self.n;
+        let mut changes = 0;
+        for i in 0..n {
+            if self.in_chol[i] != (self.state[i] == State::Free) {
+                changes += 1;
+            }
+        }
+        if changes > 4 {
+            return false;
+        }
+        let mut p = 0;
+        while p < self.chol_free.len() {
+            let i = self.chol_free[p];
+            if self.state[i] == State::Free {
+                p += 1;
+                continue;
+            }
+            cholesky::remove(&mut self.chol, self.chol_free.len(), n, p, &mut self.col);
+            self.chol_free.remove(p);
+            self.in_chol[i] = false;
+        }
+        for i in 0..n {
+            if self.state[i] != State::Free || self.in_chol[i] {
+                continue;
+            }
+            let m = self.chol_free.len();
+            for (a, &j) in self.chol_free.iter().enumerate() {
+                self.col[a] = self.gram[j * n + i];
+            }
+            let diag = self.gram[i * n + i] + self.h_diag[i] + self.ridge;
+            if !cholesky::append(&mut self.chol, m, n, &mut self.col, diag, min_pivot) {
+                return false;
+            }
+            self.chol_free.push(i);
+            self.in_chol[i] = true;
+        }
+        true
     }
 
     /// The interval a free target currently lives in: its range, or one side of 0 for a kinked one.

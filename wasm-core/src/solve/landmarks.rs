@@ -46,6 +46,7 @@ pub struct LandmarkFitter {
     lm_w: Vec<f64>,
     lm_depth: Vec<f64>,
     /// Σᵢ wᵢ BᵢᵀBᵢ, and for the depth discount the six symmetric Σᵢ wᵢ(1 − dᵢ)(Bᵢₐᵀ Bᵢᵦ + Bᵢᵦᵀ Bᵢₐ)/(1 + [a = b]) (xx, yy, zz, xy, xz, yz)
+    /// Σᵢ wᵢ BᵢᵀBᵢ and the six view-axis discount pieces, as packed lower triangles.
     gram0: Vec<f64>,
     depth_gram: [Vec<f64>; 6],
     gram: Vec<f64>,
@@ -95,7 +96,7 @@ impl LandmarkFitter {
         }
         let (gram0, depth_gram) = grams(&bas, n, &lm_w, &lm_depth);
         let mut solver = Solver::new(n_targets);
-        solver.set_normal_equations(&gram0, &vec![0.0; n], 0.0);
+        solver.set_normal_equations(&unpack(&gram0, n), &vec![0.0; n], 0.0);
         for k in 0..n_targets {
             solver.lo[k] = lo[k] as f64;
             solver.hi[k] = hi[k] as f64;
@@ -111,7 +112,7 @@ impl LandmarkFitter {
             basis: bas,
             lm_w,
             lm_depth,
-            gram: gram0.clone(),
+            gram: unpack(&gram0, n),
             gram0,
             depth_gram,
             atb: vec![0.0; n_targets],
@@ -175,10 +176,16 @@ impl LandmarkFitter {
             let v = [self.pose.r[6], self.pose.r[7], self.pose.r[8]];
             let n = self.n_t;
             let coef = [v[0] * v[0], v[1] * v[1], v[2] * v[2], v[0] * v[1], v[0] * v[2], v[1] * v[2]];
-            self.gram.copy_from_slice(&self.gram0);
-            for (m, c) in coef.iter().enumerate() {
-                for (g, h) in self.gram.iter_mut().zip(&self.depth_gram[m]) {
-                    *g -= c * h;
+            // G = G0 − Σ_m coef_m D_m over the packed lower triangle, mirrored
+            let [d0, d1, d2, d3, d4, d5] = &self.depth_gram;
+            let g0 = &self.gram0;
+            let mut e = 0;
+            for k in 0..n {
+                for j in 0..=k {
+                    let g = g0[e] - coef[0] * d0[e] - coef[1] * d1[e] - coef[2] * d2[e] - coef[3] * d3[e] - coef[4] * d4[e] - coef[5] * d5[e];
+                    self.gram[k * n + j] = g;
+                    self.gram[j * n + k] = g;
+                    e += 1;
                 }
             }
             self.atb.iter_mut().for_each(|x| *x = 0.0);
@@ -330,13 +337,29 @@ impl LandmarkFitter {
     }
 }
 
-/// The pieces of the per-frame Gram matrix: Σᵢ wᵢ BᵢᵀBᵢ and the six view-axis discount pieces.
-/// The depth discount is along the camera's view axis, which turns with the head, so the pieces
-/// are kept by rig axis pair and assembled per frame.
+/// The full symmetric n×n matrix of a packed lower triangle (row by row, k ≥ j).
+fn unpack(packed: &[f64], n: usize) -> Vec<f64> {
+    let mut full = vec![0.0; n * n];
+    let mut e = 0;
+    for k in 0..n {
+        for j in 0..=k {
+            full[k * n + j] = packed[e];
+            full[j * n + k] = packed[e];
+            e += 1;
+        }
+    }
+    full
+}
+
+/// The pieces of the per-frame Gram matrix: Σᵢ wᵢ BᵢᵀBᵢ and the six view-axis discount pieces,
+/// each a packed lower triangle (row by row, k ≥ j). The depth discount is along the camera's
+/// view axis, which turns with the head, so the pieces are kept by rig axis pair and assembled
+/// per frame.
 fn grams(bas: &[f64], n: usize, lm_w: &[f64], lm_depth: &[f64]) -> (Vec<f64>, [Vec<f64>; 6]) {
     let n_lm = lm_w.len();
-    let mut gram0 = vec![0.0; n * n];
-    let mut depth_gram: [Vec<f64>; 6] = std::array::from_fn(|_| vec![0.0; n * n]);
+    let tri = n * (n + 1) / 2;
+    let mut gram0 = vec![0.0; tri];
+    let mut depth_gram: [Vec<f64>; 6] = std::array::from_fn(|_| vec![0.0; tri]);
     const AXES: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
     for i in 0..n_lm {
         let (w, c) = (lm_w[i], lm_w[i] * (1.0 - lm_depth[i]));
@@ -345,9 +368,11 @@ fn grams(bas: &[f64], n: usize, lm_w: &[f64], lm_depth: &[f64]) -> (Vec<f64>, [V
         }
         for a in 0..3 {
             let ra = &bas[(i * 3 + a) * n..(i * 3 + a + 1) * n];
+            let mut e = 0;
             for k in 0..n {
-                for j in 0..n {
-                    gram0[k * n + j] += w * ra[k] * ra[j];
+                for j in 0..=k {
+                    gram0[e] += w * ra[k] * ra[j];
+                    e += 1;
                 }
             }
         }
@@ -358,9 +383,11 @@ fn grams(bas: &[f64], n: usize, lm_w: &[f64], lm_depth: &[f64]) -> (Vec<f64>, [V
             let ra = &bas[(i * 3 + a) * n..(i * 3 + a + 1) * n];
             let rb = &bas[(i * 3 + b) * n..(i * 3 + b + 1) * n];
             let g = &mut depth_gram[m];
+            let mut e = 0;
             for k in 0..n {
-                for j in 0..n {
-                    g[k * n + j] += if a == b { c * ra[k] * rb[j] } else { c * (ra[k] * rb[j] + rb[k] * ra[j]) };
+                for j in 0..=k {
+                    g[e] += if a == b { c * ra[k] * rb[j] } else { c * (ra[k] * rb[j] + rb[k] * ra[j]) };
+                    e += 1;
                 }
             }
         }
