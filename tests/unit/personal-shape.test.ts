@@ -48,8 +48,10 @@ describe('scaledShapes', () => {
     const frames = [...Array(6)].map(() => frame(0.4, 0.05));
     const { gains, shapes } = personalShapes(frames, basis, rows, [0, 1]);
     const scaled = scaledShapes(basis, rows, [0, 1], gains);
+    // the frames show 0.4 × each target: the scaled shapes are 0.4 × the rig's (the known truth,
+    // within the capture's noise), where the rig moves and nowhere else
     for (const [j, k] of [0, 1].entries()) {
-      for (let r = 0; r < rows; r++) expect(scaled[j][r]).toBeCloseTo(gains[j] * basis[k * rows + r], 6);
+      for (let r = 0; r < rows; r++) expect(Math.abs(scaled[j][r] - 0.4 * basis[k * rows + r])).toBeLessThan(0.03);
     }
     // the captured shape carries the capture's noise off the rig's motion; the scaled one none
     const off = (s: Float32Array) => s.reduce((t, x, r) => t + (basis[r] === 0 ? Math.abs(x) : 0), 0);
