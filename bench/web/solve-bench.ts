@@ -29,7 +29,9 @@ export async function solveBench(): Promise<Line[]> {
     });
     core.weights.fill(0);
     core.beginDrag();
-    lines.push([`solve.drag_${count}pin_ms`, timeMedian(() => core.drag(pins()), 60), 'ms']);
+    // a first pass lets the engine finish compiling the core's optimised code, then the measured one
+    timeMedian(() => core.drag(pins()), 60, 5);
+    lines.push([`solve.drag_${count}pin_ms`, timeMedian(() => core.drag(pins()), 60), 'ms (one call into the core: solve, coefficients, the pins as drawn)']);
   }
   model.dispose();
 
