@@ -40,8 +40,9 @@ pub struct LandmarkFitter {
     n_t: usize,
     neutral: Vec<f64>,
     /// rows (3 per landmark) × targets, unweighted (personal shapes in place of the rig's, if any)
-    basis: Vec<f64>,
-    rig_basis: Vec<f64>,
+    /// The tracking shapes, row-major (landmark row × target), kept as the f32 they come in.
+    basis: Vec<f32>,
+    rig_basis: Vec<f32>,
     /// Per landmark: the x, y weight and the depth row's share of it.
     lm_w: Vec<f64>,
     lm_depth: Vec<f64>,
@@ -77,10 +78,10 @@ impl LandmarkFitter {
         let n_lm = neutral.len() / 3;
         let rows = n_lm * 3;
         let n = n_targets;
-        let mut bas = vec![0.0; rows * n];
+        let mut bas = vec![0.0f32; rows * n];
         for r in 0..rows {
             for k in 0..n {
-                bas[r * n + k] = basis[k * rows + r] as f64;
+                bas[r * n + k] = basis[k * rows + r];
             }
         }
         // per landmark: x, y weight w and depth share d (the depth row weighs w·d)
@@ -137,7 +138,7 @@ impl LandmarkFitter {
             let r = i * 3 + a;
             let mut v = self.neutral[r] + self.offset[r];
             for k in 0..self.n_t {
-                v += self.basis[r * self.n_t + k] * self.w[k];
+                v += self.basis[r * self.n_t + k] as f64 * self.w[k];
             }
             p[a] = v;
         }
@@ -209,7 +210,7 @@ impl LandmarkFitter {
                     let e = w * d[a] - c * v[a];
                     let row = &self.basis[(i * 3 + a) * n..(i * 3 + a + 1) * n];
                     for (o, &b) in self.atb.iter_mut().zip(row) {
-                        *o += b * e;
+                        *o += b as f64 * e;
                     }
                 }
             }
@@ -297,7 +298,7 @@ impl LandmarkFitter {
         }
         for r in 0..self.n_lm * 3 {
             self.basis[r * n + k] = match shape {
-                Some(d) => d[r] as f64,
+                Some(d) => d[r],
                 None => self.rig_basis[r * n + k],
             };
         }
@@ -355,7 +356,7 @@ fn unpack(packed: &[f64], n: usize) -> Vec<f64> {
 /// each a packed lower triangle (row by row, k ≥ j). The depth discount is along the camera's
 /// view axis, which turns with the head, so the pieces are kept by rig axis pair and assembled
 /// per frame.
-fn grams(bas: &[f64], n: usize, lm_w: &[f64], lm_depth: &[f64]) -> (Vec<f64>, [Vec<f64>; 6]) {
+fn grams(bas: &[f32], n: usize, lm_w: &[f64], lm_depth: &[f64]) -> (Vec<f64>, [Vec<f64>; 6]) {
     let n_lm = lm_w.len();
     let tri = n * (n + 1) / 2;
     let mut gram0 = vec![0.0; tri];
@@ -371,7 +372,7 @@ fn grams(bas: &[f64], n: usize, lm_w: &[f64], lm_depth: &[f64]) -> (Vec<f64>, [V
             let mut e = 0;
             for k in 0..n {
                 for j in 0..=k {
-                    gram0[e] += w * ra[k] * ra[j];
+                    gram0[e] += w * ra[k] as f64 * ra[j] as f64;
                     e += 1;
                 }
             }
@@ -386,7 +387,8 @@ fn grams(bas: &[f64], n: usize, lm_w: &[f64], lm_depth: &[f64]) -> (Vec<f64>, [V
             let mut e = 0;
             for k in 0..n {
                 for j in 0..=k {
-                    g[e] += if a == b { c * ra[k] * rb[j] } else { c * (ra[k] * rb[j] + rb[k] * ra[j]) };
+                    let (ak, aj, bk, bj) = (ra[k] as f64, ra[j] as f64, rb[k] as f64, rb[j] as f64);
+                    g[e] += if a == b { c * ak * bj } else { c * (ak * bj + bk * aj) };
                     e += 1;
                 }
             }
