@@ -102,6 +102,13 @@ export interface ClosedLoopResult {
   /** Mean error of frames with |yaw| ≤ 15° and > 15°. */
   maeFrontal: number;
   maeSide: number;
+  /**
+   * Do-nothing baselines on the same frames: `zero`, every weight 0 and the head facing the camera
+   * (the mean |true weight| and the mean true head angle); `neutral`, the tracker's own reading of
+   * the neutral face (right after its neutral calibration) held on every frame.
+   */
+  zero: { mae: Record<string, number>; maeMean: number; headDeg: number };
+  neutral: { mae: Record<string, number>; maeMean: number };
   /** Mean over frames of the summed weights of all targets the frames do not use (false activations). */
   spurious: number;
   /** Held still for a second (after settling): mean standard deviation of the weights, largest head wobble (°). */
@@ -187,6 +194,8 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const blink = Float32Array.from(names, (n) => (/^eyeBlink/.test(n) ? 1 : 0));
   for (let f = 0; f < 20; f++) await render(opt.blinkWhileCalibrating && f >= 6 && f < 11 ? blink : w, 0, 0, 0);
   await done;
+  // the neutral-only baseline: what the tracker reads on the neutral face, right after calibrating
+  const atRest = tracker.weightsByName();
 
   const steps = opt.expressions === true ? GUIDED_EXPRESSIONS : (opt.expressions ?? []).map((targets) => ({ targets, learn: 'shape' as const }));
   for (const { targets: group, learn } of steps) {
@@ -277,6 +286,9 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     trace.push({ truth: idx.map((i) => w[i]), got: targets.map((n) => got[n]), all: Array.from(tracker.basis.names, (n) => got[n]), delta: opt.deltas ? tracker.residualDelta() : undefined, yaw: yaw / deg, headErr: axis.multiplyScalar(angle).toArray(), pose: [yaw / deg, pitch / deg, roll / deg] });
   }
   const mae = Object.fromEntries(targets.map((n, k) => [n, mean(err[k])]));
+  const baseline = (reading: (k: number) => number) => Object.fromEntries(targets.map((n, k) => [n, mean(trace.map((t) => Math.abs(reading(k) - t.truth[k])))]));
+  const zeroMae = baseline(() => 0), neutralMae = baseline((k) => atRest[targets[k]] ?? 0);
+  const zeroHead = mean(trace.map((t) => new THREE.Quaternion().setFromEuler(new THREE.Euler(t.pose[1] * deg, t.pose[0] * deg, t.pose[2] * deg, 'YXZ')).angleTo(new THREE.Quaternion()) / deg));
   const slope = Object.fromEntries(targets.map((n, k) => {
     const x = trace.map((t) => t.truth[k]), y = trace.map((t) => t.got[k]), mx = mean(x), my = mean(y);
     const sxx = x.reduce((a, v) => a + (v - mx) ** 2, 0);
@@ -305,5 +317,6 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   tracker.dispose();
   const rig = opt.deltas ? { basis: tracker.basis.basis, rowWeights: tracker.rowWeights, names: tracker.basis.names } : undefined;
   const landmarkPx = Object.fromEntries(Object.entries(lmErr).map(([k, e]) => [k, mean(e)]));
-  return { targets: [...targets], rig, mae, slope, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead), spurious: mean(spurious) };
+  return { targets: [...targets], rig, mae, slope, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead), spurious: mean(spurious),
+    zero: { mae: zeroMae, maeMean: mean(Object.values(zeroMae)), headDeg: zeroHead }, neutral: { mae: neutralMae, maeMean: mean(Object.values(neutralMae)) } };
 }

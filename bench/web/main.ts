@@ -6,6 +6,12 @@ import { exportBench } from './export-bench';
 import { median, type Line } from './timing';
 import { bytesToBase64 } from '../../web/io/base64';
 
+/**
+ * Closed-loop seeds held out: no learning (bench/web/learn/, which uses seeds 1–4 on other
+ * textures) and no tuning reads them; quote these as the goal figures.
+ */
+const HELDOUT_SEEDS = [101, 102, 103, 104, 105, 106];
+
 const out = document.getElementById('out')!;
 const results: Line[] = [];
 (async () => {
@@ -33,6 +39,10 @@ const results: Line[] = [];
   const seeds = [3, 5, 9, 11, 13], more = [r];
   for (const seed of seeds) more.push(await runClosedLoop(url, { frames, fit, seed, jitterFrames: 0 }));
   const overSeeds = (f: (x: typeof r) => number) => more.reduce((t, x) => t + f(x), 0) / more.length;
+  // held-out seeds: never used for learning or tuning (docs/benchmarks.md); the goal figures are these
+  const heldout: (typeof r)[] = [];
+  for (const seed of HELDOUT_SEEDS) heldout.push(await runClosedLoop(url, { frames, fit, seed, jitterFrames: 0 }));
+  const overHeldout = (f: (x: typeof r) => number) => heldout.reduce((t, x) => t + f(x), 0) / heldout.length;
   const g = await runClosedLoop(url, { frames, fit, gaze: true });
   // the fit alone: the true landmarks, and the same with 1 px of noise on every coordinate
   const o = await runClosedLoop(url, { frames, fit, oracle: true });
@@ -54,10 +64,21 @@ const results: Line[] = [];
   const read = (n: string) => eyes.reduce((t, sn, i) => t + (n in probes[i].weights ? sn.got[n] ?? 0 : 0), 0);
   return [
     ...Object.entries(r.mae).map(([k, v]) => [`quality.mae_${k}`, v, 'weight'] as Line),
-    ['quality.mae_mean', r.maeMean, 'weight'],
+    ...Object.entries(r.zero.mae).map(([k, v]) => [`quality.zero_mae_${k}`, v, 'weight (do-nothing baseline: every weight 0, same frames)'] as Line),
+    ['quality.mae_mean', r.maeMean, 'weight (seed 7, tuned on)'],
+    ['quality.zero_mae_mean', r.zero.maeMean, 'weight (do-nothing baseline: every weight 0, same frames)'],
+    ['quality.neutral_only_mae_mean', r.neutral.maeMean, 'weight (baseline: the tracker\'s reading of the neutral face held on every frame)'],
     ['quality.head_deg', r.headDeg, 'degrees'],
-    ['quality.mae_mean_6seeds', overSeeds((x) => x.maeMean), `weight (mean over seeds 7, ${seeds.join(', ')})`],
+    ['quality.zero_head_deg', r.zero.headDeg, 'degrees (do-nothing baseline: the head facing the camera)'],
+    ['quality.mae_mean_6seeds', overSeeds((x) => x.maeMean), `weight (mean over seeds 7, ${seeds.join(', ')}: tuned on)`],
+    ['quality.zero_mae_mean_6seeds', overSeeds((x) => x.zero.maeMean), `weight (do-nothing baseline, the same seeds)`],
     ['quality.head_deg_6seeds', overSeeds((x) => x.headDeg), `degrees (mean over seeds 7, ${seeds.join(', ')})`],
+    ['quality.heldout_mae_mean', overHeldout((x) => x.maeMean), `weight (held-out seeds ${HELDOUT_SEEDS.join(', ')}: never tuned on)`],
+    ['quality.heldout_zero_mae_mean', overHeldout((x) => x.zero.maeMean), 'weight (do-nothing baseline on the held-out seeds)'],
+    ['quality.heldout_neutral_only_mae_mean', overHeldout((x) => x.neutral.maeMean), 'weight (neutral-only baseline on the held-out seeds)'],
+    ['quality.heldout_vs_zero', overHeldout((x) => x.maeMean) / overHeldout((x) => x.zero.maeMean), 'ratio of the held-out error to the do-nothing one (lower is better)'],
+    ['quality.heldout_head_deg', overHeldout((x) => x.headDeg), 'degrees (held-out seeds)'],
+    ['quality.heldout_zero_head_deg', overHeldout((x) => x.zero.headDeg), 'degrees (do-nothing baseline on the held-out seeds)'],
     ['quality.tracked_fraction', r.tracked / r.frames, 'of frames'],
     ['quality.mae_frontal', r.maeFrontal, 'weight (|yaw| ≤ 15°)'],
     ['quality.mae_side', r.maeSide, 'weight (|yaw| > 15°)'],

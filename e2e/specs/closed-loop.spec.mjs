@@ -20,9 +20,17 @@ test('the tracker recovers head pose and weights from rendered frames of a photo
   const r = Object.fromEntries(lines.map(([id, v]) => [id, v]));
   console.log(lines.map(([id, v]) => `${id}=${v.toFixed(3)}`).join(' '));
   assert.equal(r['quality.tracked_fraction'], 1);
-  assert.ok(r['quality.head_deg'] < 5, `head error ${r['quality.head_deg']}°`);
-  assert.ok(r['quality.mae_jawOpen'] < 0.2, `jawOpen MAE ${r['quality.mae_jawOpen']}`);
-  assert.ok(r['quality.mae_mean'] < 0.3, `mean MAE ${r['quality.mae_mean']}`);
+  // bounds relative to doing nothing on the same frames (every weight 0, the head facing the
+  // camera), so a tracker that does nothing fails: the mean error at most 0.6× the do-nothing one,
+  // on the tuned seed and on the held-out seeds, and every judged target better than doing nothing
+  // by a fifth at least (seen: the left smile 0.75× on seed 7, the others 0.2–0.5×)
+  assert.ok(r['quality.mae_mean'] <= 0.6 * r['quality.zero_mae_mean'], `mean MAE ${r['quality.mae_mean']} vs doing nothing ${r['quality.zero_mae_mean']}`);
+  assert.ok(r['quality.heldout_vs_zero'] <= 0.6, `held-out: ${r['quality.heldout_mae_mean']} vs doing nothing ${r['quality.heldout_zero_mae_mean']}`);
+  for (const id of Object.keys(r).filter((k) => k.startsWith('quality.mae_') && r[k.replace('quality.mae_', 'quality.zero_mae_')] !== undefined && !/mean/.test(k))) {
+    const zero = r[id.replace('quality.mae_', 'quality.zero_mae_')];
+    assert.ok(r[id] <= 0.8 * zero, `${id} ${r[id]} vs doing nothing ${zero}`);
+  }
+  assert.ok(r['quality.head_deg'] <= 0.5 * r['quality.zero_head_deg'] && r['quality.heldout_head_deg'] <= 0.5 * r['quality.heldout_zero_head_deg'], `head error ${r['quality.head_deg']}° / ${r['quality.heldout_head_deg']}° vs facing the camera ${r['quality.zero_head_deg']}° / ${r['quality.heldout_zero_head_deg']}°`);
   // gaze: the rig's own eyes turning, read from the irises
   assert.ok(r['quality.gaze_mae'] < 0.2, `gaze MAE ${r['quality.gaze_mae']}`);
   // eye widening, which MediaPipe's own head reads at ≤ 0.05, comes back (seen 0.22–0.68 per eye)
