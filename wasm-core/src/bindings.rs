@@ -453,3 +453,17 @@ impl FaceFitCore {
         self.fit.reset_calibration();
     }
 }
+
+/// The X-symmetry map of `positions` (x y z per vertex; see `edit::mirror`): per vertex its twin's
+/// index or -1, then (as the last two entries) the unmatched count and the worst distance's bits.
+#[wasm_bindgen]
+pub fn mirror_map(positions: &[f32], tolerance: f32) -> Result<Vec<i32>, JsError> {
+    if positions.len() % 3 != 0 {
+        return Err(JsError::new("mirror_map: 3 values per vertex"));
+    }
+    let m = crate::edit::mirror::mirror_map(positions, tolerance);
+    let mut out = m.twin;
+    out.push(m.unmatched as i32);
+    out.push(m.worst.to_bits() as i32);
+    Ok(out)
+}

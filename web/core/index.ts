@@ -11,3 +11,4 @@ export { initCore, coreMemory } from './memory';
 export { CoreRig, type CoreTarget, type CoreShape, type CorePin } from './rig';
 export { CoreSolver, SolveStatus } from './solver';
 export { FaceFit, type FaceFitBasis, type FaceFitOptions } from './face-fit';
+export { mirrorMap, type MirrorMap } from './mirror';

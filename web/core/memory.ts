@@ -3,9 +3,9 @@ import init, { last_panic } from './pkg/blendface_core.js';
 let memory: WebAssembly.Memory | null = null;
 let loading: Promise<void> | null = null;
 
-/** Loads and instantiates the Wasm core (once; later calls share the first). */
-export function initCore(wasmUrl?: string | URL): Promise<void> {
-  loading ??= init(wasmUrl ? { module_or_path: wasmUrl } : undefined).then((exports) => {
+/** Loads and instantiates the Wasm core (once; later calls share the first): from its URL, or from its bytes (Node tests). */
+export function initCore(wasm?: string | URL | BufferSource): Promise<void> {
+  loading ??= init(wasm ? { module_or_path: wasm } : undefined).then((exports) => {
     memory = exports.memory;
   });
   return loading;
