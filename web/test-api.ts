@@ -20,9 +20,9 @@ import type { Player } from './record/player';
 import type { Timeline } from './ui/timeline';
 
 export interface Studio {
-  /** File opens and CSV imports finished so far. */
   /** Studio switches for tests (`morphOnCpu`: draw the next rigs loaded by CPU morphing). */
   options: { morphOnCpu: boolean };
+  /** File opens and CSV imports finished so far. */
   readonly settled: number;
   importCsv(files: File[]): Promise<void>;
   ready: Promise<void>;

@@ -36,13 +36,13 @@ const results: Line[] = [];
   await initCore();
   const r = await runClosedLoop(url, { frames, fit });
   // one seed's motion is a noisy judge (0.10–0.15 from seed to seed): the same over five more
-  const seeds = [3, 5, 9, 11, 13], more = [r];
-  for (const seed of seeds) more.push(await runClosedLoop(url, { frames, fit, seed, jitterFrames: 0 }));
-  const overSeeds = (f: (x: typeof r) => number) => more.reduce((t, x) => t + f(x), 0) / more.length;
+  const bySeed = async (list: number[]) => { const runs: (typeof r)[] = []; for (const seed of list) runs.push(await runClosedLoop(url, { frames, fit, seed, jitterFrames: 0 })); return runs; };
+  const meanOf = (runs: (typeof r)[], f: (x: typeof r) => number) => runs.reduce((t, x) => t + f(x), 0) / runs.length;
+  const seeds = [3, 5, 9, 11, 13], more = [r, ...(await bySeed(seeds))];
+  const overSeeds = (f: (x: typeof r) => number) => meanOf(more, f);
   // held-out seeds: never used for learning or tuning (docs/benchmarks.md); the goal figures are these
-  const heldout: (typeof r)[] = [];
-  for (const seed of HELDOUT_SEEDS) heldout.push(await runClosedLoop(url, { frames, fit, seed, jitterFrames: 0 }));
-  const overHeldout = (f: (x: typeof r) => number) => heldout.reduce((t, x) => t + f(x), 0) / heldout.length;
+  const heldout = await bySeed(HELDOUT_SEEDS);
+  const overHeldout = (f: (x: typeof r) => number) => meanOf(heldout, f);
   const g = await runClosedLoop(url, { frames, fit, gaze: true });
   // the fit alone: the true landmarks, and the same with 1 px of noise on every coordinate
   const o = await runClosedLoop(url, { frames, fit, oracle: true });

@@ -1,12 +1,12 @@
 // Shared by the dev helpers (and the network-response learner): the bench lab page in headless
-// Chromium (by default of `vite preview --config bench/web/vite.config.ts` on :4173), frames of the webcam clip as JPEG data URLs,
-// and the closed loop's photo as a data URL (the shared data folder is e2e/harness.mjs's DATA).
+// Chromium (by default of `vite preview --config bench/web/vite.config.ts` on :4173), and the
+// closed loop's photo as a data URL (PHOTO overrides it; fixtures: tests/support/fixtures.mjs).
 //   const { page, close } = await openBenchPage('runTrack'); … await close();
 import { chromium } from 'playwright-core';
 import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { clipFrameUrls as clipFrames, photoDataUrl } from '../../tests/support/fixtures.mjs';
+import { photoDataUrl } from '../../tests/support/fixtures.mjs';
 
 /** Opens the bench page (served at `base`) and waits until `ready` (a function it publishes on window) is there. */
 export async function openBenchPage(ready, { onConsole, base = 'http://localhost:4173/', args = [] } = {}) {
@@ -18,9 +18,6 @@ export async function openBenchPage(ready, { onConsole, base = 'http://localhost
   await page.waitForFunction((name) => window[name], ready);
   return { page, close: () => ctx.close() };
 }
-
-/** The first `seconds` of the webcam clip as JPEG data URLs. */
-export const clipFrameUrls = (seconds) => clipFrames({ seconds });
 
 /** The photo the closed loop is textured with (`PHOTO`, else the judged astronaut), as a PNG data URL. */
 export const photoUrl = (file = process.env.PHOTO) => photoDataUrl(file ?? undefined);

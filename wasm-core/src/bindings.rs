@@ -221,56 +221,19 @@ impl RigCore {
         }
     }
 
-    /// Sets the pins of the drag problem in one call: per pin, 3 vertex indices in `vertices` and
-    /// 13 floats in `data`: barycentric (3), target in rig space (3), plane flag (1: only the
-    /// miss along u, v counts; 0: hold in 3D), u (3), v (3).
-    pub fn set_pins(&mut self, vertices: &[u32], data: &[f32]) -> Result<(), JsError> {
-        let n = vertices.len() / 3;
-        if data.len() != n * 13 || vertices.len() != n * 3 {
-            return Err(JsError::new("set_pins: 3 vertex indices and 13 floats per pin"));
-        }
-        let nv = self.rig.vertex_count() as u32;
-        if vertices.iter().any(|&v| v >= nv) {
-            return Err(JsError::new("set_pins: vertex index out of range"));
-        }
-        self.pins.clear();
-        for k in 0..n {
-            let d = &data[k * 13..(k + 1) * 13];
-            self.pins.push(Pin {
-                vertices: [vertices[k * 3], vertices[k * 3 + 1], vertices[k * 3 + 2]],
-                bary: [d[0], d[1], d[2]],
-                target: [d[3], d[4], d[5]],
-                plane: if d[6] != 0.0 { Some(([d[7], d[8], d[9]], [d[10], d[11], d[12]])) } else { None },
-            });
-        }
-        Ok(())
-    }
-
-    /// Solves the drag problem for the current pins, updating the weights in place.
-    pub fn drag(&mut self, anchor: f64, l2: f64) -> u32 {
-        if self.drag.is_none() {
-            self.begin_drag();
-        }
-        let d = self.drag.as_mut().unwrap();
-        let opt = DragOptions { anchor, l2, ..Default::default() };
-        let skin = self.skin.as_ref().map(|s| (s, self.skin_gen));
-        let info = d.solve_skinned(&self.rig, skin, &self.pins, &self.anchor, &mut self.weights, &opt);
-        self.info = [info.objective, info.iterations as f64, info.status as f64];
-        info.status
-    }
-
-    /// One drag step in one call: sets the pins (as `set_pins`), solves (as `drag`), updates the
-    /// shape coefficients, and writes each pin's position as drawn at the new weights into the
-    /// points buffer (`points_ptr`, 3 per pin). Returns the solver status bits.
+    /// One drag step in one call: sets the pins (per pin, 3 vertex indices in `vertices` and 13
+    /// floats in `data`: barycentric (3), target in rig space (3), plane flag (1: only the miss
+    /// along u, v counts; 0: hold in 3D), u (3), v (3)), solves, updates the shape coefficients,
+    /// and writes each pin's position as drawn at the new weights into the points buffer
+    /// (`points_ptr`, 3 per pin). Returns the solver status bits.
     pub fn drag_pins(&mut self, vertices: &[u32], data: &[f32], anchor: f64, l2: f64) -> Result<u32, JsError> {
         self.set_pins(vertices, data)?;
-        let status = self.drag(anchor, l2);
+        let status = self.solve_drag(anchor, l2);
         self.update_coefficients();
         self.points.clear();
         for k in 0..self.pins.len() {
-            let p = &self.pins[k];
-            let q = eval::evaluate_point(&self.rig, &self.coeffs, self.skin.as_ref(), &self.pose, p.vertices, p.bary);
-            self.points.extend_from_slice(&q);
+            let (v, b) = (self.pins[k].vertices, self.pins[k].bary);
+            self.push_point(v, b);
         }
         Ok(status)
     }
@@ -288,8 +251,7 @@ impl RigCore {
         }
         self.points.clear();
         for (v, b) in vertices.chunks_exact(3).zip(bary.chunks_exact(3)) {
-            let q = eval::evaluate_point(&self.rig, &self.coeffs, self.skin.as_ref(), &self.pose, [v[0], v[1], v[2]], [b[0], b[1], b[2]]);
-            self.points.extend_from_slice(&q);
+            self.push_point([v[0], v[1], v[2]], [b[0], b[1], b[2]]);
         }
         Ok(())
     }
@@ -298,9 +260,49 @@ impl RigCore {
     pub fn points_ptr(&self) -> *const f32 {
         self.points.as_ptr()
     }
-    /// Length of the points buffer (3 per point).
-    pub fn points_len(&self) -> usize {
-        self.points.len()
+}
+
+/// The drag step's parts (not exported: `drag_pins` is the one call).
+impl RigCore {
+    fn set_pins(&mut self, vertices: &[u32], data: &[f32]) -> Result<(), JsError> {
+        let n = vertices.len() / 3;
+        if data.len() != n * 13 || vertices.len() != n * 3 {
+            return Err(JsError::new("drag_pins: 3 vertex indices and 13 floats per pin"));
+        }
+        let nv = self.rig.vertex_count() as u32;
+        if vertices.iter().any(|&v| v >= nv) {
+            return Err(JsError::new("drag_pins: vertex index out of range"));
+        }
+        self.pins.clear();
+        for k in 0..n {
+            let d = &data[k * 13..(k + 1) * 13];
+            self.pins.push(Pin {
+                vertices: [vertices[k * 3], vertices[k * 3 + 1], vertices[k * 3 + 2]],
+                bary: [d[0], d[1], d[2]],
+                target: [d[3], d[4], d[5]],
+                plane: if d[6] != 0.0 { Some(([d[7], d[8], d[9]], [d[10], d[11], d[12]])) } else { None },
+            });
+        }
+        Ok(())
+    }
+
+    /// Solves the drag problem for the current pins, updating the weights in place.
+    fn solve_drag(&mut self, anchor: f64, l2: f64) -> u32 {
+        if self.drag.is_none() {
+            self.begin_drag();
+        }
+        let d = self.drag.as_mut().unwrap();
+        let opt = DragOptions { anchor, l2, ..Default::default() };
+        let skin = self.skin.as_ref().map(|s| (s, self.skin_gen));
+        let info = d.solve_skinned(&self.rig, skin, &self.pins, &self.anchor, &mut self.weights, &opt);
+        self.info = [info.objective, info.iterations as f64, info.status as f64];
+        info.status
+    }
+
+    /// Appends one surface point as drawn (morph at the current coefficients, skin, pose) to the points buffer.
+    fn push_point(&mut self, vertices: [u32; 3], bary: [f32; 3]) {
+        let q = eval::evaluate_point(&self.rig, &self.coeffs, self.skin.as_ref(), &self.pose, vertices, bary);
+        self.points.extend_from_slice(&q);
     }
 }
 
@@ -454,16 +456,12 @@ impl FaceFitCore {
     }
 }
 
-/// The X-symmetry map of `positions` (x y z per vertex; see `edit::mirror`): per vertex its twin's
-/// index or -1, then (as the last two entries) the unmatched count and the worst distance's bits.
+/// The X-symmetry map of `positions` (x y z per vertex; see `edit::mirror`): per vertex its
+/// twin's index, or -1 when none is within `tolerance`.
 #[wasm_bindgen]
 pub fn mirror_map(positions: &[f32], tolerance: f32) -> Result<Vec<i32>, JsError> {
     if positions.len() % 3 != 0 {
         return Err(JsError::new("mirror_map: 3 values per vertex"));
     }
-    let m = crate::edit::mirror::mirror_map(positions, tolerance);
-    let mut out = m.twin;
-    out.push(m.unmatched as i32);
-    out.push(m.worst.to_bits() as i32);
-    Ok(out)
+    Ok(crate::edit::mirror::mirror_map(positions, tolerance).twin)
 }

@@ -19,7 +19,11 @@ export interface MirrorMap {
  * const { twin, unmatched } = mirrorMap(neutral, 1e-4 * faceSize);
  */
 export function mirrorMap(positions: Float32Array, tolerance: number): MirrorMap {
-  const out = guard(() => mirror_map(positions, tolerance));
-  const n = out.length - 2;
-  return { twin: out.slice(0, n), unmatched: out[n], worst: new Float32Array(new Int32Array([out[n + 1]]).buffer)[0] };
+  const twin = guard(() => mirror_map(positions, tolerance));
+  let unmatched = 0, worst = 0;
+  twin.forEach((t, i) => {
+    if (t < 0) { unmatched++; return; }
+    worst = Math.max(worst, Math.hypot(positions[t * 3] + positions[i * 3], positions[t * 3 + 1] - positions[i * 3 + 1], positions[t * 3 + 2] - positions[i * 3 + 2]));
+  });
+  return { twin, unmatched, worst };
 }

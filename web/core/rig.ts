@@ -125,7 +125,7 @@ export class CoreRig {
    */
   morphed(): Float32Array {
     guard(() => this.raw.evaluate_morph());
-    this.coeffsFor.set(this.w.get());
+    this.coefficientsFollow();
     return this.m.get();
   }
   private m: HeapView<Float32Array>;
@@ -140,10 +140,14 @@ export class CoreRig {
   /** Head pose R (row-major 3×3) and t for evaluation. */
   setPose(r: ArrayLike<number>, t: ArrayLike<number>) { guard(() => this.raw.set_pose(Float32Array.from(r as number[]), Float32Array.from(t as number[]))); this.stale = true; }
   /** Call after writing `weights`: updates the coefficients (and marks the positions stale). */
-  updateCoefficients() { this.raw.update_coefficients(); this.coeffsFor.set(this.w.get()); this.stale = true; }
-  evaluate() { guard(() => this.raw.evaluate()); this.coeffsFor.set(this.w.get()); this.stale = false; }
+  updateCoefficients() { this.raw.update_coefficients(); this.coefficientsFollow(); this.stale = true; }
+  evaluate() { guard(() => this.raw.evaluate()); this.coefficientsFollow(); this.stale = false; }
   /** The weights the coefficients were last computed from. */
   private coeffsFor: Float32Array;
+  private version = 0;
+  /** Bumped each time the coefficients are computed afresh: a drawer redraws when it changed. */
+  get coefficientsVersion(): number { return this.version; }
+  private coefficientsFollow() { this.coeffsFor.set(this.w.get()); this.version++; }
 
   /**
    * Sets the weights and updates the coefficients, crossing into the core only if the weights
@@ -185,7 +189,7 @@ export class CoreRig {
     });
     this.stale = true;
     const status = guard(() => this.raw.drag_pins(this.pinVerts, this.pinData, options.anchor ?? 1e-5, options.l2 ?? 1e-7));
-    this.coeffsFor.set(this.w.get());
+    this.coefficientsFollow();
     this.pointCount = pins.length;
     return status;
   }

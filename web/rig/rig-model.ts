@@ -266,7 +266,7 @@ export class RigModel {
   apply(weights: ArrayLike<number>) {
     // no call into the core when the coefficients already follow these weights (after a drag)
     this.core.setWeights(weights);
-    if (this.cpuMorph) { this.drawMorphed(weights); return; }
+    if (this.cpuMorph) { this.drawMorphed(); return; }
     const c = this.core.coefficients;
     for (const b of this.bindings) {
       const inf = b.mesh.morphTargetInfluences!;
@@ -277,7 +277,8 @@ export class RigModel {
   /** Whether the meshes are drawn from the core's morphed positions instead of GPU morph targets. */
   get morphOnCpu(): boolean { return this.cpuMorph; }
   private cpuMorph = false;
-  private drawnFor: Float32Array | null = null;
+  /** The core's coefficients version the CPU-morphed meshes show. */
+  private drawnVersion = -1;
 
   /**
    * Draws the rig without GPU morph targets (for rigs with more targets on a mesh than the GPU's
@@ -288,6 +289,7 @@ export class RigModel {
   private drawWithoutMorphTargets() {
     this.cpuMorph = true;
     const p = this.core.morphed();
+    this.drawnVersion = this.core.coefficientsVersion;
     for (const b of this.bindings) {
       const g = b.mesh.geometry;
       const n = g.attributes.position.count;
@@ -298,11 +300,10 @@ export class RigModel {
     }
   }
 
-  private drawMorphed(weights: ArrayLike<number>) {
-    const last = this.drawnFor;
-    if (last && last.every((v, i) => v === Math.fround(weights[i]))) return;
-    this.drawnFor = Float32Array.from(this.core.weights);
+  private drawMorphed() {
+    if (this.drawnVersion === this.core.coefficientsVersion) return;
     const p = this.core.morphed();
+    this.drawnVersion = this.core.coefficientsVersion;
     for (const b of this.bindings) {
       const g = b.mesh.geometry;
       const attr = g.attributes.position as THREE.BufferAttribute;

@@ -61,9 +61,6 @@ export class LandmarkClient {
     return this.ready;
   }
 
-  /** Whether the worker has been started. */
-  get started(): boolean { return this.ready !== null; }
-
   /** Sends a live frame; its result goes to `onLive`. */
   send(bitmap: ImageBitmap, time: number): void {
     this.worker!.postMessage({ type: 'frame', id: this.nextId++, bitmap, time }, [bitmap]);

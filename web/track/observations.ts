@@ -13,7 +13,7 @@
 import { FIT_LANDMARKS, IRIS_CENTRES } from './face-basis';
 
 /** The focal length (px) of a camera with a 60° horizontal field of view, the default when none is known. */
-export const defaultFocalPx = (width: number): number => width / 2 / Math.tan(Math.PI / 6);
+const defaultFocalPx = (width: number): number => width / 2 / Math.tan(Math.PI / 6);
 
 /**
  * Writes the observations of `lm` (468 landmarks, or the attention model's 478 with irises, image

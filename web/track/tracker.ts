@@ -63,7 +63,6 @@ export class Tracker {
   onObservation: ((obs: Float32Array) => void) | null = null;
   /** Camera focal length in pixels (default: from a 60° horizontal field of view). */
   focalPx: number | null = null;
-  ready: Promise<number> | null = null;
   /** Counters for readouts and tests. */
   stats = { startedAt: 0, firstFaceAt: 0, firstFaceFrame: -1, frames: 0, found: 0 };
   /** The last 200 landmark-network inference times (ms), for benchmarks. */
@@ -117,8 +116,7 @@ export class Tracker {
 
   /** Starts the worker (models load in the background; call early). Resolves with its thread count. */
   warmUp(threads?: number): Promise<number> {
-    this.ready ??= this.client.warmUp(threads);
-    return this.ready;
+    return this.client.warmUp(threads);
   }
 
   /** Opens the camera and starts tracking. Throws CameraError with a user-facing reason. */
@@ -146,7 +144,6 @@ export class Tracker {
   dispose() {
     this.stop();
     this.client.terminate();
-    this.ready = null;
     this.t.fit.dispose();
   }
 

@@ -96,8 +96,9 @@ impl LandmarkFitter {
             lm_depth[i] = if wxy > 0.0 { (wz / wxy).min(1.0) } else { 0.0 };
         }
         let (gram0, depth_gram) = grams(&bas, n, &lm_w, &lm_depth);
+        let gram = unpack(&gram0, n);
         let mut solver = Solver::new(n_targets);
-        solver.set_normal_equations(&unpack(&gram0, n), &vec![0.0; n], 0.0);
+        solver.set_normal_equations(&gram, &vec![0.0; n], 0.0);
         for k in 0..n_targets {
             solver.lo[k] = lo[k] as f64;
             solver.hi[k] = hi[k] as f64;
@@ -113,7 +114,7 @@ impl LandmarkFitter {
             basis: bas,
             lm_w,
             lm_depth,
-            gram: unpack(&gram0, n),
+            gram,
             gram0,
             depth_gram,
             atb: vec![0.0; n_targets],
