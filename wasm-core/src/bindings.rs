@@ -43,7 +43,9 @@ fn expect_len(what: &str, len: usize, want: usize) -> Result<(), JsError> {
     }
 }
 
+use crate::edit::brush::{Brush, Dab, Sculpt};
 use crate::eval::{self, Rigid};
+use glam::{Mat3, Vec3};
 use crate::rig::Rig;
 use crate::skin::Skin;
 use crate::solve::drag::{DragOptions, DragSolver, Pin};
@@ -69,6 +71,11 @@ pub struct RigCore {
     /// The morphed positions in the meshes' own bind-pose space (`evaluate_morph`), for drawing
     /// without GPU morph targets.
     morphed: Vec<f32>,
+    /// Sculpting: the mesh's rings and mirror twins, the stroke in progress, and the morphed
+    /// surface's bind-pose normals.
+    sculpt: Option<Sculpt>,
+    stroke: Option<(usize, Brush, Dab)>,
+    normals: Vec<f32>,
 }
 
 #[wasm_bindgen]
@@ -78,7 +85,7 @@ impl RigCore {
     pub fn new(neutral: &[f32]) -> Result<RigCore, JsError> {
         let rig = Rig::new(neutral.to_vec()).map_err(|e| JsError::new(&e.to_string()))?;
         let nv = neutral.len();
-        Ok(RigCore { rig, weights: Vec::new(), coeffs: Vec::new(), out: vec![0.0; nv], pose: Rigid::IDENTITY, drag: None, pins: Vec::new(), anchor: Vec::new(), info: [0.0; 3], skin: None, skin_gen: 0, free: Vec::new(), points: Vec::new(), morphed: vec![0.0; nv] })
+        Ok(RigCore { rig, weights: Vec::new(), coeffs: Vec::new(), out: vec![0.0; nv], pose: Rigid::IDENTITY, drag: None, pins: Vec::new(), anchor: Vec::new(), info: [0.0; 3], skin: None, skin_gen: 0, free: Vec::new(), points: Vec::new(), morphed: vec![0.0; nv], sculpt: None, stroke: None, normals: vec![0.0; nv] })
     }
 
     /// Adds a target: `knots[j]` is shape j's weight; shape j has `counts[j]` vertices, whose
@@ -259,6 +266,146 @@ impl RigCore {
     /// Pointer to the points buffer (valid until the next `drag_pins` or `points`).
     pub fn points_ptr(&self) -> *const f32 {
         self.points.as_ptr()
+    }
+
+    /// Makes target `k` a combination target: its weight becomes the product of the `drivers`'
+    /// weights (two or more other primary targets; empty makes it primary again).
+    pub fn set_drivers(&mut self, k: usize, drivers: &[u32]) -> Result<(), JsError> {
+        let d: Vec<usize> = drivers.iter().map(|&i| i as usize).collect();
+        self.rig.set_drivers(k, &d).map_err(|e| JsError::new(&e.to_string()))?;
+        self.drag = None;
+        Ok(())
+    }
+
+    /// Shape `s`'s delta, dense (x y z per vertex; a copy).
+    pub fn shape_delta(&self, s: usize) -> Result<Vec<f32>, JsError> {
+        let shape = self.rig.targets.iter().flat_map(|t| t.shapes.iter()).nth(s).ok_or_else(|| JsError::new("shape_delta: no such shape"))?;
+        let mut d = vec![0.0f32; self.rig.neutral.len()];
+        eval::add_delta(&mut d, &shape.delta, 1.0);
+        Ok(d)
+    }
+
+    /// Sets the mesh up for sculpting: its triangles (3 vertex indices each) and mirror twins (one
+    /// per vertex, -1 for none; empty for no symmetry). Clears the mask.
+    pub fn sculpt_setup(&mut self, triangles: &[u32], twin: &[i32]) -> Result<(), JsError> {
+        if triangles.len() % 3 != 0 || (!twin.is_empty() && twin.len() != self.rig.vertex_count()) {
+            return Err(JsError::new("sculpt_setup: 3 indices per triangle and one twin per vertex"));
+        }
+        self.sculpt = Some(Sculpt::new(self.rig.vertex_count(), triangles, twin));
+        self.stroke = None;
+        Ok(())
+    }
+
+    /// Pointer to the sculpt mask (one f32 per vertex, 1 = protected); null before `sculpt_setup`.
+    pub fn mask_ptr(&mut self) -> *mut f32 {
+        self.sculpt.as_mut().map_or(std::ptr::null_mut(), |s| s.mask.as_mut_ptr())
+    }
+
+    /// Pointer to the bind-pose normals of the morphed surface (kept up to date by strokes).
+    pub fn normals_ptr(&self) -> *const f32 {
+        self.normals.as_ptr()
+    }
+
+    /// Starts a stroke on shape `shape` with brush `brush` (0 grab, 1 smooth, 2 inflate, 3 relax,
+    /// 4 mask) centred at `center` (root space, as drawn) with `radius`, on vertices
+    /// `first..end`, `strength`, mirrored when `symmetric`. What the stroke draws is divided by the
+    /// shape's coefficient in the current mix (edit in context); refused when it is ~0. The morphed
+    /// buffer and the normals then follow the stroke. Returns the vertices a grab holds (0 for the
+    /// painting brushes).
+    #[allow(clippy::too_many_arguments)]
+    pub fn stroke_begin(&mut self, shape: usize, brush: u32, center: &[f32], radius: f32, first: usize, end: usize, strength: f32, symmetric: bool) -> Result<usize, JsError> {
+        expect_len("stroke_begin: center", center.len(), 3)?;
+        let brush = Brush::from_code(brush).ok_or_else(|| JsError::new("stroke_begin: unknown brush"))?;
+        if shape >= self.rig.shape_count() {
+            return Err(JsError::new("stroke_begin: no such shape"));
+        }
+        if !(radius > 0.0 && radius.is_finite()) || center.iter().any(|v| !v.is_finite()) {
+            return Err(JsError::new("stroke_begin: the brush centre and radius must be finite, the radius positive"));
+        }
+        self.evaluate();
+        self.evaluate_morph();
+        let c = self.coeffs[shape];
+        if c.abs() < 1e-3 && brush != Brush::Mask {
+            return Err(JsError::new("stroke_begin: the edited target is at weight ~0 in the current mix"));
+        }
+        let sculpt = self.sculpt.as_mut().ok_or_else(|| JsError::new("stroke_begin: call sculpt_setup first"))?;
+        let delta = self.rig.dense_shape_mut(shape).ok_or_else(|| JsError::new("stroke_begin: no such shape"))?;
+        sculpt.begin(delta, &self.morphed, c);
+        sculpt.normals(&self.morphed, &[], &mut self.normals);
+        let dab = Dab { center: Vec3::from_slice(center), radius, first, end, strength, symmetric, scale: 1.0 / c };
+        self.drag = None;
+        let held = if brush == Brush::Grab {
+            let (skin, pose) = (self.skin.as_ref(), self.pose);
+            let r = Mat3::from_cols(Vec3::new(pose.r[0], pose.r[3], pose.r[6]), Vec3::new(pose.r[1], pose.r[4], pose.r[7]), Vec3::new(pose.r[2], pose.r[5], pose.r[8]));
+            let linear = |v: usize| match skin {
+                Some(s) => {
+                    let m = s.matrix(v);
+                    r * Mat3::from_cols(Vec3::new(m[0], m[4], m[8]), Vec3::new(m[1], m[5], m[9]), Vec3::new(m[2], m[6], m[10]))
+                }
+                None => r,
+            };
+            sculpt.begin_grab(delta, &self.out, &dab, linear)
+        } else {
+            0
+        };
+        self.stroke = Some((shape, brush, dab));
+        Ok(held)
+    }
+
+    /// One grab step: the held vertices move by their weights × `moved` (root space, from where the
+    /// stroke began).
+    pub fn stroke_grab(&mut self, moved: &[f32]) -> Result<(), JsError> {
+        expect_len("stroke_grab: moved", moved.len(), 3)?;
+        let (shape, brush, dab) = self.stroke.ok_or_else(|| JsError::new("stroke_grab: no stroke in progress"))?;
+        if brush != Brush::Grab || moved.iter().any(|v| !v.is_finite()) {
+            return Err(JsError::new("stroke_grab: the stroke is not a grab, or the move is not finite"));
+        }
+        let sculpt = self.sculpt.as_mut().unwrap();
+        let delta = self.rig.dense_shape_mut(shape).unwrap();
+        sculpt.grab(delta, &mut self.morphed, &mut self.normals, Vec3::from_slice(moved), dab.scale);
+        Ok(())
+    }
+
+    /// One dab of the painting brush in progress at `center` (root space, as drawn). Returns how
+    /// many vertices it touched.
+    pub fn stroke_dab(&mut self, center: &[f32]) -> Result<usize, JsError> {
+        expect_len("stroke_dab: center", center.len(), 3)?;
+        let (shape, brush, mut dab) = self.stroke.ok_or_else(|| JsError::new("stroke_dab: no stroke in progress"))?;
+        if brush == Brush::Grab || center.iter().any(|v| !v.is_finite()) {
+            return Err(JsError::new("stroke_dab: the stroke is a grab, or the centre is not finite"));
+        }
+        dab.center = Vec3::from_slice(center);
+        let sculpt = self.sculpt.as_mut().unwrap();
+        let delta = self.rig.dense_shape_mut(shape).unwrap();
+        let n = sculpt.dab(brush, delta, &mut self.morphed, &mut self.normals, &self.out, &dab);
+        // the drawn positions of what moved, for the next dab's distances
+        for &v in sculpt.dirty() {
+            let v = v as usize;
+            let p = [self.morphed[v * 3], self.morphed[v * 3 + 1], self.morphed[v * 3 + 2]];
+            let q = self.pose.apply(self.skin.as_ref().map_or(p, |s| s.apply(v, p)));
+            self.out[v * 3..v * 3 + 3].copy_from_slice(&q);
+        }
+        Ok(n)
+    }
+
+    /// Ends the stroke in progress (the shape keeps its edited delta).
+    pub fn stroke_end(&mut self) {
+        self.stroke = None;
+        self.rig.coefficients(&self.weights, &mut self.coeffs);
+    }
+
+    /// Whether a stroke is in progress.
+    pub fn stroking(&self) -> bool {
+        self.stroke.is_some()
+    }
+
+    /// The Laplacian energy of shape `s` over vertices `first..end` (see `edit::brush`).
+    pub fn laplacian_energy(&mut self, s: usize, first: usize, end: usize) -> Result<f64, JsError> {
+        let sculpt = self.sculpt.as_ref().ok_or_else(|| JsError::new("laplacian_energy: call sculpt_setup first"))?;
+        let shape = self.rig.targets.iter().flat_map(|t| t.shapes.iter()).nth(s).ok_or_else(|| JsError::new("laplacian_energy: no such shape"))?;
+        let mut d = vec![0.0f32; self.rig.neutral.len()];
+        eval::add_delta(&mut d, &shape.delta, 1.0);
+        Ok(sculpt.laplacian_energy(&d, first, end))
     }
 }
 
@@ -453,6 +600,67 @@ impl FaceFitCore {
     }
     pub fn reset_calibration(&mut self) {
         self.fit.reset_calibration();
+    }
+}
+
+/// Splits `delta` into left and right halves across x = 0 of `neutral` over `width` (see
+/// `edit::split`): the left half then the right half, one after the other.
+#[wasm_bindgen]
+pub fn split_left_right(neutral: &[f32], delta: &[f32], width: f32) -> Result<Vec<f32>, JsError> {
+    if neutral.len() != delta.len() || neutral.len() % 3 != 0 {
+        return Err(JsError::new("split_left_right: the delta and the neutral differ in length"));
+    }
+    let (mut l, r) = crate::edit::split::split_left_right(neutral, delta, width);
+    l.extend_from_slice(&r);
+    Ok(l)
+}
+
+/// `delta` flipped to the other side through the mirror `twin`s (see `edit::split::mirrored`).
+#[wasm_bindgen]
+pub fn mirrored(delta: &[f32], twin: &[i32]) -> Result<Vec<f32>, JsError> {
+    if delta.len() != twin.len() * 3 {
+        return Err(JsError::new("mirrored: one twin per vertex"));
+    }
+    Ok(crate::edit::split::mirrored(delta, twin))
+}
+
+/// Principal components of targets (see `edit::pca`).
+#[wasm_bindgen]
+pub struct PcaCore {
+    pca: crate::edit::pca::Pca,
+}
+
+#[wasm_bindgen]
+impl PcaCore {
+    /// PCA of `n` dense deltas laid end to end in `deltas`, keeping `k` components.
+    #[wasm_bindgen(constructor)]
+    pub fn new(deltas: &[f32], n: usize, k: usize) -> Result<PcaCore, JsError> {
+        if n == 0 || deltas.len() % n != 0 || (deltas.len() / n) % 3 != 0 {
+            return Err(JsError::new("PcaCore: the deltas must be n equal dense deltas"));
+        }
+        let len = deltas.len() / n;
+        let parts: Vec<&[f32]> = deltas.chunks_exact(len).collect();
+        Ok(PcaCore { pca: crate::edit::pca::pca(&parts, k) })
+    }
+    /// How many components were kept.
+    pub fn kept(&self) -> usize {
+        self.pca.components.len()
+    }
+    /// Every eigenvalue, descending.
+    pub fn variance(&self) -> Vec<f64> {
+        self.pca.variance.clone()
+    }
+    /// Per target, its coordinates on the kept components (target-major).
+    pub fn coords(&self) -> Vec<f32> {
+        self.pca.coords.clone()
+    }
+    /// Per target, the largest vertex error of its rebuild from the kept components.
+    pub fn error(&self) -> Vec<f32> {
+        self.pca.error.clone()
+    }
+    /// Component `j` (unit norm, x y z per vertex).
+    pub fn component(&self, j: usize) -> Vec<f32> {
+        self.pca.components.get(j).cloned().unwrap_or_default()
     }
 }
 

@@ -6,7 +6,8 @@
 //!   and the problem builders on top of it (direct manipulation).
 //! - [`pose`]: rigid fits (weighted Procrustes).
 //! - [`skin`]: linear blend skinning after the morph (skinned and posed meshes, as three.js draws them).
-//! - [`edit`]: editing targets: the X-symmetry map, left/right splits, flips to the other side.
+//! - [`edit`]: editing targets: sculpting brushes, the X-symmetry map, left/right splits, flips to
+//!   the other side, principal components.
 //!
 //! `bindings` is the only file that knows about wasm-bindgen.
 

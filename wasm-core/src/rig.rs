@@ -22,12 +22,17 @@ pub struct Shape {
 }
 
 /// A named target with its shapes (ascending knots, none at 0) and its weight range.
+///
+/// A *combination* (corrective) target has `drivers`: its weight is not its own but the product
+/// of its drivers' weights (Maya's combination targets), e.g. jawOpen × mouthSmileLeft.
 #[derive(Clone, Debug)]
 pub struct Target {
     pub name: String,
     pub lo: f32,
     pub hi: f32,
     pub shapes: Vec<Shape>,
+    /// Indices of the targets whose weights multiply into this one's (empty: a primary target).
+    pub drivers: Vec<usize>,
 }
 
 /// What went wrong building a rig.
@@ -37,6 +42,7 @@ pub enum RigError {
     BadDelta { target: String, reason: String },
     BadKnots(String),
     BadRange(String),
+    BadDrivers(String),
 }
 
 impl std::fmt::Display for RigError {
@@ -46,6 +52,7 @@ impl std::fmt::Display for RigError {
             RigError::BadDelta { target, reason } => write!(f, "target '{target}': {reason}"),
             RigError::BadKnots(t) => write!(f, "target '{t}': in-between knots must be finite, non-zero and strictly increasing"),
             RigError::BadRange(t) => write!(f, "target '{t}': weight range must be finite with lo <= hi"),
+            RigError::BadDrivers(t) => write!(f, "combination target '{t}': its drivers must be two or more other primary targets"),
         }
     }
 }
@@ -144,7 +151,7 @@ impl Rig {
             };
             out.push(Shape { knot, delta });
         }
-        self.targets.push(Target { name: name.into(), lo, hi, shapes: out });
+        self.targets.push(Target { name: name.into(), lo, hi, shapes: out, drivers: Vec::new() });
         Ok(self.targets.len() - 1)
     }
 
@@ -157,14 +164,76 @@ impl Rig {
         self.add_target(name, 0.0, 1.0, vec![(1.0, idx, xyz)])
     }
 
+    /// Makes target `k` a combination target driven by `drivers` (two or more distinct primary
+    /// targets other than `k`): its weight becomes their product ([`Rig::weight_of`]).
+    ///
+    /// ```
+    /// use blendface_core::rig::Rig;
+    /// let mut rig = Rig::new(vec![0.0; 3]).unwrap();
+    /// for n in ["jawOpen", "smile", "fix"] { rig.add_dense_target(n, &[0.0, 1.0, 0.0]).unwrap(); }
+    /// rig.set_drivers(2, &[0, 1]).unwrap();
+    /// assert_eq!(rig.weight_of(&[0.5, 0.4, 0.0], 2), 0.2);
+    /// ```
+    pub fn set_drivers(&mut self, k: usize, drivers: &[usize]) -> Result<(), RigError> {
+        let name = self.targets.get(k).map(|t| t.name.clone()).unwrap_or_default();
+        let mut seen = drivers.to_vec();
+        seen.sort_unstable();
+        seen.dedup();
+        let ok = k < self.targets.len()
+            && (drivers.is_empty() || drivers.len() >= 2)
+            && seen.len() == drivers.len()
+            && drivers.iter().all(|&d| d != k && d < self.targets.len() && self.targets[d].drivers.is_empty())
+            && !self.targets.iter().any(|t| t.drivers.contains(&k));
+        if !ok {
+            return Err(RigError::BadDrivers(name));
+        }
+        self.targets[k].drivers = drivers.to_vec();
+        Ok(())
+    }
+
+    /// Whether any target is a combination target.
+    pub fn has_combinations(&self) -> bool {
+        self.targets.iter().any(|t| !t.drivers.is_empty())
+    }
+
+    /// The weight target `k` is evaluated at: `w[k]`, or the product of its drivers' weights for a
+    /// combination target.
+    #[inline]
+    pub fn weight_of(&self, w: &[f32], k: usize) -> f32 {
+        let t = &self.targets[k];
+        if t.drivers.is_empty() {
+            w[k]
+        } else {
+            t.drivers.iter().map(|&d| w[d]).product()
+        }
+    }
+
     /// Writes every shape's hat-function coefficient for weights `w` (one per target) into `coeffs`
-    /// (one per shape, in flattened shape order).
+    /// (one per shape, in flattened shape order). Combination targets take their drivers' product.
     pub fn coefficients(&self, w: &[f32], coeffs: &mut [f32]) {
         let mut s = 0;
         for (k, t) in self.targets.iter().enumerate() {
             let n = t.shapes.len();
-            shape_coefficients(&t.shapes, w[k], &mut coeffs[s..s + n]);
+            shape_coefficients(&t.shapes, self.weight_of(w, k), &mut coeffs[s..s + n]);
             s += n;
+        }
+    }
+
+    /// Shape `s` (flattened order) as a dense delta, converting it in place when it is sparse, so an
+    /// editor can write into it.
+    pub fn dense_shape_mut(&mut self, s: usize) -> Option<&mut Vec<f32>> {
+        let nv3 = self.neutral.len();
+        let shape = self.targets.iter_mut().flat_map(|t| t.shapes.iter_mut()).nth(s)?;
+        if let Delta::Sparse { idx, xyz } = &shape.delta {
+            let mut d = vec![0.0f32; nv3];
+            for (j, &i) in idx.iter().enumerate() {
+                d[i as usize * 3..i as usize * 3 + 3].copy_from_slice(&xyz[j * 3..j * 3 + 3]);
+            }
+            shape.delta = Delta::Dense(d);
+        }
+        match &mut shape.delta {
+            Delta::Dense(d) => Some(d),
+            Delta::Sparse { .. } => None,
         }
     }
 }

@@ -227,7 +227,8 @@ impl DragSolver {
         let n = rig.targets.len();
         for k in 0..n {
             let (lo, hi) = self.bounds[k];
-            if self.free[k] {
+            // a combination target's weight follows its drivers: never a free variable
+            if self.free[k] && rig.targets[k].drivers.is_empty() {
                 self.solver.lo[k] = lo;
                 self.solver.hi[k] = hi;
             } else {
@@ -254,26 +255,45 @@ impl DragSolver {
             let stride = 3 + 3 * self.coeffs.len();
             for (pi, pin) in pins.iter().enumerate() {
                 // Jacobian of the pinned point: 3 × n, from the cached per-shape deltas
-                for (k, t) in rig.targets.iter().enumerate() {
-                    let ns = t.shapes.len();
-                    if self.slopes.len() < ns {
-                        self.slopes.resize(ns, 0.0);
-                    }
-                    shape_coefficient_slopes(&t.shapes, w[k], &mut self.slopes[..ns]);
-                    let (mut jx, mut jy, mut jz) = (0.0, 0.0, 0.0);
-                    let b = &self.basis[pi * stride..(pi + 1) * stride];
-                    for j in 0..ns {
-                        let sl = self.slopes[j] as f64;
-                        if sl != 0.0 {
-                            let s = self.first_shape[k] + j;
-                            jx += sl * b[3 + s * 3];
-                            jy += sl * b[4 + s * 3];
-                            jz += sl * b[5 + s * 3];
+                // a combination target adds its slope times the other drivers' product to each driver
+                for pass in 0..2 {
+                    for (k, t) in rig.targets.iter().enumerate() {
+                        let combo = !t.drivers.is_empty();
+                        if combo != (pass == 1) {
+                            continue;
+                        }
+                        let ns = t.shapes.len();
+                        if self.slopes.len() < ns {
+                            self.slopes.resize(ns, 0.0);
+                        }
+                        shape_coefficient_slopes(&t.shapes, rig.weight_of(w, k), &mut self.slopes[..ns]);
+                        let (mut jx, mut jy, mut jz) = (0.0, 0.0, 0.0);
+                        let b = &self.basis[pi * stride..(pi + 1) * stride];
+                        for j in 0..ns {
+                            let sl = self.slopes[j] as f64;
+                            if sl != 0.0 {
+                                let s = self.first_shape[k] + j;
+                                jx += sl * b[3 + s * 3];
+                                jy += sl * b[4 + s * 3];
+                                jz += sl * b[5 + s * 3];
+                            }
+                        }
+                        if !combo {
+                            self.jac[k] = jx;
+                            self.jac[n + k] = jy;
+                            self.jac[2 * n + k] = jz;
+                            continue;
+                        }
+                        self.jac[k] = 0.0;
+                        self.jac[n + k] = 0.0;
+                        self.jac[2 * n + k] = 0.0;
+                        for &d in &t.drivers {
+                            let others: f64 = t.drivers.iter().filter(|&&e| e != d).map(|&e| w[e] as f64).product();
+                            self.jac[d] += jx * others;
+                            self.jac[n + d] += jy * others;
+                            self.jac[2 * n + d] += jz * others;
                         }
                     }
-                    self.jac[k] = jx;
-                    self.jac[n + k] = jy;
-                    self.jac[2 * n + k] = jz;
                 }
                 let p = self.point(pi);
                 let r = [pin.target[0] as f64 - p[0], pin.target[1] as f64 - p[1], pin.target[2] as f64 - p[2]];
@@ -318,7 +338,7 @@ impl DragSolver {
                 }
             }
             let moved = (0..n).map(|k| (w[k] - self.w_old[k]).abs()).fold(0.0f32, f32::max);
-            if moved < 1e-6 || !rig.targets.iter().any(|t| t.shapes.len() > 1) {
+            if moved < 1e-6 || !(rig.has_combinations() || rig.targets.iter().any(|t| t.shapes.len() > 1)) {
                 break;
             }
         }
