@@ -30,6 +30,20 @@ import { arkitCoverage } from './rig/coverage';
 import { inTargetSet, notDriven, type TargetSet } from './rig/target-sets';
 import { takesFromClips } from './io/import-animations';
 import { exposeTestApi } from './test-api';
+import { RigEditor } from './edit/rig-editor';
+import { SculptTool } from './edit/sculpt-tool';
+import { EditError, readTargets, targetNamed, type EditTarget } from './edit/rig-targets';
+import { renameTarget, removeTargets, duplicateTarget, moveTargets, setRange, setGroup } from './edit/ops/target-list';
+import { newTargetFromMix } from './edit/ops/new-from-mix';
+import { splitTarget } from './edit/ops/split-target';
+import { mirrorTarget } from './edit/ops/mirror-target';
+import { addInbetween, moveInbetween, deleteInbetween } from './edit/ops/inbetweens';
+import { addCombination } from './edit/ops/combination';
+import { analyseTargets, rebuildAsComponents } from './edit/ops/pca-rebuild';
+import { transferTargets } from './edit/ops/transfer-targets';
+import { EditPanel } from './ui/edit-panel';
+import { saveRig } from './io/save-rig';
+import { RigEditStore, rigKey, sparseShape, denseShape } from './io/rig-edit-store';
 import * as THREE from 'three';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 
@@ -38,7 +52,9 @@ export const DEFAULT_RIG_URL = `${import.meta.env.BASE_URL}generated/canonical-f
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 const messages = new Messages($('message'));
 const pose = new Pose();
-const history = new History();
+// the rig editor's state token is part of every undo step (undoing a rig edit puts the rig back)
+let editor: RigEditor;
+const history = new History(200, () => editor?.token ?? null);
 const view = new Viewport($<HTMLCanvasElement>('canvas'));
 const sliders = new SlidersPanel($('panel'), pose, history);
 let model: RigModel | null = null;
@@ -78,6 +94,8 @@ pose.on(() => {
 
 /** Glues the loaded rig's node objects to their glTF node indices (for export channels). */
 let nodeIndex = new Map<THREE.Object3D, number>();
+/** The glTF mesh and primitive each three.js mesh was loaded from (for saving edited targets). */
+let primitiveIndex = new Map<THREE.Object3D, { mesh: number; primitive: number }>();
 let wholeBody = false;
 
 /** Frames the face (the morph meshes as drawn), or the whole rig with *Whole body* on. */
@@ -122,19 +140,31 @@ function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
   model = next;
   source = from;
   nodeIndex = new Map();
-  for (const [obj, a] of gltf.parser.associations) if (a && (a as { nodes?: number }).nodes !== undefined) nodeIndex.set(obj as THREE.Object3D, (a as { nodes: number }).nodes);
+  primitiveIndex = new Map();
+  for (const [obj, a] of gltf.parser.associations) {
+    const at = a as { nodes?: number; meshes?: number; primitives?: number } | undefined;
+    if (at?.nodes !== undefined) nodeIndex.set(obj as THREE.Object3D, at.nodes);
+    if (at?.meshes !== undefined && at.primitives !== undefined) primitiveIndex.set(obj as THREE.Object3D, { mesh: at.meshes, primitive: at.primitives });
+  }
   view.setRig(gltf.scene);
   const initial = model.initialWeights();
   pose.reset(model.targets);
   for (const n of model.empty) pose.undriven.add(n);
+  for (const t of model.targets) if (t.drivers) pose.undriven.add(t.name);
   lastHead.fill(NaN);
   applyHead(true);
   pose.setAll(initial, 'load');
   frameRig();
+  editor.attach(model);
+  sculpt.enabled = false;
+  sculpt.clearMask();
+  editPanel.setSculpting(false);
   history.clear();
   updateButtons();
-  sliders.rebuild(model.empty);
-  $('rig-label').textContent = label;
+  rebuildSliders();
+  showEditPanel();
+  restoreEdits(model);
+  showUnsaved();
   dragSet = { kind: 'default' };
   cameraSet = { kind: 'default' };
   applyDragSet();
@@ -222,14 +252,17 @@ async function openFiles(files: File[]) {
   }
 }
 
-function undo() {
-  const s = history.undo(pose.weights);
-  if (s) pose.setAll(s, 'undo');
+/** Puts an undo step back: the rig as it was (when a rig edit is undone), then the weights. */
+function restoreStep(s: { weights: Float32Array; rig: unknown } | null) {
+  if (!s) return;
+  if (sculpt.stroking) return;
+  if (s.rig && s.rig !== editor.token) {
+    try { editor.restore(s.rig as NonNullable<typeof editor.token>); } catch (e) { messages.error(`Undo failed: ${(e as Error).message}`); return; }
+  }
+  pose.setAll(s.weights, 'undo');
 }
-function redo() {
-  const s = history.redo(pose.weights);
-  if (s) pose.setAll(s, 'undo');
-}
+function undo() { restoreStep(history.undo(pose.weights)); }
+function redo() { restoreStep(history.redo(pose.weights)); }
 function updateButtons() {
   $<HTMLButtonElement>('undo').disabled = !history.canUndo;
   $<HTMLButtonElement>('redo').disabled = !history.canRedo;
@@ -263,6 +296,205 @@ window.addEventListener('drop', (e) => {
   const rest = files.filter((f) => !/\.csv$/i.test(f.name));
   if (rest.length) openFiles(rest);
 });
+
+// --- the rig editor: target operations, sculpting, PCA, save, unsaved edits kept
+const groupOf = (mesh: THREE.Mesh) => { const at = primitiveIndex.get(mesh); return at ? `mesh ${at.mesh}` : mesh.uuid; };
+
+/** Builds the rig again from the scene after an edit (same root; weights, head pose and choices kept). */
+function rebuildRig() {
+  const old = model!;
+  old.head.reset();
+  old.root.updateMatrixWorld(true);
+  const next = RigModel.fromObject(old.root, old.label, {});
+  pins.clear();
+  old.dispose();
+  model = next;
+  pose.retarget(next.targets);
+  for (const n of next.empty) pose.undriven.add(n);
+  for (const t of next.targets) if (t.drivers) pose.undriven.add(t.name);
+  lastHead.fill(NaN);
+  applyHead(true);
+  next.apply(pose.weights);
+  rebuildSliders();
+  applyDragSet();
+  player.remap();
+  tracker?.remap();
+  showRigPanel(true);
+  showStatus();
+  view.requestRender();
+}
+
+function rebuildSliders() {
+  if (!model) return;
+  const groups = new Map<string, string>(), drivers = new Map<string, string[]>();
+  for (const t of model.targets) { if (t.group) groups.set(t.name, t.group); if (t.drivers) drivers.set(t.name, t.drivers); }
+  sliders.rebuild(model.empty, groups, drivers);
+}
+
+function showEditPanel(select?: string[]) {
+  if (!model) return;
+  editPanel.show(model.targets.map((t) => ({ name: t.name, lo: t.lo, hi: t.hi, knots: t.knots, group: t.group, drivers: t.drivers, weight: pose.get(t.name) })), select);
+}
+
+let editStore: RigEditStore | null = null;
+let persistTimer = 0;
+/** The title shows an unsaved marker while the rig has edits not saved to a file. */
+function showUnsaved() {
+  const label = model?.label ?? '';
+  document.title = `${editor.unsaved ? '● ' : ''}${label ? `${label} — ` : ''}Blendface`;
+  $('rig-label').textContent = `${editor.unsaved ? '● ' : ''}${label}`;
+  $('rig-label').title = editor.unsaved ? 'This rig has edits that are not saved to a file (they are kept in this browser)' : '';
+}
+/** Keeps the edited rig's targets in IndexedDB (or drops them once nothing is unsaved). */
+function persistEdits() {
+  clearTimeout(persistTimer);
+  const m = model;
+  if (!editStore || !m) return;
+  persistTimer = window.setTimeout(() => {
+    if (model !== m || !editStore) return;
+    const key = rigKey(m);
+    if (!editor.unsaved) { editStore.delete(key).catch(() => {}); return; }
+    const targets = readTargets(m).map((t) => ({ name: t.name, lo: t.lo, hi: t.hi, group: t.group, drivers: t.drivers, shapes: t.shapes.map((s) => sparseShape(s.knot, m.core.shapeDelta(s.from!))) }));
+    editStore.put({ key, label: m.label, savedAt: Date.now(), targets }).catch((e) => messages.error(`Your rig edits could not be kept in this browser (${(e as Error).message}); save the rig to keep them.`));
+  }, 250);
+}
+/** Brings back the unsaved edits of this rig from an earlier visit, as one undoable step. */
+async function restoreEdits(m: RigModel) {
+  const stored = await editStore?.get(rigKey(m)).catch(() => undefined);
+  if (!stored || model !== m) return;
+  try {
+    const nv = m.core.vertexCount;
+    const targets: EditTarget[] = stored.targets.map((t) => ({ name: t.name, lo: t.lo, hi: t.hi, group: t.group, drivers: t.drivers, shapes: t.shapes.map((s) => ({ knot: s.knot, delta: denseShape(s, nv) })) }));
+    editor.apply('Restore edits', () => targets);
+    messages.info(`Restored your unsaved edits to "${m.label}" from ${new Date(stored.savedAt).toLocaleString()} (Ctrl+Z goes back to the file as it was; Save rig keeps them in a file).`);
+  } catch (e) {
+    messages.error(`Your earlier edits to "${m.label}" could not be restored (${(e as Error).message}); the file is shown as it is.`);
+  }
+}
+
+editor = new RigEditor({
+  model: () => model,
+  record: () => history.record(pose.weights),
+  rebuild: rebuildRig,
+  groupOf,
+  changed: () => { showEditPanel(); showUnsaved(); persistEdits(); updateButtons(); },
+});
+
+/** Runs an edit, reporting its refusal (nothing changed) or `done`'s summary. */
+function edit<T>(what: string, op: Parameters<typeof editor.apply<T>>[1], done?: (r: T | undefined) => string, select?: (r: T | undefined) => string[]) {
+  try {
+    const r = editor.apply<T>(what, op);
+    if (select) showEditPanel(select(r));
+    if (done) messages.info(done(r));
+    return r;
+  } catch (e) {
+    if (e instanceof EditError) messages.error(`${what}: ${e.message}.`);
+    else messages.error(`${what} failed: ${(e as Error).message}. The rig is unchanged.`);
+    return undefined;
+  }
+}
+
+const sculpt = new SculptTool(view, () => model, {
+  before: () => history.record(pose.weights),
+  committed: (r) => {
+    if (r.inPlace) { editor.commit('Sculpt'); return; }
+    edit('Sculpt', (targets) => {
+      let s = 0;
+      return targets.map((t) => ({ ...t, shapes: t.shapes.map((sh) => (s++ === r.shape ? { knot: sh.knot, delta: r.delta } : sh)) }));
+    });
+  },
+  refuse: (m) => messages.error(m),
+});
+sculpt.onInfo = (m) => messages.info(m);
+let transferRig: RigModel | null = null;
+const editPanel = new EditPanel($('panel'), {
+  rename: (from, to) => edit('Rename', (t) => renameTarget(t, from, to), undefined, () => [to]),
+  remove: (names) => edit('Delete', (t) => removeTargets(t, names), () => `Deleted ${names.length === 1 ? `"${names[0]}"` : `${names.length} targets`} (Ctrl+Z brings ${names.length === 1 ? 'it' : 'them'} back).`),
+  duplicate: (name) => edit<{ name: string }>('Duplicate', (t) => duplicateTarget(t, name), undefined, (r) => (r ? [r.name] : [])),
+  move: (names, by) => edit('Reorder', (t) => moveTargets(t, names, by), undefined, () => names),
+  setRange: (names, lo, hi) => edit('Range', (t) => setRange(t, names, lo, hi), undefined, () => names),
+  setGroup: (names, group) => edit('Group', (t) => setGroup(t, names, group), undefined, () => names),
+  newFromMix: (zero) => {
+    const r = edit<{ name: string }>('New from mix', (t, m) => newTargetFromMix(m, t), (r) => `"${r!.name}" is the face as it was${zero ? '; the weights that made it are zeroed and it is dialled in' : ''}.`, (r) => (r ? [r.name] : []));
+    if (r && zero) { const w = new Float32Array(pose.weights.length); w[pose.indexOf(r.name)] = 1; pose.setAll(w, 'api'); }
+  },
+  split: (name, width) => edit<{ left: string; right: string }>('Split', (t, m) => splitTarget(m, t, name, { width }), (r) => `Split "${name}" into "${r!.left}" and "${r!.right}" (they add back to it exactly).`, (r) => (r ? [r.left, r.right] : [])),
+  mirror: (name) => edit<{ name: string; replaced: boolean }>('Mirror', (t, m) => mirrorTarget(m, t, name), (r) => `${r!.replaced ? 'Replaced' : 'Made'} "${r!.name}" as "${name}" flipped to the other side.`, (r) => (r ? [r.name] : [])),
+  addInbetween: (name, knot, fromMix) => edit('In-between', (t, m) => {
+    let d: Float32Array | undefined;
+    if (fromMix) { const mo = m.core.morphed(); d = new Float32Array(mo.length); for (let i = 0; i < d.length; i++) d[i] = mo[i] - m.neutral[i]; }
+    return addInbetween(m, t, name, knot, d);
+  }, () => `Added an in-between to "${name}" at ${knot}: set ${name} to ${knot} and sculpt it.`, () => [name]),
+  moveInbetween: (name, from, to) => edit('Move in-between', (t) => moveInbetween(t, name, from, to), undefined, () => [name]),
+  deleteInbetween: (name, knot) => edit('Delete in-between', (t) => deleteInbetween(t, name, knot), undefined, () => [name]),
+  combination: (drivers) => edit<{ name: string }>('Combination', (t) => addCombination(t, drivers), (r) => `"${r!.name}" switches on with ${drivers.join(' × ')}: dial them in, tick Sculpt and sculpt the fix on it.`, (r) => (r ? [r.name] : [])),
+  analyse: (k) => {
+    if (!model) return;
+    try {
+      const t0 = performance.now();
+      const a = analyseTargets(model, readTargets(model), k);
+      editPanel.showPca(a, k);
+      messages.info(`PCA of ${a.names.length} targets in ${(performance.now() - t0).toFixed(0)} ms.`);
+    } catch (e) { messages.error(`PCA: ${(e as Error).message}.`); }
+  },
+  rebuildPca: (k) => edit<{ analysis: ReturnType<typeof analyseTargets> }>('Rebuild as components', (t, m) => rebuildAsComponents(m, t, k), (r) => { editPanel.showPca(r!.analysis, k); return `The rig is now ${r!.analysis.components.length} orthonormal components (pc1…). Ctrl+Z restores its targets.`; }),
+  transferFrom: async (files) => {
+    try {
+      const { gltf, label } = await loadGltfFiles(files, view.renderer);
+      transferRig?.dispose();
+      transferRig = RigModel.fromObject(gltf.scene, label);
+      editPanel.showTransfer(label, transferRig.names);
+      messages.info(`"${label}" is ready to copy targets from: pick them in the list under Transfer and press Copy.`);
+    } catch (e) { messages.error(`Could not use that file to transfer from: ${(e as Error).message}.`); }
+  },
+  transfer: (names) => {
+    const from = transferRig;
+    if (!from || !names.length) { messages.info('Pick targets of the other rig first.'); return; }
+    edit<{ added: string[]; replaced: string[] }>('Transfer', (t, m) => transferTargets(m, t, from, names), (r) => `Copied ${names.length} target${names.length > 1 ? 's' : ''} from "${from.label}"${r!.replaced.length ? ` (replaced: ${r!.replaced.join(', ')})` : ''}.`, () => names);
+  },
+  sculpt: (on) => {
+    const why = on ? editor.problem() : '';
+    if (why) { messages.error(`Sculpt: ${why}.`); editPanel.setSculpting(false); return; }
+    sculpt.enabled = on;
+    editPanel.setSculpting(on);
+  },
+  clearMask: () => sculpt.clearMask(),
+  invertMask: () => { sculpt.invertMask(); messages.info('Mask inverted.'); },
+  save: (format) => saveEditedRig(format),
+  select: () => {},
+}, sculpt.settings);
+pose.on(() => editPanel.setWeights((n) => pose.get(n)));
+
+/** The rig's file as it is now: the loaded one, or (after edits) as *Save rig* would write it. */
+let editedSource: { token: unknown; source: RigSource } | null = null;
+async function currentSource(): Promise<RigSource> {
+  if (!editor.edited || !model || !source) return source!;
+  if (editedSource?.token !== editor.token) {
+    const bytes = await saveRig(source, model, (mesh) => primitiveIndex.get(mesh), { format: 'glb' });
+    editedSource = { token: editor.token, source: { kind: 'glb', bytes: bytes as Uint8Array } };
+  }
+  return editedSource.source;
+}
+
+async function saveEditedRig(format: 'glb' | 'gltf') {
+  if (!model || !source) { messages.info('Open a rig first.'); return; }
+  if (sculpt.stroking || model.core.stroking) { messages.error('Save rig: a brush stroke is in progress; release it first. Nothing was saved and your edits are kept.'); return; }
+  try {
+    const t0 = performance.now();
+    const data = await saveRig(source, model, (mesh) => primitiveIndex.get(mesh), { format });
+    const name = `${safeName(model.label.replace(/\.(glb|gltf)$/i, '').replace(/\s*\(built-in\)$/, ''))}-edited.${format}`;
+    download(name, data, format === 'glb' ? 'model/gltf-binary' : 'model/gltf+json');
+    lastSaved = data;
+    editor.markSaved();
+    showUnsaved();
+    persistEdits();
+    messages.info(`Saved ${name} (${model.targets.length} targets) in ${(performance.now() - t0).toFixed(0)} ms.`);
+  } catch (e) {
+    messages.error(`Save rig failed: ${(e as Error).message}. Your edits are kept.`);
+  }
+}
+/** The bytes of the last *Save rig* (for tests). */
+let lastSaved: Uint8Array | string | null = null;
 
 // --- takes: record, play, list, timeline, CSV and glTF in/out
 const recorder = new Recorder(pose);
@@ -327,7 +559,9 @@ async function exportGltf(format: 'glb' | 'gltf', interpolation: 'LINEAR' | 'CUB
   try {
     const t0 = performance.now();
     const m = model;
-    const data = await exportTakes(source, takes, { format, interpolation, nodeTracks: (take) => m.head.tracks(take, (o) => nodeIndex.get(o)) });
+    // an edited rig exports with its edits (its file as *Save rig* would write it)
+    const from = await currentSource();
+    const data = await exportTakes(from, takes, { format, interpolation, nodeTracks: (take) => m.head.tracks(take, (o) => nodeIndex.get(o)) });
     const name = `${safeName(model.label.replace(/\.(glb|gltf)$/i, ''))}-${safeName(all ? 'takes' : takes[0].name)}.${format}`;
     download(name, data, format === 'glb' ? 'model/gltf-binary' : 'model/gltf+json');
     messages.info(`Exported ${name} (${takes.length} animation${takes.length > 1 ? 's' : ''}, ${interpolation}) in ${(performance.now() - t0).toFixed(0)} ms.`);
@@ -466,6 +700,7 @@ async function setUpTracker(gltf: GLTF) {
 // --- start on the built-in rig
 const ready = (async () => {
   await initCore();
+  editStore = await RigEditStore.open().catch(() => null);
   try {
     store = await TakeStore.open();
     library.attach(store);
@@ -487,4 +722,4 @@ const ready = (async () => {
   updateButtons();
 })();
 
-exposeTestApi({ options: studioOptions, get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });
+exposeTestApi({ editor: { get editor() { return editor; }, sculpt, panel: editPanel, save: async (format: 'glb' | 'gltf') => { lastSaved = null; await saveEditedRig(format); return lastSaved; }, analyse: (k: number) => analyseTargets(model!, readTargets(model!), k), targetNamed: (n: string) => targetNamed(readTargets(model!), n) }, options: studioOptions, get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });

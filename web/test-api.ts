@@ -19,7 +19,19 @@ import type { Recorder } from './record/recorder';
 import type { Player } from './record/player';
 import type { Timeline } from './ui/timeline';
 
+export interface EditorApi {
+  readonly editor: import('./edit/rig-editor').RigEditor;
+  sculpt: import('./edit/sculpt-tool').SculptTool;
+  panel: import('./ui/edit-panel').EditPanel;
+  /** Runs *Save rig* and returns what it wrote (null when it refused). */
+  save(format: 'glb' | 'gltf'): Promise<Uint8Array | string | null>;
+  analyse(k: number): import('./edit/ops/pca-rebuild').TargetPca;
+  targetNamed(name: string): import('./edit/rig-targets').EditTarget;
+}
+
 export interface Studio {
+  /** The rig editor (targets, sculpting, save). */
+  editor: EditorApi;
   /** Studio switches for tests (`morphOnCpu`: draw the next rigs loaded by CPU morphing). */
   options: { morphOnCpu: boolean };
   /** File opens and CSV imports finished so far. */
@@ -68,6 +80,23 @@ export function exposeTestApi(s: Studio) {
     weights: () => Object.fromEntries(s.pose.names.map((n, i) => [n, s.pose.weights[i]])),
     weightArray: () => Array.from(s.pose.weights),
     set: (name: string, v: number) => s.pose.set(name, v, 'api'),
+    /** The rig editor (operations, sculpt tool, panel, save). */
+    edit: s.editor,
+    /** Target `name`'s shape at `knot` (default: its last) as the core holds it (dense x y z per vertex). */
+    shapeDelta: (name: string, knot?: number) => {
+      const m = s.model!;
+      let k = 0;
+      for (const t of m.targets) {
+        if (t.name === name) { const j = knot === undefined ? t.knots.length - 1 : t.knots.indexOf(knot); return j < 0 ? null : Array.from(m.core.shapeDelta(k + j)); }
+        k += t.knots.length;
+      }
+      return null;
+    },
+    /** Root-space positions of every core vertex at the current pose (Eq 2.4, skinned). */
+    evaluated: () => Array.from(s.model!.core.evaluated()),
+    /** The morph alone (bind-pose space) at the current weights. */
+    morphed: () => Array.from(s.model!.core.morphed()),
+    neutral: () => Array.from(s.model!.neutral),
     setAll: (w: number[]) => s.pose.setAll(w, 'api'),
     rig: () => s.model && {
       label: s.model.label,

@@ -12,3 +12,4 @@ export { CoreRig, type CoreTarget, type CoreShape, type CorePin } from './rig';
 export { CoreSolver, SolveStatus } from './solver';
 export { FaceFit, type FaceFitBasis, type FaceFitOptions } from './face-fit';
 export { mirrorMap, type MirrorMap } from './mirror';
+export { splitLeftRight, flipped, pca, type PcaResult } from './edit';

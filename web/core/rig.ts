@@ -14,6 +14,8 @@ export interface CoreTarget {
   /** Weight range (default [0, 1]). */
   lo?: number;
   hi?: number;
+  /** A combination (corrective) target: the indices of the targets whose weights' product drives it. */
+  drivers?: number[];
 }
 /** A pinned surface point for direct manipulation. */
 export interface CorePin {
@@ -82,6 +84,7 @@ export class CoreRig {
         }
         raw.add_target(t.name, t.lo ?? 0, t.hi ?? 1, Float32Array.from(t.shapes.map((s) => s.knot)), Uint32Array.from(counts), Uint32Array.from(idx), Float32Array.from(xyz));
       }
+      targets.forEach((t, k) => { if (t.drivers?.length) raw.set_drivers(k, Uint32Array.from(t.drivers)); });
     } catch (e) {
       raw.free();
       throw e;
@@ -226,6 +229,47 @@ export class CoreRig {
   }
   /** [objective, iterations, status] of the last drag solve. */
   get lastSolve(): Float64Array { return this.info.get(); }
+
+  /** Shape `s`'s delta, dense (x y z per vertex; a copy). */
+  shapeDelta(s: number): Float32Array { return guard(() => this.raw.shape_delta(s)); }
+
+  /**
+   * Sets the rig up for sculpting (see `Stroke`): its triangles (3 vertex indices each, in the
+   * core's vertex numbering) and X-symmetry twins (one per vertex, -1 for none; empty: no symmetry).
+   * Clears the mask.
+   */
+  sculptSetup(triangles: Uint32Array, twin: Int32Array) {
+    guard(() => this.raw.sculpt_setup(triangles, twin));
+    this.maskView = new HeapView(Float32Array, () => this.raw.mask_ptr(), () => this.raw.vertex_count());
+  }
+  private maskView: HeapView<Float32Array> | null = null;
+  /** The sculpt mask (one per vertex, 1 = protected from brushes); empty before `sculptSetup`. */
+  get mask(): Float32Array { return this.maskView?.get() ?? new Float32Array(0); }
+  /** Bind-pose normals of the morphed surface, kept up to date by strokes (x y z per vertex). */
+  get normals(): Float32Array { return this.nrm.get(); }
+  private nrm = new HeapView(Float32Array, () => this.raw.normals_ptr(), () => this.raw.vertex_count() * 3);
+  /** The morphed positions as the last stroke step left them (no evaluation; see `morphed()`). */
+  get morphedView(): Float32Array { return this.m.get(); }
+
+  /**
+   * Starts a brush stroke on shape `shape` (see `edit/sculpt-tool.ts`). Throws with the core's
+   * message when the shape's coefficient in the current mix is ~0 (nothing to edit in context).
+   * Returns how many vertices a grab holds.
+   */
+  strokeBegin(o: { shape: number; brush: number; center: ArrayLike<number>; radius: number; first: number; end: number; strength: number; symmetric: boolean }): number {
+    const held = guard(() => this.raw.stroke_begin(o.shape, o.brush, Float32Array.from(o.center as number[]), o.radius, o.first, o.end, o.strength, o.symmetric));
+    this.coefficientsFollow();
+    this.stale = false;
+    return held;
+  }
+  /** One grab step: the held vertices follow `moved` (root space, from the stroke's start) by their falloff. */
+  strokeGrab(moved: Float32Array) { guard(() => this.raw.stroke_grab(moved)); }
+  /** One dab of a painting brush at `center` (root space); returns the vertices it touched. */
+  strokeDab(center: Float32Array): number { return guard(() => this.raw.stroke_dab(center)); }
+  strokeEnd() { this.raw.stroke_end(); this.coefficientsFollow(); this.stale = true; }
+  get stroking(): boolean { return this.raw.stroking(); }
+  /** The Laplacian energy of shape `s`'s delta over vertices `first..end` (what smoothing lowers). */
+  laplacianEnergy(s: number, first: number, end: number): number { return guard(() => this.raw.laplacian_energy(s, first, end)); }
 
   dispose() { this.raw.free(); }
 }

@@ -32,7 +32,7 @@ export interface ExportOptions {
 
 export class ExportError extends Error {}
 
-async function makeIO(io?: PlatformIO): Promise<PlatformIO> {
+export async function makeIO(io?: PlatformIO): Promise<PlatformIO> {
   if (io) return io;
   await Promise.all([MeshoptDecoder.ready, MeshoptEncoder.ready]);
   return new WebIO().registerExtensions(ALL_EXTENSIONS).registerDependencies({ 'meshopt.decoder': MeshoptDecoder, 'meshopt.encoder': MeshoptEncoder });
@@ -98,6 +98,9 @@ export function addTakeAnimations(doc: Document, takes: Take[], interpolation: '
     for (const mesh of morphMeshes) {
       const { targets, shapes: S } = meshTargets.get(mesh)!;
       const cols = mapColumns(take.names, targets.map((t) => t.name));
+      // a combination target's weight is its drivers' product (a driver without a column is 0)
+      const combos = ((mesh.getExtras() as { blendface?: { combinations?: Record<string, string[]> } }).blendface?.combinations) ?? {};
+      const driverCols = targets.map((t) => (Array.isArray(combos[t.name]) ? mapColumns(take.names, combos[t.name]) : null));
       const cubic = interpolation === 'CUBICSPLINE';
       // coefficient of every shape at every key (hat functions for in-betweens)
       const coeffs = new Float32Array(K * S);
@@ -105,8 +108,10 @@ export function addTakeAnimations(doc: Document, takes: Take[], interpolation: '
       for (let f = 0; f < K; f++) {
         targets.forEach((t, ti) => {
           const c = cols[ti];
-          if (c < 0) return;
-          const w = keyed ? keyed.values[f * nT + c] : take.weights[f * nT + c];
+          const dc = driverCols[ti];
+          if (c < 0 && !dc) return;
+          const at = (col: number) => (col < 0 ? 0 : keyed ? keyed.values[f * nT + col] : take.weights[f * nT + col]);
+          const w = dc ? dc.reduce((p, col) => p * at(col), 1) : at(c);
           if (t.knots.length === 1 && t.knots[0] === 1) { coeffs[f * S + t.shapeIdx[0]] = w; return; }
           shapeCoefficients(t.knots, w, tmp);
           t.shapeIdx.forEach((j, q) => { coeffs[f * S + j] = tmp[q]; });
@@ -129,7 +134,7 @@ export function addTakeAnimations(doc: Document, takes: Take[], interpolation: '
         if (keyed) {
           targets.forEach((t, ti) => {
             const c = cols[ti];
-            if (c < 0 || !(t.knots.length === 1 && t.knots[0] === 1)) return;
+            if (c < 0 || driverCols[ti] || !(t.knots.length === 1 && t.knots[0] === 1)) return;
             const j = t.shapeIdx[0];
             for (let f = 0; f < K; f++) {
               values[f * S * 3 + j] = keyed.inTangents[f * nT + c];
@@ -170,7 +175,7 @@ export function addTakeAnimations(doc: Document, takes: Take[], interpolation: '
  * `unpartition` does; that package evaluates code strings at load, which the studio's content
  * security policy refuses).
  */
-function oneBuffer(doc: Document): Document {
+export function oneBuffer(doc: Document): Document {
   const buffers = doc.getRoot().listBuffers();
   if (buffers.length <= 1) return doc;
   const [first, ...rest] = buffers;

@@ -62,3 +62,6 @@ export function groupShapes(shapeNames: string[]): ShapeGroup[] {
   }
   return [...groups.values()];
 }
+
+/** The morph-target name of a shape: the target's name for its knot-1 shape, `name@knot` otherwise. */
+export const shapeName = (target: string, knot: number) => (knot === 1 ? target : `${target}@${knot}`);

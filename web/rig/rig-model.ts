@@ -30,6 +30,10 @@ export interface RigTargetInfo {
   knots: number[];
   lo: number;
   hi: number;
+  /** The region group the user assigned (`extras.blendface.groups`), overriding the name's ARKit region. */
+  group?: string;
+  /** A combination (corrective) target: the targets whose weights' product drives it (`extras.blendface.combinations`). */
+  drivers?: string[];
 }
 
 export { parseShapeName } from './inbetweens';
@@ -43,6 +47,8 @@ export interface RigModelOptions extends HeadOptions {
 export class RigModel {
   /** Targets whose deltas are all zero (they move nothing), by name. */
   readonly empty: Set<string>;
+  /** Every morph mesh's bind-pose vertices, concatenated in binding order (x y z per core vertex). */
+  neutral = new Float32Array(0);
   /** The node(s) that carry the head pose (see `find-head.ts`). */
   readonly head: HeadRig;
   private bones: { mesh: THREE.Mesh; first: number }[] = [];
@@ -96,8 +102,16 @@ export class RigModel {
       for (const n of names) if (!seen.has(n)) { seen.add(n); shapeNames.push(n); }
     }
     const ranges = rangesFrom(meshes);
+    const extras = editExtrasFrom(meshes);
     const groups = groupShapes(shapeNames);
-    const targets: RigTargetInfo[] = groups.map((g) => ({ name: g.name, knots: g.knots, lo: ranges[g.name]?.[0] ?? 0, hi: ranges[g.name]?.[1] ?? 1 }));
+    const names = new Set(groups.map((g) => g.name));
+    const targets: RigTargetInfo[] = groups.map((g) => {
+      const t: RigTargetInfo = { name: g.name, knots: g.knots, lo: ranges[g.name]?.[0] ?? 0, hi: ranges[g.name]?.[1] ?? 1 };
+      if (extras.groups[g.name]) t.group = extras.groups[g.name];
+      const d = extras.combinations[g.name];
+      if (d && d.length >= 2 && d.every((n) => names.has(n) && n !== g.name && !extras.combinations[n])) t.drivers = d;
+      return t;
+    });
     const shapeOrder = groups.flatMap((g) => g.shapeIdx.map((i) => shapeNames[i]));
     const shapeIndex = new Map(shapeOrder.map((s, i) => [s, i]));
 
@@ -142,7 +156,8 @@ export class RigModel {
     const emptyShape = emptyShapes(meshes);
     const empty = new Set(groups.filter((g) => g.shapeIdx.every((i) => emptyShape.has(shapeNames[i]))).map((g) => g.name));
     let k = 0;
-    const coreTargets: CoreTarget[] = targets.map((t) => ({ name: t.name, lo: t.lo, hi: t.hi, shapes: t.knots.map((knot) => ({ knot, delta: deltas[k++] })) }));
+    const indexOf = new Map(targets.map((t, i) => [t.name, i]));
+    const coreTargets: CoreTarget[] = targets.map((t) => ({ name: t.name, lo: t.lo, hi: t.hi, shapes: t.knots.map((knot) => ({ knot, delta: deltas[k++] })), drivers: t.drivers?.map((n) => indexOf.get(n)!) }));
     const core = CoreRig.create(neutral, coreTargets);
     let head: HeadRig;
     try {
@@ -152,6 +167,7 @@ export class RigModel {
       throw e;
     }
     const model = new RigModel(root, label, targets, bindings, core, empty, head);
+    model.neutral = neutral;
     if (options.morphOnCpu) model.drawWithoutMorphTargets();
     model.moving = moving;
     model.movingCount = moving.reduce((a, b) => a + b, 0);
@@ -331,6 +347,22 @@ export function meshShapeNames(mesh: THREE.Mesh): string[] {
   for (const [name, i] of Object.entries(dict)) names[i] = name;
   for (let i = 0; i < count; i++) if (names[i] === undefined || /^\d+$/.test(names[i])) names[i] = `target ${i}`;
   return names;
+}
+
+/**
+ * The editor's per-target extras in `extras.blendface`: region groups (name → group) and
+ * combination targets (name → driver names). Entries of the wrong type are left out.
+ */
+function editExtrasFrom(meshes: THREE.Mesh[]): { groups: Record<string, string>; combinations: Record<string, string[]> } {
+  const out = { groups: {} as Record<string, string>, combinations: {} as Record<string, string[]> };
+  for (const m of meshes) {
+    const b = m.userData?.blendface as { groups?: unknown; combinations?: unknown } | undefined;
+    if (!b || typeof b !== 'object') continue;
+    if (b.groups && typeof b.groups === 'object') for (const [n, g] of Object.entries(b.groups)) if (typeof g === 'string' && g) out.groups[n] = g.slice(0, 40);
+    if (b.combinations && typeof b.combinations === 'object') for (const [n, d] of Object.entries(b.combinations)) if (Array.isArray(d) && d.every((x) => typeof x === 'string')) out.combinations[n] = d as string[];
+    return out;
+  }
+  return out;
 }
 
 /** Largest weight magnitude a declared range may reach (beyond it a range is taken as damaged). */

@@ -42,6 +42,24 @@ export class Pose {
     this.emit(source);
   }
 
+  /**
+   * Takes a new target list for the same rig (after a rig edit): weights kept by name (new targets
+   * at their rest value), the head pose and the user's stand-ins and camera choices kept where
+   * their targets still exist.
+   */
+  retarget(targets: { name: string; lo: number; hi: number }[]) {
+    const old = new Map(this.names.map((n, i) => [n, this.weights[i]]));
+    this.names = targets.map((t) => t.name);
+    this.lo = Float32Array.from(targets.map((t) => t.lo));
+    this.hi = Float32Array.from(targets.map((t) => t.hi));
+    this.weights = Float32Array.from(targets.map((t) => Math.min(t.hi, Math.max(t.lo, old.get(t.name) ?? 0))));
+    this.index = new Map(this.names.map((n, i) => [n, i]));
+    for (const k of [...this.standIns.keys()]) if (!this.index.has(k)) this.standIns.delete(k);
+    this.undriven.clear();
+    if (this.cameraOnly) this.cameraOnly = new Set([...this.cameraOnly].filter((n) => this.index.has(n)));
+    this.emit('api');
+  }
+
   indexOf(name: string): number {
     return this.index.get(name) ?? -1;
   }

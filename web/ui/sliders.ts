@@ -48,22 +48,28 @@ export class SlidersPanel {
     pose.on((source) => { if (source !== 'slider') this.sync(); });
   }
 
-  /** Rebuilds the panel for the pose's current targets; `empty` ones (all-zero deltas) are greyed with a note. */
-  rebuild(empty: ReadonlySet<string> = new Set()) {
+  /**
+   * Rebuilds the panel for the pose's current targets; `empty` ones (all-zero deltas) are greyed
+   * with a note. `groups` puts targets in a region of the user's choosing; `drivers` marks
+   * combination targets, whose weight follows their drivers (shown, not set).
+   */
+  rebuild(empty: ReadonlySet<string> = new Set(), groups: ReadonlyMap<string, string> = new Map(), drivers: ReadonlyMap<string, string[]> = new Map()) {
+    this.drivers = drivers;
     this.container.scrollTop = 0;
     this.search.value = '';
     for (const f of this.folders) f.destroy();
     this.folders = [];
     this.controllers.clear();
     this.values = {};
-    const groups = new Map<string, string[]>();
+    const byRegion = new Map<string, string[]>();
     for (const name of this.pose.names) {
-      const r = regionOf(name);
-      if (!groups.has(r)) groups.set(r, []);
-      groups.get(r)!.push(name);
+      const r = groups.get(name) ?? regionOf(name);
+      if (!byRegion.has(r)) byRegion.set(r, []);
+      byRegion.get(r)!.push(name);
     }
-    for (const region of REGIONS) {
-      const names = groups.get(region);
+    const order = [...REGIONS.filter((r) => r !== 'other'), ...[...byRegion.keys()].filter((r) => !(REGIONS as readonly string[]).includes(r)), 'other'];
+    for (const region of order) {
+      const names = byRegion.get(region);
       if (!names) continue;
       const folder = this.gui.addFolder(`${region} (${names.length})`);
       folder.domElement.dataset.region = region;
@@ -74,7 +80,12 @@ export class SlidersPanel {
         this.values[name] = this.pose.weights[i];
         const c = folder.add(this.values, name, this.pose.lo[i], this.pose.hi[i], 0.001).name(name).decimals(3);
         c.domElement.dataset.target = name;
-        if (empty.has(name)) {
+        const d = drivers.get(name);
+        if (d) {
+          c.name(`${name} = ${d.join(' × ')}`).disable();
+          c.domElement.dataset.combination = 'true';
+          c.domElement.title = `${name} is a combination (corrective) target: its weight is the product of ${d.join(' and ')}.`;
+        } else if (empty.has(name)) {
           c.name(`${name} (empty)`).disable();
           c.domElement.dataset.empty = 'true';
           c.domElement.title = `${name} is empty in this rig: its deltas are all zero, so it moves nothing. The camera and drags leave it out.`;
@@ -101,11 +112,14 @@ export class SlidersPanel {
     this.pose.setAll(w, 'reset');
   }
 
+  private drivers: ReadonlyMap<string, string[]> = new Map();
+
   private sync() {
     if (this.syncing) return;
     this.syncing = true;
     for (const [name, c] of this.controllers) {
-      const v = this.pose.get(name);
+      const d = this.drivers.get(name);
+      const v = d ? d.reduce((p, n) => p * (this.pose.get(n) || 0), 1) : this.pose.get(name);
       if (this.values[name] !== v) { this.values[name] = v; c.updateDisplay(); }
     }
     if (this.activeOnly.checked) this.filter();

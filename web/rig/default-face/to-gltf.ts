@@ -13,8 +13,8 @@ import { Document } from '@gltf-transform/core';
 import { vertexNormals } from './mesh-tools';
 import type { DefaultFace } from './sculpt';
 
-/** The morph-target name of a shape: the target's name for its knot-1 shape, `name@knot` otherwise. */
-export const shapeName = (target: string, knot: number) => (knot === 1 ? target : `${target}@${knot}`);
+import { shapeName } from '../inbetweens';
+export { shapeName };
 
 function normalDelta(base: Float32Array, delta: Float32Array, indices: Uint32Array, n0: Float32Array) {
   const moved = new Float32Array(base.length);

@@ -1,0 +1,28 @@
+import { openStudio } from '../../../e2e/harness.mjs';
+const s = await openStudio({ viewport: { width: 1280, height: 900 } });
+const { page } = s;
+page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') console.log('[console]', m.text()); });
+await page.evaluate(() => { document.getElementById('edit-panel').open = true; document.getElementById('rig-panel').open = false; });
+await page.selectOption('#edit-list', 'jawOpen');
+await page.evaluate(() => window.blendface.set('jawOpen', 1));
+await page.check('#sculpt-on');
+const box = await page.locator('#canvas').boundingBox();
+const before = await page.evaluate(() => { return window.blendface.shapeDelta('jawOpen'); });
+const cx = box.x + box.width * 0.36, cy = box.y + box.height * 0.55;
+await page.mouse.move(cx, cy);
+await page.mouse.down();
+for (let i = 1; i <= 10; i++) await page.mouse.move(cx + i * 3, cy + i * 2);
+await page.waitForTimeout(100);
+await page.screenshot({ path: '/tmp/s2.png' });
+await page.mouse.up();
+await page.waitForTimeout(300);
+const after = await page.evaluate(() => window.blendface.shapeDelta('jawOpen'));
+let moved = 0, maxd = 0; for (let i = 0; i < after.length; i += 3) { const d = Math.hypot(after[i]-before[i], after[i+1]-before[i+1], after[i+2]-before[i+2]); if (d > 1e-7) moved++; maxd = Math.max(maxd, d); }
+console.log({ moved, maxd });
+await page.keyboard.press('Control+z'); await page.waitForTimeout(200);
+const undone = await page.evaluate(() => window.blendface.shapeDelta('jawOpen'));
+console.log('undo exact', undone.every((v, i) => v === before[i]));
+console.log(await page.evaluate(() => ({ msg: window.blendface.message(), title: document.title, undo: !document.getElementById('undo').disabled, status: document.getElementById('status').textContent })));
+await page.screenshot({ path: '/tmp/s3.png' });
+console.log('errors', s.errors);
+await s.close();
