@@ -10,6 +10,7 @@ import { IRIS_CENTRES } from './track/face-basis';
 import { maxAbsDiff, threePositions } from './rig/three-positions';
 import { lidGaps } from './track/lid-gap';
 import type { RigModel } from './rig/rig-model';
+import { rigMirrorMap } from './edit/mirror-maps';
 import type { Pose } from './state/pose';
 import type { History } from './state/history';
 import type { Viewport } from './view/viewport';
@@ -92,6 +93,17 @@ export function exposeTestApi(s: Studio) {
       }
       return null;
     },
+    /** Laplacian energy of target `name`'s last shape over every vertex (after a stroke set the core up for sculpting). */
+    laplacian: (name: string) => {
+      const m = s.model!;
+      let k = 0;
+      for (const t of m.targets) { if (t.name === name) return m.core.laplacianEnergy(k + t.knots.length - 1, 0, m.core.vertexCount); k += t.knots.length; }
+      return NaN;
+    },
+    /** The rig's X-symmetry twins (core vertex indices, -1 for none) and the unmatched vertices per mesh. */
+    mirrorMap: () => { const r = rigMirrorMap(s.model!); return { twin: Array.from(r.twin), unmatched: r.unmatched, worst: r.worst }; },
+    /** The sculpt mask (one per core vertex) or null. */
+    mask: () => { const k = s.model!.core.mask; return k.length ? Array.from(k) : null; },
     /** Root-space positions of every core vertex at the current pose (Eq 2.4, skinned). */
     evaluated: () => Array.from(s.model!.core.evaluated()),
     /** The morph alone (bind-pose space) at the current weights. */
