@@ -110,13 +110,48 @@ async function corpusFigures(ctx, _page, server) {
   await page.close();
 }
 
+/** Save rig on the built-in face after edits (a rename, a split, a sculpt-sized delta change): median of 5 writes after one. */
+async function editFigures(ctx, _page, server) {
+  const page = await ctx.newPage();
+  await page.goto(server.url);
+  await page.waitForFunction(() => window.blendface?.ready);
+  await page.evaluate(() => window.blendface.ready);
+  const r = await page.evaluate(async () => {
+    const b = window.blendface;
+    document.getElementById('edit-panel').open = true;
+    const sel = (n) => { const l = document.getElementById('edit-list'); for (const o of l.options) o.selected = o.value === n; l.dispatchEvent(new Event('change')); };
+    sel('mouthSmileLeft');
+    document.getElementById('edit-name').value = 'smileL';
+    document.getElementById('edit-rename').click();
+    sel('jawOpen');
+    document.getElementById('edit-split-width').value = '0.3';
+    document.getElementById('edit-split').click();
+    const names = b.names();
+    if (!names.includes('smileL') || !names.includes('jawOpenLeft')) return { error: `edits did not land: ${b.message()}` };
+    await b.edit.bytes('glb');
+    const ms = [];
+    let size = 0;
+    for (let i = 0; i < 5; i++) { const t0 = performance.now(); const bytes = await b.edit.bytes('glb'); ms.push(performance.now() - t0); size = bytes.length; }
+    ms.sort((x, y) => x - y);
+    return { ms: ms[2], size, targets: names.length, vertices: b.rig().vertices };
+  });
+  if (r.error) { console.error(r.error); process.exitCode = 1; }
+  emit('edit.save_glb_ms', r.ms, `ms (Save rig: the built-in face after a rename and a split, ${r.targets} targets × ${r.vertices} vertices, ${(r.size / 1024).toFixed(0)} KiB; median of 5)`);
+  await page.close();
+}
+
 if (only === 'rig') await withBenchPage('none', rigFigures);
+if (only === 'edit') await withBenchPage('edit', async (ctx, page, server) => {
+  for (const [id, v, unit] of await page.evaluate(() => window.benchResults)) emit(id, v, unit);
+  await editFigures(ctx, page, server);
+});
 if (only === 'corpus') await withBenchPage('none', corpusFigures);
 
 if (only === 'all' || only === 'browser') {
   await withBenchPage('all', async (ctx, page, server) => {
     for (const [id, v, unit] of await page.evaluate(() => window.benchResults)) emit(id, v, unit);
     await rigFigures(ctx, page, server);
+    await editFigures(ctx, page, server);
     await corpusFigures(ctx, page, server);
     // tracker: 150 decoded frames of the real webcam clip (ffmpeg → JPEG), and the closed-loop quality harness
     const urls = clipFrameUrls({ seconds: 6 });

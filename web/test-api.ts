@@ -26,6 +26,8 @@ export interface EditorApi {
   panel: import('./ui/edit-panel').EditPanel;
   /** Runs *Save rig* and returns what it wrote (null when it refused). */
   save(format: 'glb' | 'gltf'): Promise<Uint8Array | string | null>;
+  /** What *Save rig* would write, without downloading it. */
+  bytes(format: 'glb' | 'gltf'): Promise<Uint8Array | string>;
   analyse(k: number): import('./edit/ops/pca-rebuild').TargetPca;
   targetNamed(name: string): import('./edit/rig-targets').EditTarget;
 }

@@ -3,6 +3,7 @@ import { initCore } from '../../web/core';
 import { evalBench } from './eval-bench';
 import { solveBench } from './solve-bench';
 import { exportBench } from './export-bench';
+import { editBench } from './edit-bench';
 import { median, type Line } from './timing';
 import { bytesToBase64 } from '../../web/io/base64';
 
@@ -21,6 +22,7 @@ const results: Line[] = [];
     if (want === 'all' || want === 'eval') results.push(...evalBench());
     if (want === 'all' || want === 'solve') results.push(...(await solveBench()));
     if (want === 'all' || want === 'export') results.push(...(await exportBench()));
+    if (want === 'all' || want === 'edit') results.push(...editBench());
     out.textContent = results.map(([id, v, u]) => `BENCH ${id} ${v.toPrecision(4)} ${u}`).join('\n');
     (window as unknown as { benchResults: Line[] }).benchResults = results;
   } catch (e) {

@@ -352,29 +352,27 @@ impl RigCore {
         Ok(held)
     }
 
-    /// One grab step: the held vertices move by their weights × `moved` (root space, from where the
-    /// stroke began).
-    pub fn stroke_grab(&mut self, moved: &[f32]) -> Result<(), JsError> {
-        expect_len("stroke_grab: moved", moved.len(), 3)?;
+    /// One grab step: the held vertices move by their weights × the move (x, y, z in root space,
+    /// from where the stroke began). Scalars in, nothing allocated.
+    pub fn stroke_grab(&mut self, x: f32, y: f32, z: f32) -> Result<(), JsError> {
         let (shape, brush, dab) = self.stroke.ok_or_else(|| JsError::new("stroke_grab: no stroke in progress"))?;
-        if brush != Brush::Grab || moved.iter().any(|v| !v.is_finite()) {
+        if brush != Brush::Grab || !(x.is_finite() && y.is_finite() && z.is_finite()) {
             return Err(JsError::new("stroke_grab: the stroke is not a grab, or the move is not finite"));
         }
         let sculpt = self.sculpt.as_mut().unwrap();
         let delta = self.rig.dense_shape_mut(shape).unwrap();
-        sculpt.grab(delta, &mut self.morphed, &mut self.normals, Vec3::from_slice(moved), dab.scale);
+        sculpt.grab(delta, &mut self.morphed, &mut self.normals, Vec3::new(x, y, z), dab.scale);
         Ok(())
     }
 
-    /// One dab of the painting brush in progress at `center` (root space, as drawn). Returns how
-    /// many vertices it touched.
-    pub fn stroke_dab(&mut self, center: &[f32]) -> Result<usize, JsError> {
-        expect_len("stroke_dab: center", center.len(), 3)?;
+    /// One dab of the painting brush in progress at the centre (x, y, z in root space, as drawn).
+    /// Returns how many vertices it touched.
+    pub fn stroke_dab(&mut self, x: f32, y: f32, z: f32) -> Result<usize, JsError> {
         let (shape, brush, mut dab) = self.stroke.ok_or_else(|| JsError::new("stroke_dab: no stroke in progress"))?;
-        if brush == Brush::Grab || center.iter().any(|v| !v.is_finite()) {
+        if brush == Brush::Grab || !(x.is_finite() && y.is_finite() && z.is_finite()) {
             return Err(JsError::new("stroke_dab: the stroke is a grab, or the centre is not finite"));
         }
-        dab.center = Vec3::from_slice(center);
+        dab.center = Vec3::new(x, y, z);
         let sculpt = self.sculpt.as_mut().unwrap();
         let delta = self.rig.dense_shape_mut(shape).unwrap();
         let n = sculpt.dab(brush, delta, &mut self.morphed, &mut self.normals, &self.out, &dab);

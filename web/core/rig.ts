@@ -263,9 +263,9 @@ export class CoreRig {
     return held;
   }
   /** One grab step: the held vertices follow `moved` (root space, from the stroke's start) by their falloff. */
-  strokeGrab(moved: Float32Array) { guard(() => this.raw.stroke_grab(moved)); }
-  /** One dab of a painting brush at `center` (root space); returns the vertices it touched. */
-  strokeDab(center: Float32Array): number { return guard(() => this.raw.stroke_dab(center)); }
+  strokeGrab(x: number, y: number, z: number) { guard(() => this.raw.stroke_grab(x, y, z)); }
+  /** One dab of a painting brush centred at (x, y, z) (root space); returns the vertices it touched. */
+  strokeDab(x: number, y: number, z: number): number { return guard(() => this.raw.stroke_dab(x, y, z)); }
   strokeEnd() { this.raw.stroke_end(); this.coefficientsFollow(); this.stale = true; }
   get stroking(): boolean { return this.raw.stroking(); }
   /** The Laplacian energy of shape `s`'s delta over vertices `first..end` (what smoothing lowers). */

@@ -218,7 +218,7 @@ export class SculptTool {
 
   private dabAt(center: THREE.Vector3) {
     const s = this.stroke!;
-    s.model.core.strokeDab(Float32Array.of(center.x, center.y, center.z));
+    s.model.core.strokeDab(center.x, center.y, center.z);
     s.lastDab.copy(center);
     this.redraw();
   }
@@ -253,7 +253,7 @@ export class SculptTool {
       if (!at) return;
       const toRoot = new THREE.Matrix3().setFromMatrix4(new THREE.Matrix4().copy(m.root.matrixWorld).invert());
       const moved = at.clone().sub(s.start).applyMatrix3(toRoot);
-      m.core.strokeGrab(Float32Array.of(moved.x, moved.y, moved.z));
+      m.core.strokeGrab(moved.x, moved.y, moved.z);
       this.redraw();
       this.cursor.position.copy(at);
       return;

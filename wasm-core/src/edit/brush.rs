@@ -45,6 +45,13 @@ pub fn falloff(d: f32, r: f32) -> f32 {
     q * q
 }
 
+/// x y z triples viewed as points (a [f32; 3] has the alignment of an f32, so the cast is exact).
+#[inline]
+fn as_points(v: &[f32]) -> &[[f32; 3]] {
+    // SAFETY: [f32; 3] is three contiguous f32 with f32's alignment; the length is rounded down
+    unsafe { std::slice::from_raw_parts(v.as_ptr() as *const [f32; 3], v.len() / 3) }
+}
+
 /// One vertex a stroke touches: its index, its brush weight (falloff × (1 − mask)) and, when it
 /// takes the mirrored effect, the twin under the brush it mirrors (`src`, else itself).
 #[derive(Clone, Copy, Debug)]
@@ -82,6 +89,10 @@ pub struct Sculpt {
     stamp: Vec<u32>,
     step: u32,
     dirty: Vec<u32>,
+    /// Per triangle: the step that last computed its (area-weighted) normal, and that normal.
+    tri_stamp: Vec<u32>,
+    face: Vec<Vec3>,
+    dirty_tris: Vec<u32>,
 }
 
 /// Where a brush acts: the centre and radius in drawn space, the editable vertex range (one
@@ -137,7 +148,8 @@ impl Sculpt {
             fill[i as usize] += 1;
         }
         let twin = if twin.len() == nv { twin.to_vec() } else { Vec::new() };
-        Sculpt { nv, tris, ring_at, ring, tri_at, vtris, twin, mask: vec![0.0; nv], touched: Vec::new(), other: Vec::new(), coefficient: 1.0, start: Vec::new(), inv: Vec::new(), scratch: Vec::new(), stamp: vec![0; nv], step: 0, dirty: Vec::new() }
+        let ntri = tris.len() / 3;
+        Sculpt { nv, tris, ring_at, ring, tri_at, vtris, twin, mask: vec![0.0; nv], touched: Vec::new(), other: Vec::new(), coefficient: 1.0, start: Vec::new(), inv: Vec::new(), scratch: Vec::new(), stamp: vec![0; nv], step: 0, dirty: Vec::new(), tri_stamp: vec![0; ntri], face: vec![Vec3::ZERO; ntri], dirty_tris: Vec::new() }
     }
 
     pub fn vertex_count(&self) -> usize {
@@ -222,9 +234,40 @@ impl Sculpt {
             }
         }
         self.mark_dirty();
-        let dirty = std::mem::take(&mut self.dirty);
-        self.normals(morphed, &dirty, normals);
-        self.dirty = dirty;
+        self.update_normals(morphed, normals);
+    }
+
+    /// The normals of the dirty vertices from their incident triangles, each triangle's normal
+    /// computed once per step.
+    fn update_normals(&mut self, positions: &[f32], out: &mut [f32]) {
+        let p3 = as_points(positions);
+        let step = self.step;
+        self.dirty_tris.clear();
+        for &v in &self.dirty {
+            let v = v as usize;
+            for &t in &self.vtris[self.tri_at[v] as usize..self.tri_at[v + 1] as usize] {
+                if self.tri_stamp[t as usize] != step {
+                    self.tri_stamp[t as usize] = step;
+                    self.dirty_tris.push(t);
+                }
+            }
+        }
+        for &t in &self.dirty_tris {
+            let t = t as usize;
+            let (a, b, c) = (Vec3::from_array(p3[self.tris[t * 3] as usize]), Vec3::from_array(p3[self.tris[t * 3 + 1] as usize]), Vec3::from_array(p3[self.tris[t * 3 + 2] as usize]));
+            self.face[t] = (b - a).cross(c - a);
+        }
+        for &v in &self.dirty {
+            let v = v as usize;
+            let mut n = Vec3::ZERO;
+            for &t in &self.vtris[self.tri_at[v] as usize..self.tri_at[v + 1] as usize] {
+                n += self.face[t as usize];
+            }
+            let n = n.normalize_or_zero();
+            out[v * 3] = n.x;
+            out[v * 3 + 1] = n.y;
+            out[v * 3 + 2] = n.z;
+        }
     }
 
     /// Starts a grab stroke at `dab` (after [`begin`](Self::begin)): remembers the touched vertices, their weights, their deltas
@@ -338,7 +381,8 @@ impl Sculpt {
     /// Area-weighted unit vertex normals of `positions` into `out` (x y z per vertex), for every
     /// vertex (`only` empty) or only the listed ones.
     pub fn normals(&self, positions: &[f32], only: &[u32], out: &mut [f32]) {
-        let p = |i: u32| Vec3::new(positions[i as usize * 3], positions[i as usize * 3 + 1], positions[i as usize * 3 + 2]);
+        let p3 = as_points(positions);
+        let p = |i: u32| Vec3::from_array(p3[i as usize]);
         let one = |v: usize, out: &mut [f32]| {
             let mut n = Vec3::ZERO;
             for &t in &self.vtris[self.tri_at[v] as usize..self.tri_at[v + 1] as usize] {
