@@ -42,6 +42,7 @@ import { addCombination } from './edit/ops/combination';
 import { analyseTargets, rebuildAsComponents } from './edit/ops/pca-rebuild';
 import { transferTargets } from './edit/ops/transfer-targets';
 import { EditPanel } from './ui/edit-panel';
+import { SplitPreview } from './edit/split-preview';
 import { saveRig } from './io/save-rig';
 import { RigEditStore, rigKey, sparseShape, denseShape } from './io/rig-edit-store';
 import * as THREE from 'three';
@@ -135,6 +136,7 @@ function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
     messages.error(`Could not use "${label}" as a rig: ${(e as Error).message}.${stillLoaded()}`);
     return false;
   }
+  endPreview();
   pins.clear();
   model?.dispose();
   model = next;
@@ -256,6 +258,7 @@ async function openFiles(files: File[]) {
 function restoreStep(s: { weights: Float32Array; rig: unknown } | null) {
   if (!s) return;
   if (sculpt.stroking) return;
+  endPreview();
   if (s.rig && s.rig !== editor.token) {
     try { editor.restore(s.rig as NonNullable<typeof editor.token>); } catch (e) { messages.error(`Undo failed: ${(e as Error).message}`); return; }
   }
@@ -380,8 +383,18 @@ editor = new RigEditor({
   changed: () => { showEditPanel(); showUnsaved(); persistEdits(); updateButtons(); },
 });
 
+const splitPreview = new SplitPreview(() => model);
+/** The split preview off (before any edit, stroke or rig change). */
+function endPreview() {
+  if (!splitPreview.on) return;
+  splitPreview.hide();
+  editPanel.previewOff();
+  view.requestRender();
+}
+
 /** Runs an edit, reporting its refusal (nothing changed) or `done`'s summary. */
 function edit<T>(what: string, op: Parameters<typeof editor.apply<T>>[1], done?: (r: T | undefined) => string, select?: (r: T | undefined) => string[]) {
+  endPreview();
   try {
     const r = editor.apply<T>(what, op);
     if (select) showEditPanel(select(r));
@@ -452,7 +465,14 @@ const editPanel = new EditPanel($('panel'), {
     if (!from || !names.length) { messages.info('Pick targets of the other rig first.'); return; }
     edit<{ added: string[]; replaced: string[] }>('Transfer', (t, m) => transferTargets(m, t, from, names), (r) => `Copied ${names.length} target${names.length > 1 ? 's' : ''} from "${from.label}"${r!.replaced.length ? ` (replaced: ${r!.replaced.join(', ')})` : ''}.`, () => names);
   },
+  previewSplit: (width) => {
+    if (width === null) { endPreview(); return; }
+    if (sculpt.stroking) return;
+    splitPreview.show(width);
+    view.requestRender();
+  },
   sculpt: (on) => {
+    endPreview();
     const why = on ? editor.problem() : '';
     if (why) { messages.error(`Sculpt: ${why}.`); editPanel.setSculpting(false); return; }
     sculpt.enabled = on;

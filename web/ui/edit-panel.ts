@@ -28,6 +28,8 @@ export interface EditPanelActions {
   setGroup(names: string[], group: string): void;
   newFromMix(zero: boolean): void;
   split(name: string, width: number): void;
+  /** Shows (width) or hides (null) the split's falloff on the face. */
+  previewSplit(width: number | null): void;
   mirror(name: string): void;
   addInbetween(name: string, knot: number, fromMix: boolean): void;
   moveInbetween(name: string, from: number, to: number): void;
@@ -58,6 +60,7 @@ export class EditPanel {
   private group = el('input', { id: 'edit-group', type: 'text', placeholder: 'group', className: 'edit-text', title: 'Region group (empty: from the name)' });
   private zero = el('input', { id: 'edit-zero', type: 'checkbox', checked: true });
   private width = num('edit-split-width', '0', '0.001', 'Falloff width across the mid-plane (rig units; 0: a hard cut)');
+  private preview = el('input', { id: 'edit-split-preview', type: 'checkbox' });
   private knot = num('edit-knot', '0.5', '0.05', 'In-between weight');
   private knots = el('select', { id: 'edit-knots', title: 'The selected target\'s shapes (by weight)' });
   private fromMix = el('input', { id: 'edit-knot-mix', type: 'checkbox' });
@@ -68,7 +71,7 @@ export class EditPanel {
   private symmetric = el('input', { id: 'sculpt-symmetric', type: 'checkbox', checked: true });
   private sculptNote = el('p', { className: 'rig-line rig-muted', id: 'sculpt-note' });
   private k = num('pca-k', '20', '1', 'Components to keep');
-  private chart = el('canvas', { id: 'pca-chart', width: 360, height: 120, className: 'pca-chart' });
+  private chart = el('canvas', { id: 'pca-chart', width: 360, height: 150, className: 'pca-chart' });
   private pcaNote = el('p', { className: 'rig-line rig-muted', id: 'pca-note' });
   private transferFile = el('input', { id: 'transfer-file', type: 'file', accept: '.glb,.gltf,.bin', multiple: true, hidden: true });
   private transferList = el('select', { id: 'transfer-list', multiple: true, size: 5, hidden: true, title: 'Targets of the other rig to copy here' });
@@ -94,7 +97,8 @@ export class EditPanel {
       row('Range ', this.lo, this.hi, btn('edit-range', 'Set', 'Set the slider range of the selected targets', () => a.setRange(sel(), Number(this.lo.value), Number(this.hi.value)))),
       row('Group ', this.group, groups, btn('edit-set-group', 'Set', 'Put the selected targets in this group', () => a.setGroup(sel(), this.group.value))),
       row(btn('edit-from-mix', 'New from mix', 'The face as it is now becomes a new target', () => a.newFromMix(this.zero.checked)), el('label', { title: 'Zero the weights that made it' }, this.zero, ' zero weights')),
-      row(btn('edit-split', 'Split L/R', 'Split the selected target into left and right halves', need((n) => a.split(n, Number(this.width.value)))), 'width ', this.width,
+      row(btn('edit-split', 'Split L/R', 'Split the selected target into left and right halves', need((n) => { this.preview.checked = false; a.split(n, Number(this.width.value)); })), 'width ', this.width,
+        el('label', { title: 'Show the split\'s falloff on the face: orange goes to the left half, blue to the right' }, this.preview, ' preview'),
         btn('edit-mirror', 'Mirror', 'Flip the selected target to the other side (…Left → …Right)', need((n) => a.mirror(n)))),
       row('In-between ', this.knot, btn('edit-add-knot', 'Add', 'Add an in-between to the selected target at this weight', need((n) => a.addInbetween(n, Number(this.knot.value), this.fromMix.checked))),
         el('label', { title: 'Take the in-between from the current mix (else from the target itself)' }, this.fromMix, ' from mix')),
@@ -119,6 +123,9 @@ export class EditPanel {
     this.list.addEventListener('change', () => this.selected());
     this.transferFile.addEventListener('change', () => { if (this.transferFile.files?.length) a.transferFrom([...this.transferFile.files]); this.transferFile.value = ''; });
     this.sculptOn.addEventListener('change', () => a.sculpt(this.sculptOn.checked));
+    const preview = () => a.previewSplit(this.preview.checked ? Number(this.width.value) || 0 : null);
+    this.preview.addEventListener('change', preview);
+    this.width.addEventListener('input', () => { if (this.preview.checked) preview(); });
     const sync = () => {
       settings.brush = this.brush.value as BrushKind;
       settings.radiusPx = Number(this.radius.value);
@@ -147,6 +154,8 @@ export class EditPanel {
   poseChanged() { this.note(); }
 
   setSculpting(on: boolean) { this.sculptOn.checked = on; this.note(); }
+  /** Unticks the split preview (it was turned off). */
+  previewOff() { this.preview.checked = false; }
 
   private selected() {
     const names = [...this.list.selectedOptions].map((o) => o.value);
@@ -200,9 +209,10 @@ export class EditPanel {
     const W = c.width, H = c.height, pad = 18;
     g.fillStyle = '#15171b';
     g.fillRect(0, 0, W, H);
-    const top = p.variance[0] || 1, bw = (W - 2 * pad) / n;
+    // bars on a log scale (the first components dwarf the rest), four decades shown
+    const top = Math.log10(p.variance[0] || 1), decades = 4, bw = (W - 2 * pad) / n;
     for (let i = 0; i < n; i++) {
-      const h = ((H - 2 * pad) * p.variance[i]) / top;
+      const h = Math.max(0, (H - 2 * pad) * (1 - (top - Math.log10(Math.max(p.variance[i], 1e-30))) / decades));
       g.fillStyle = i < kk ? '#ffb13b' : '#555b66';
       g.fillRect(pad + i * bw + 1, H - pad - h, Math.max(1, bw - 2), h);
     }
@@ -216,10 +226,10 @@ export class EditPanel {
     g.stroke();
     g.fillStyle = '#9aa0a8';
     g.font = '10px system-ui';
-    g.fillText('variance per component', pad, 11);
+    g.fillText('variance per component (log, 4 decades)', pad, 11);
     g.fillStyle = '#52d1ff';
     g.fillText('cumulative %', W - pad - 62, 11);
     g.fillStyle = '#9aa0a8';
-    g.fillText(`1 … ${n}`, pad, H - 4);
+    g.fillText(`components 1 … ${n}; the first ${kk} kept`, pad, H - 4);
   }
 }
