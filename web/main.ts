@@ -432,7 +432,7 @@ const editPanel = new EditPanel($('panel'), {
     if (r && zero) { const w = new Float32Array(pose.weights.length); w[pose.indexOf(r.name)] = 1; pose.setAll(w, 'api'); }
   },
   split: (name, width) => edit<{ left: string; right: string }>('Split', (t, m) => splitTarget(m, t, name, { width }), (r) => `Split "${name}" into "${r!.left}" and "${r!.right}" (they add back to it exactly).`, (r) => (r ? [r.left, r.right] : [])),
-  mirror: (name) => edit<{ name: string; replaced: boolean }>('Mirror', (t, m) => mirrorTarget(m, t, name), (r) => `${r!.replaced ? 'Replaced' : 'Made'} "${r!.name}" as "${name}" flipped to the other side.`, (r) => (r ? [r.name] : [])),
+  mirror: (name) => edit<{ name: string; replaced: boolean; strays: number }>('Mirror', (t, m) => mirrorTarget(m, t, name), (r) => `${r!.replaced ? 'Replaced' : 'Made'} "${r!.name}" as "${name}" flipped to the other side${r!.strays ? ` (${r!.strays} vertices without an exact mirror twin took their nearest mirrored vertex's motion)` : ''}.`, (r) => (r ? [r.name] : [])),
   addInbetween: (name, knot, fromMix) => edit('In-between', (t, m) => {
     let d: Float32Array | undefined;
     if (fromMix) { const mo = m.core.morphed(); d = new Float32Array(mo.length); for (let i = 0; i < d.length; i++) d[i] = mo[i] - m.neutral[i]; }
@@ -742,4 +742,4 @@ const ready = (async () => {
   updateButtons();
 })();
 
-exposeTestApi({ editor: { get editor() { return editor; }, sculpt, panel: editPanel, save: async (format: 'glb' | 'gltf') => { lastSaved = null; await saveEditedRig(format); return lastSaved; }, bytes: (format: 'glb' | 'gltf') => saveRig(source!, model!, (mesh) => primitiveIndex.get(mesh), { format }), analyse: (k: number) => analyseTargets(model!, readTargets(model!), k), targetNamed: (n: string) => targetNamed(readTargets(model!), n) }, options: studioOptions, get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });
+exposeTestApi({ editor: { get editor() { return editor; }, sculpt, panel: editPanel, preview: splitPreview, save: async (format: 'glb' | 'gltf') => { lastSaved = null; await saveEditedRig(format); return lastSaved; }, bytes: (format: 'glb' | 'gltf') => saveRig(source!, model!, (mesh) => primitiveIndex.get(mesh), { format }), analyse: (k: number) => analyseTargets(model!, readTargets(model!), k), targetNamed: (n: string) => targetNamed(readTargets(model!), n) }, options: studioOptions, get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });

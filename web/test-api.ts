@@ -26,6 +26,7 @@ export interface EditorApi {
   panel: import('./ui/edit-panel').EditPanel;
   /** Runs *Save rig* and returns what it wrote (null when it refused). */
   save(format: 'glb' | 'gltf'): Promise<Uint8Array | string | null>;
+  preview: import('./edit/split-preview').SplitPreview;
   /** What *Save rig* would write, without downloading it. */
   bytes(format: 'glb' | 'gltf'): Promise<Uint8Array | string>;
   analyse(k: number): import('./edit/ops/pca-rebuild').TargetPca;
@@ -103,7 +104,18 @@ export function exposeTestApi(s: Studio) {
       return NaN;
     },
     /** The rig's X-symmetry twins (core vertex indices, -1 for none) and the unmatched vertices per mesh. */
-    mirrorMap: () => { const r = rigMirrorMap(s.model!); return { twin: Array.from(r.twin), unmatched: r.unmatched, worst: r.worst }; },
+    mirrorMap: () => { const r = rigMirrorMap(s.model!); return { twin: Array.from(r.twin), unmatched: r.unmatched, worst: r.worst, tolerance: r.tolerance }; },
+    /** While the split preview shows: how many vertices it colours mostly left and mostly right (0, 0 when it is off). */
+    previewColours: () => {
+      const out = { left: 0, right: 0 };
+      if (!s.editor.preview.on) return out;
+      for (const b of s.model!.bindings) {
+        const c = b.mesh.geometry.attributes.color;
+        if (!c) continue;
+        for (let i = 0; i < c.count; i++) { if (c.getX(i) > c.getZ(i)) out.left++; else out.right++; }
+      }
+      return out;
+    },
     /** The sculpt mask (one per core vertex) or null. */
     mask: () => { const k = s.model!.core.mask; return k.length ? Array.from(k) : null; },
     /** Root-space positions of every core vertex at the current pose (Eq 2.4, skinned). */

@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { readFileSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import validator from 'gltf-validator';
-import { openStudio, DATA } from '../harness.mjs';
+import { openStudio, DATA, ROOT } from '../harness.mjs';
 
 const MOUTH_CORNER_LEFT = 291; // subject's left (viewer's right)
 const CHEEK_LEFT = 425;
@@ -207,6 +207,37 @@ test('new from mix equals the evaluated face; a combination target evaluates as 
   assert.ok(!(await names()).includes('jawOpen_mouthSmileLeft'));
 });
 
+test('in-betweens: one added at a weight leaves the face as it was, takes a sculpt at that weight, moves and deletes', async () => {
+  const knots0 = await api(() => window.blendface.rig().targets.find((t) => t.name === 'jawOpen').knots);
+  await setWeights({ jawOpen: 0.6 });
+  const face = await api(() => window.blendface.morphed());
+  await select('jawOpen');
+  await s.page.locator('#edit-knot').fill('0.6');
+  await s.page.click('#edit-add-knot');
+  const knots = await api(() => window.blendface.rig().targets.find((t) => t.name === 'jawOpen').knots);
+  assert.deepEqual(knots, [...knots0, 0.6].sort((a, b) => a - b));
+  const now = await api(() => window.blendface.morphed());
+  assert.ok(now.every((v, i) => Math.abs(v - face[i]) <= 1e-5), 'adding an in-between changes nothing until it is sculpted');
+  // sculpted at 0.6: that shape changes, the full-weight one does not
+  const full = await delta('jawOpen', 1), at06 = await delta('jawOpen', 0.6);
+  await setWeights({ jawOpen: 0.6 });
+  await setBrush('grab', { radius: 60 });
+  await stroke(MOUTH_CORNER_LEFT, 10, 10);
+  await s.page.setChecked('#sculpt-on', false);
+  assert.deepEqual(await delta('jawOpen', 1), full);
+  assert.notDeepEqual(await delta('jawOpen', 0.6), at06);
+  // move its knot, then delete it
+  await s.page.selectOption('#edit-knots', '0.6');
+  await s.page.locator('#edit-knot').fill('0.65');
+  await s.page.click('#edit-move-knot');
+  assert.ok((await api(() => window.blendface.rig().targets.find((t) => t.name === 'jawOpen').knots)).includes(0.65));
+  await s.page.selectOption('#edit-knots', '0.65');
+  await s.page.click('#edit-delete-knot');
+  assert.deepEqual(await api(() => window.blendface.rig().targets.find((t) => t.name === 'jawOpen').knots), knots0);
+  for (let i = 0; i < 4; i++) await s.page.keyboard.press('Control+z');
+  assert.deepEqual(await api(() => window.blendface.rig().targets.find((t) => t.name === 'jawOpen').knots), knots0);
+});
+
 test('PCA with K = all targets reproduces every target (1e-5 of the face) and draws its variance chart', async () => {
   await s.page.locator('#pca-k').fill('52');
   await s.page.click('#pca-analyse');
@@ -314,6 +345,59 @@ test('the Ready Player Me avatar: a grab stroke on the head, then Save rig is va
   assert.equal(json.skins?.length, oj.skins?.length);
   assert.equal(json.meshes.length, oj.meshes.length);
   assert.equal(json.materials.length, oj.materials.length);
+});
+
+test('targets transfer from another file with the same vertices; a file with other vertices is refused', async () => {
+  // the avatar as edited (its sculpted smile) is the other file; the stroke is then undone here
+  const bytes = Buffer.from(await api(async () => Array.from(await window.blendface.edit.bytes('glb'))));
+  const sculpted = await delta('mouthSmileLeft');
+  await s.page.keyboard.press('Control+z');
+  const artist = await delta('mouthSmileLeft');
+  assert.notDeepEqual(artist, sculpted);
+  await clearMessage();
+  await s.page.setInputFiles('#transfer-file', { name: 'avatar-edited.glb', mimeType: 'model/gltf-binary', buffer: bytes });
+  await s.page.waitForFunction(() => /ready to copy targets from/.test(window.blendface.message()), null, { timeout: 60000 });
+  await s.page.selectOption('#transfer-list', ['mouthSmileLeft']);
+  await s.page.click('#transfer-go');
+  assert.match(await message(), /Copied 1 target.*replaced: mouthSmileLeft/);
+  const got = await delta('mouthSmileLeft');
+  assert.ok(got.every((v, i) => Math.abs(v - sculpted[i]) <= 1e-6), 'the transferred target is the other file\'s');
+  await s.page.keyboard.press('Control+z');
+  assert.deepEqual(await delta('mouthSmileLeft'), artist);
+  // the built-in face has other vertices
+  const puff = await delta('cheekPuff');
+  await clearMessage();
+  await s.page.setInputFiles('#transfer-file', join(ROOT, 'public/generated/canonical-face.glb'));
+  await s.page.waitForFunction(() => /ready to copy targets from/.test(window.blendface.message()), null, { timeout: 60000 });
+  await s.page.selectOption('#transfer-list', ['cheekPuff']);
+  await s.page.click('#transfer-go');
+  assert.match(await message(), /differ in topology/);
+  assert.deepEqual(await delta('cheekPuff'), puff, 'the refused transfer changed nothing');
+});
+
+test('on the avatar, mirror carries a Left target onto the artist\'s Right one closely; the split preview colours the face and goes away', async () => {
+  await clearMessage();
+  const artist = await delta('mouthSmileRight');
+  await select('mouthSmileLeft');
+  await s.page.click('#edit-mirror');
+  assert.match(await message(), /Replaced "mouthSmileRight".*nearest mirrored vertex/);
+  const ours = await delta('mouthSmileRight');
+  let peak = 0, sum = 0, n = 0;
+  for (let v = 0; v < ours.length / 3; v++) {
+    const m = Math.hypot(artist[v * 3], artist[v * 3 + 1], artist[v * 3 + 2]);
+    peak = Math.max(peak, m);
+    if (m > 0) { sum += Math.hypot(ours[v * 3] - artist[v * 3], ours[v * 3 + 1] - artist[v * 3 + 1], ours[v * 3 + 2] - artist[v * 3 + 2]); n++; }
+  }
+  assert.ok(sum / n < 0.02 * peak, `mean difference ${(sum / n / peak).toFixed(4)} of the smile's peak motion`);
+  await s.page.keyboard.press('Control+z');
+  assert.deepEqual(await delta('mouthSmileRight'), artist);
+  // the preview swaps in coloured geometry and puts the meshes' own back
+  await s.page.locator('#edit-split-width').fill('0.02');
+  await s.page.setChecked('#edit-split-preview', true);
+  const coloured = await api(() => window.blendface.previewColours());
+  assert.ok(coloured.left > 100 && coloured.right > 100, `left ${coloured.left}, right ${coloured.right}`);
+  await s.page.setChecked('#edit-split-preview', false);
+  assert.deepEqual(await api(() => window.blendface.previewColours()), { left: 0, right: 0 });
 });
 
 for (const sample of readdirSync(KHRONOS).sort()) {

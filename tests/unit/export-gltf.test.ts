@@ -81,6 +81,22 @@ describe('glTF export', () => {
     expect(Array.from(rot.subarray(40, 44)).map((v) => (v as number).toFixed(5))).toEqual(Array.from(turning.rotation.subarray(40, 44)).map((v) => v.toFixed(5)));
   });
 
+  it('a combination target\'s weight track is the product of its drivers\' columns, not its own column', async () => {
+    const doc = await io.readBinary(face.bytes as Uint8Array);
+    const mesh = doc.getRoot().listMeshes()[0];
+    const extras = mesh.getExtras() as Record<string, unknown>;
+    mesh.setExtras({ ...extras, blendface: { ...(extras.blendface as object), combinations: { cheekPuff: ['jawOpen', 'mouthSmileLeft'] } } });
+    const combo: RigSource = { kind: 'glb', bytes: await io.writeBinary(doc) };
+    const take = createTake('combo', ['jawOpen', 'mouthSmileLeft', 'cheekPuff'], [0, 1], [[0.5, 0.6, 0.9], [1, 0.2, 0]]);
+    const out = await io.readBinary((await exportTakes(combo, [take], { io })) as Uint8Array);
+    const names = (out.getRoot().listMeshes()[0].getExtras() as { targetNames: string[] }).targetNames;
+    const w = out.getRoot().listAnimations()[0].listChannels()[0].getSampler()!.getOutput()!.getArray()!;
+    const S = names.length, k = names.indexOf('cheekPuff');
+    expect(w[k]).toBeCloseTo(0.3, 6);
+    expect(w[S + k]).toBeCloseTo(0.2, 6);
+    expect(w[names.indexOf('mouthSmileLeft')]).toBeCloseTo(0.6, 6);
+  });
+
   it('on a rig with in-betweens, CUBICSPLINE keeps a key per frame (reduced keys are not used there), and .gltf export; both validator-clean', async () => {
     const { take } = parseLiveLinkCsv(readFileSync(join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv'), 'utf8'), 'slate.csv');
     take.keys = reduceKeys(take, { tolerance: 0.01 });
