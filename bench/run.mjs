@@ -40,9 +40,11 @@ if (only === 'all' || only === 'native') {
 }
 
 if (only === 'all' || only === 'node') {
-  const r = spawnSync(process.execPath, [join(root, 'node_modules/vite-node/vite-node.mjs'), 'bench/node/takes.ts'], { cwd: root, encoding: 'utf8' });
-  relay(r.stdout);
-  if (r.status !== 0) { process.stderr.write(r.stderr); process.exitCode = 1; }
+  for (const file of ['bench/node/takes.ts', 'bench/node/retarget.ts']) {
+    const r = spawnSync(process.execPath, [join(root, 'node_modules/vite-node/vite-node.mjs'), file], { cwd: root, encoding: 'utf8' });
+    relay(r.stdout);
+    if (r.status !== 0) { process.stderr.write(r.stderr); process.exitCode = 1; }
+  }
 }
 
 /** The Ready Player Me avatar: skinned evaluation in the core vs three.js, and opening it in the studio. */

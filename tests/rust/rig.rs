@@ -237,7 +237,7 @@ fn drag_reaches_reachable_pins_with_the_smallest_change() {
         let pin = Pin { vertices: [v, v, v], bary: [1.0, 0.0, 0.0], target: goal, plane: None };
         let mut d = DragSolver::new(&rig);
         let mut w = w0.clone();
-        d.solve(&rig, &[pin], &w0, &mut w, &DragOptions { anchor: 1e-6, l2: 0.0, steps: 20 });
+        d.solve(&rig, &[pin], &w0, &mut w, &DragOptions { anchor: 1e-6, l2: 0.0, steps: 20, ..Default::default() });
         rig.coefficients(&w, &mut coeffs);
         let mut got = [0.0f32; 3];
         evaluate_vertex(&rig, &coeffs, v as usize, &mut got);

@@ -268,6 +268,40 @@ impl RigCore {
         self.points.as_ptr()
     }
 
+    /// Retargets a marker take onto the rig (see `retarget::marker_solve`): per marker its 3
+    /// vertices and barycentric weights on the surface, per frame every marker's target in rig
+    /// space (`frames` × markers × 3) and validity byte. Frames are solved in order, each warm
+    /// started from and pulled towards the one before (from the current weights for the first).
+    /// Returns the weights, `frames` × targets. The current weights end at the last frame's.
+    #[allow(clippy::too_many_arguments)]
+    pub fn retarget_markers(&mut self, vertices: &[u32], bary: &[f32], targets: &[f32], valid: &[u8], frames: usize, temporal: f64, l2: f64, l1: f64) -> Result<Vec<f32>, JsError> {
+        let m = vertices.len() / 3;
+        if vertices.len() != m * 3 || bary.len() != m * 3 || targets.len() != frames * m * 3 || valid.len() != frames * m {
+            return Err(JsError::new("retarget_markers: array sizes do not match"));
+        }
+        let nv = self.rig.vertex_count() as u32;
+        if vertices.iter().any(|&v| v >= nv) || targets.iter().any(|v| !v.is_finite()) {
+            return Err(JsError::new("retarget_markers: a vertex index is out of range or a target is not finite"));
+        }
+        let verts: Vec<[u32; 3]> = vertices.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        let bar: Vec<[f32; 3]> = bary.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        let mut solver = crate::retarget::marker_solve::MarkerSolver::new(&self.rig);
+        solver.set_free(&self.free);
+        solver.reset(&self.weights);
+        let n = self.rig.targets.len();
+        let mut out = vec![0.0f32; frames * n];
+        let opt = crate::retarget::marker_solve::MarkerOptions { temporal, l2, l1 };
+        let skin = self.skin.as_ref().map(|s| (s, self.skin_gen));
+        let mut w = self.weights.clone();
+        for f in 0..frames {
+            solver.solve_frame(&self.rig, skin, &verts, &bar, &targets[f * m * 3..(f + 1) * m * 3], &valid[f * m..(f + 1) * m], &mut w, &opt);
+            out[f * n..(f + 1) * n].copy_from_slice(&w);
+        }
+        self.weights.copy_from_slice(&w);
+        self.update_coefficients();
+        Ok(out)
+    }
+
     /// Makes target `k` a combination target: its weight becomes the product of the `drivers`'
     /// weights (two or more other primary targets; empty makes it primary again).
     pub fn set_drivers(&mut self, k: usize, drivers: &[u32]) -> Result<(), JsError> {
@@ -598,6 +632,55 @@ impl FaceFitCore {
     }
     pub fn reset_calibration(&mut self) {
         self.fit.reset_calibration();
+    }
+}
+
+/// A marker take with the head's motion taken out (see `retarget::stabilise`).
+#[wasm_bindgen]
+pub struct StabilisedMarkers {
+    xyz: Vec<f32>,
+    poses: Vec<f32>,
+    spread: Vec<f64>,
+    weights: Vec<f64>,
+}
+
+#[wasm_bindgen]
+impl StabilisedMarkers {
+    /// Stabilises `frames` × `markers` positions (x y z, frame-major) with their validity bytes:
+    /// the `keep` markers that spread least (or the ones flagged in `pick`, when it is not empty)
+    /// carry the head fit, every frame mapped back into frame `reference`'s head pose.
+    #[wasm_bindgen(constructor)]
+    pub fn new(xyz: &[f32], valid: &[u8], markers: usize, frames: usize, reference: usize, keep: usize, pick: &[u8]) -> Result<StabilisedMarkers, JsError> {
+        if markers == 0 || frames == 0 || xyz.len() != markers * frames * 3 || valid.len() != markers * frames || reference >= frames || (!pick.is_empty() && pick.len() != markers) {
+            return Err(JsError::new("StabilisedMarkers: array sizes do not match"));
+        }
+        use crate::retarget::stabilise::*;
+        let spread = marker_spread(xyz, valid, markers, frames, reference);
+        let weights = if pick.iter().filter(|&&p| p != 0).count() >= 3 { pick.iter().map(|&p| if p != 0 { 1.0 } else { 0.0 }).collect() } else { stable_weights(&spread, keep) };
+        let poses = rigid_poses(xyz, valid, markers, frames, reference, &weights);
+        let out = stabilised(xyz, valid, markers, &poses);
+        let mut p = Vec::with_capacity(frames * 12);
+        for q in &poses {
+            p.extend(q.r.iter().map(|&v| v as f32));
+            p.extend(q.t.iter().map(|&v| v as f32));
+        }
+        Ok(StabilisedMarkers { xyz: out, poses: p, spread, weights })
+    }
+    /// The stabilised positions (frame-major, x y z).
+    pub fn xyz(&self) -> Vec<f32> {
+        self.xyz.clone()
+    }
+    /// Per frame the head's rigid map from the reference frame: row-major R (9) then t (3).
+    pub fn poses(&self) -> Vec<f32> {
+        self.poses.clone()
+    }
+    /// Per marker, its RMS spread after the rough alignment (small: rides on the skull).
+    pub fn spread(&self) -> Vec<f64> {
+        self.spread.clone()
+    }
+    /// Per marker, its weight in the head fit (1: used).
+    pub fn weights(&self) -> Vec<f64> {
+        self.weights.clone()
     }
 }
 

@@ -5,6 +5,7 @@
 //! - [`solve`]: the one bounded, regularized least-squares solver (Eq 4.1/4.3 with §4.3.1 terms)
 //!   and the problem builders on top of it (direct manipulation).
 //! - [`pose`]: rigid fits (weighted Procrustes).
+//! - [`retarget`]: marker mocap onto a rig: stabilising the head, solving the weights at the markers.
 //! - [`skin`]: linear blend skinning after the morph (skinned and posed meshes, as three.js draws them).
 //! - [`edit`]: editing targets: sculpting brushes, the X-symmetry map, left/right splits, flips to
 //!   the other side, principal components.
@@ -14,6 +15,7 @@
 pub mod edit;
 pub mod eval;
 pub mod pose;
+pub mod retarget;
 pub mod rig;
 pub mod skin;
 pub mod solve;

@@ -89,3 +89,34 @@ pub fn weighted_similarity(a: &[[f64; 3]], b: &[[f64; 3]], w: &[f64]) -> Similar
     }
     Similarity { s, r: rr, t: [t[0], t[1], t[2]] }
 }
+
+/// The rigid map (scale 1) minimising Σ wᵢ ‖R aᵢ + t − bᵢ‖²: Umeyama's rotation with the
+/// translation taken between the weighted centroids.
+///
+/// ```
+/// use blendface_core::pose::*;
+/// let a = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+/// let b: Vec<[f64; 3]> = a.iter().map(|p| [p[0] + 1.0, p[1], p[2]]).collect();
+/// let m = weighted_rigid(&a, &b, &[1.0; 3]);
+/// assert!((m.s - 1.0).abs() < 1e-12 && (m.t[0] - 1.0).abs() < 1e-9);
+/// ```
+pub fn weighted_rigid(a: &[[f64; 3]], b: &[[f64; 3]], w: &[f64]) -> Similarity {
+    let mut m = weighted_similarity(a, b, w);
+    m.s = 1.0;
+    let (mut ca, mut cb, mut total) = ([0.0; 3], [0.0; 3], 0.0);
+    for i in 0..a.len() {
+        let wi = if w[i].is_finite() && w[i] > 0.0 { w[i] } else { 0.0 };
+        total += wi;
+        for k in 0..3 {
+            ca[k] += wi * a[i][k];
+            cb[k] += wi * b[i][k];
+        }
+    }
+    if total > 0.0 {
+        let r = m.r;
+        for k in 0..3 {
+            m.t[k] = cb[k] / total - (r[k * 3] * ca[0] + r[k * 3 + 1] * ca[1] + r[k * 3 + 2] * ca[2]) / total;
+        }
+    }
+    m
+}

@@ -230,6 +230,19 @@ export class CoreRig {
   /** [objective, iterations, status] of the last drag solve. */
   get lastSolve(): Float64Array { return this.info.get(); }
 
+  /**
+   * Retargets a marker take (see `web/mocap/retarget-markers.ts`): per marker its surface point
+   * (3 vertices, 3 barycentric weights), per frame every marker's target in rig space and whether
+   * it is seen. Frames are solved in order, each pulled towards the one before by `temporal`.
+   * Returns the weights, frames × targets; the rig's weights end at the last frame's.
+   */
+  retargetMarkers(vertices: Uint32Array, bary: Float32Array, targets: Float32Array, valid: Uint8Array, frames: number, o: { temporal?: number; l2?: number; l1?: number } = {}): Float32Array {
+    const w = guard(() => this.raw.retarget_markers(vertices, bary, targets, valid, frames, o.temporal ?? 1e-4, o.l2 ?? 1e-5, o.l1 ?? 0));
+    this.coefficientsFollow();
+    this.stale = true;
+    return w;
+  }
+
   /** Shape `s`'s delta, dense (x y z per vertex; a copy). */
   shapeDelta(s: number): Float32Array { return guard(() => this.raw.shape_delta(s)); }
 

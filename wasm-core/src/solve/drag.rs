@@ -31,13 +31,15 @@ pub struct DragOptions {
     pub anchor: f64,
     /// γ: pull towards zero (default 1e-7).
     pub l2: f64,
+    /// λ₁: sparsity (default 0).
+    pub l1: f64,
     /// Gauss–Newton steps (default 3; stops early once the weights stop changing).
     pub steps: u32,
 }
 
 impl Default for DragOptions {
     fn default() -> Self {
-        DragOptions { anchor: 1e-5, l2: 1e-7, steps: 3 }
+        DragOptions { anchor: 1e-5, l2: 1e-7, l1: 0.0, steps: 3 }
     }
 }
 
@@ -199,7 +201,7 @@ impl DragSolver {
             } * self.inv_scale * self.inv_scale;
         }
         for k in 0..w.len() {
-            e += opt.anchor * ((w[k] - w0[k]) as f64).powi(2) + opt.l2 * (w[k] as f64).powi(2);
+            e += opt.anchor * ((w[k] - w0[k]) as f64).powi(2) + opt.l2 * (w[k] as f64).powi(2) + opt.l1 * (w[k] as f64).abs();
         }
         e
     }
@@ -241,6 +243,7 @@ impl DragSolver {
         self.solver.anchor = opt.anchor;
         for k in 0..n {
             self.solver.l2[k] = opt.l2;
+            self.solver.l1[k] = opt.l1;
             self.solver.w0[k] = w0[k] as f64;
         }
         self.prepare(rig, skin, pins);

@@ -1,0 +1,45 @@
+// Node half of the retargeting benchmarks (issue 20 §5): C3D parsing, the marker solve per frame
+// and over a whole take, and the same-face judge with truth (bench/judges/marker-judge.ts), its
+// do-nothing baseline beside it. The judge's terms were tuned on the MySlate take; the figures
+// quoted are on alex_rom_3, which no tuning read.
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { NodeIO } from '@gltf-transform/core';
+import { initCore } from '../../web/core';
+import { readC3d } from '../../web/io/read-c3d';
+import { parseLiveLinkCsv } from '../../web/io/llf-csv';
+import { retargetMarkers } from '../../web/mocap/retarget-markers';
+import { canonicalRig, sameFaceJudge } from '../judges/marker-judge';
+import { median } from '../../tests/support/stats.mjs';
+
+const ROOT = join(import.meta.dirname, '../..');
+const DATA = process.env.BLENDFACE_DATA ?? join(ROOT, '../shared/data');
+const line = (id: string, v: number, unit: string) => console.log(`BENCH ${id} ${Number(v.toPrecision(4))} ${unit}`);
+
+await initCore(readFileSync(join(ROOT, 'web/core/pkg/blendface_core_bg.wasm')));
+const jawBytes = new Uint8Array(readFileSync(join(DATA, 'mocap/markers/animface_Jaw.c3d')));
+const parse: number[] = [];
+for (let i = 0; i < 9; i++) { const t0 = performance.now(); readC3d(jawBytes, 'animface_Jaw.c3d'); parse.push(performance.now() - t0); }
+line('retarget.c3d_parse_ms', median(parse), 'ms (animface_Jaw.c3d: 41 markers × 1590 frames; median of 9)');
+
+const rig = canonicalRig(await new NodeIO().read(join(ROOT, 'public/generated/canonical-face.glb')));
+const jaw = readC3d(jawBytes, 'animface_Jaw.c3d');
+const takeS: number[] = [], frameMs: number[] = [];
+for (let i = 0; i < 3; i++) {
+  const t0 = performance.now();
+  const r = retargetMarkers(jaw, rig.core, rig.surface);
+  takeS.push((performance.now() - t0) / 1000);
+  frameMs.push(r.ms.solve / jaw.frames);
+}
+line('retarget.frame_ms', median(frameMs), `ms (one frame: ${jaw.labels.length} markers × ${rig.names.length} targets, head pose and weights fitted together; median of 3 takes)`);
+line('retarget.take_s', median(takeS), `s (the Jaw take, ${jaw.frames} frames, onto the built-in face: stabilise, place, solve; median of 3)`);
+
+const heldOut = parseLiveLinkCsv(readFileSync(join(DATA, 'mocap/alex_rom_3.csv'), 'utf8'), 'alex_rom_3.csv').take;
+const joint = sameFaceJudge(rig, jaw, heldOut, { frames: 600 });
+const direct = sameFaceJudge(rig, jaw, heldOut, { frames: 600, method: 'direct' });
+line('retarget.mae_same', joint.maeMean, `MAE (same face, held-out alex_rom_3, 600 frames, head motion + 0.5 mm noise; all 52 targets; all-zero scores ${joint.zeroMean.toFixed(4)})`);
+line('retarget.mae_same_zero', joint.zeroMean, 'MAE (the do-nothing baseline: every weight 0)');
+line('retarget.mae_same_seen', joint.maeSeen, `MAE (the ${joint.seen} targets the markers see; all-zero scores ${joint.zeroSeen.toFixed(4)})`);
+line('retarget.mae_same_seen_zero', joint.zeroSeen, 'MAE (do-nothing baseline on the same targets)');
+line('retarget.mae_same_direct', direct.maeMean, 'MAE (the same frames, stabilised first then solved: the alternative method)');
+line('retarget.mae_same_vs_zero', joint.maeMean / joint.zeroMean, 'x (same-face MAE ÷ the do-nothing baseline)');

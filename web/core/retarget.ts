@@ -1,0 +1,36 @@
+/**
+ * The core's marker stabilisation (`wasm-core/src/retarget/stabilise.rs`): the head's rigid motion
+ * per frame, fitted on the markers that move least, and the markers with it taken out.
+ *
+ * @example
+ * const s = stabiliseMarkers(take, { keep: 6 });
+ * s.xyz;     // frame-major, in the reference frame's head pose
+ * s.poses;   // per frame R (9, row-major) and t (3)
+ */
+import { StabilisedMarkers } from './pkg/blendface_core.js';
+import { guard } from './memory';
+
+export interface Stabilised {
+  xyz: Float32Array;
+  poses: Float32Array;
+  spread: Float64Array;
+  weights: Float64Array;
+}
+
+export interface StabiliseOptions {
+  /** The frame whose head pose the others are mapped into (default 0). */
+  reference?: number;
+  /** How many of the least-moving markers carry the head fit (default 6). */
+  keep?: number;
+  /** The user's own pick of head markers (one flag per marker; 3 or more override `keep`). */
+  pick?: Uint8Array;
+}
+
+export function stabiliseMarkers(take: { xyz: Float32Array; valid: Uint8Array; labels: string[]; frames: number }, o: StabiliseOptions = {}): Stabilised {
+  const raw = guard(() => new StabilisedMarkers(take.xyz, take.valid, take.labels.length, take.frames, o.reference ?? 0, o.keep ?? 6, o.pick ?? new Uint8Array(0)));
+  try {
+    return { xyz: raw.xyz(), poses: raw.poses(), spread: raw.spread(), weights: raw.weights() };
+  } finally {
+    raw.free();
+  }
+}
