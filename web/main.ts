@@ -45,6 +45,13 @@ import { EditPanel } from './ui/edit-panel';
 import { SplitPreview } from './edit/split-preview';
 import { saveRig } from './io/save-rig';
 import { RigEditStore, rigKey, sparseShape, denseShape } from './io/rig-edit-store';
+import { isMarkerCsv, isMarkerFile, readMarkerFile } from './io/import-markers';
+import { MarkerFileError } from './mocap/marker-take';
+import { canonicalRig, type CanonicalRig } from './mocap/marker-rig';
+import { retargetMarkers } from './mocap/retarget-markers';
+import { CorrespondenceError } from './mocap/correspond';
+import { createTake } from './record/take';
+import { WebIO } from '@gltf-transform/core';
 import * as THREE from 'three';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 
@@ -294,9 +301,9 @@ window.addEventListener('drop', (e) => {
   e.preventDefault();
   drop.hidden = true;
   const files = [...(e.dataTransfer?.files ?? [])];
-  const csv = files.filter((f) => /\.csv$/i.test(f.name));
+  const csv = files.filter((f) => /\.(csv|c3d|trc)$/i.test(f.name));
   if (csv.length) importCsv(csv);
-  const rest = files.filter((f) => !/\.csv$/i.test(f.name));
+  const rest = files.filter((f) => !/\.(csv|c3d|trc)$/i.test(f.name));
   if (rest.length) openFiles(rest);
 });
 
@@ -557,7 +564,50 @@ function togglePlay() {
   panel.setState(recorder.recording, player.playing);
 }
 
+/** The built-in face, as marker takes are solved on (made on first use). */
+let markerRig: Promise<CanonicalRig> | null = null;
+let builtinBytes: Uint8Array | null = null;
+
+/** Marker takes (C3D, TRC, marker CSV) → ARKit takes, solved on the built-in face; they play on any rig by name. */
+async function importMarkers(files: File[]) {
+  for (const f of files) {
+    try {
+      messages.info(`Reading "${f.name}"…`);
+      const take = await readMarkerFile(f);
+      if (!builtinBytes) throw new Error('the built-in face did not load, so there is nothing to solve the markers on');
+      const bytes = builtinBytes;
+      markerRig ??= new WebIO().readBinary(bytes).then(canonicalRig);
+      const rig = await markerRig;
+      const t0 = performance.now();
+      const r = retargetMarkers(take, rig.core, rig.surface);
+      const F = take.frames, n = rig.names.length;
+      const rows = Array.from({ length: F }, (_, i) => r.weights.subarray(i * n, (i + 1) * n));
+      const rotation = Array.from({ length: F }, (_, i) => r.rotation.subarray(i * 4, i * 4 + 4));
+      const t = createTake(take.name, rig.names, r.times, rows, { rotation }, `mocap: ${f.name}`);
+      library.add(t);
+      let missing = 0;
+      for (let i = 0; i < take.valid.length; i++) if (!take.valid[i]) missing++;
+      const report = `${f.name}: ${take.labels.length} markers × ${F} frames at ${take.rate} Hz${missing ? `, ${missing} missing samples filled` : ''}; head from ${r.headMarkers.join(', ')}; placed on the face by ${r.correspondence.anchors.length} named markers (${r.correspondence.anchors.join(', ')}); solved in ${((performance.now() - t0) / 1000).toFixed(1)} s`;
+      panel.report.textContent = report;
+      messages.info(`Imported the marker take "${take.name}" as ARKit weights${take.warning ? ` (${take.warning})` : ''}. Select it and press Play. ${report}.`);
+    } catch (e) {
+      const why = e instanceof MarkerFileError || e instanceof CorrespondenceError ? e.message : `"${f.name}" could not be retargeted: ${(e as Error).message}`;
+      messages.error(`${Messages.sentence(why)} Your takes are unchanged.`);
+    }
+  }
+}
+
 async function importCsv(files: File[]) {
+  // marker files (and marker CSVs) go to the marker import
+  const markers: File[] = [], rest: File[] = [];
+  for (const f of files) {
+    if (isMarkerFile(f.name)) { markers.push(f); continue; }
+    const head = await f.slice(0, 4096).text();
+    (isMarkerCsv(head.split('\n')[0] ?? '') ? markers : rest).push(f);
+  }
+  if (markers.length) await importMarkers(markers);
+  if (!rest.length) { settled++; return; }
+  files = rest;
   const reports: string[] = [];
   for (const f of files) {
     try {
@@ -732,6 +782,7 @@ const ready = (async () => {
   }
   try {
     const { gltf, source: from } = await loadGltfUrl(DEFAULT_RIG_URL, view.renderer);
+    if (from.kind === 'glb') builtinBytes = from.bytes;
     useRig(gltf, 'Canonical face (built-in)', from);
     // the tracking model is the built-in face itself (its 468 vertices are the network's landmarks),
     // copied out of the same file (posing never changes the geometry)

@@ -201,6 +201,8 @@ export function exposeTestApi(s: Studio) {
       return { face: [...f.min.toArray(), ...f.max.toArray()], target: s.view.controls.target.toArray(), distance: s.view.camera.position.distanceTo(s.view.controls.target) };
     },
     renderNow: () => s.view.renderNow(),
+    /** One take's data (names, frames, weights frame-major, head rotations). */
+    takeData: (id: string) => { const t = s.library.takes.find((x) => x.id === id)!; return { names: [...t.names], frames: t.times.length, weights: Array.from(t.weights), rotation: Array.from(t.rotation) }; },
     takes: () => s.library.takes.map((t) => ({ id: t.id, name: t.name, frames: t.times.length, duration: t.times[t.times.length - 1] ?? 0, names: [...t.names], keys: t.keys?.times.length ?? 0, source: t.source })),
     selectedTake: () => s.library.selectedId,
     /** Adds a take made of rows of weights (and head rotations and translations), as a recording would; returns its id. */

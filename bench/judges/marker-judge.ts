@@ -6,49 +6,14 @@
  * weights are compared with the truth. The do-nothing baseline (every weight 0) is scored beside it.
  * Runs in Node (the core from its wasm bytes) and in the browser alike.
  */
-import { Document } from '@gltf-transform/core';
-import { CoreRig, type CoreTarget } from '../../web/core';
-import { groupShapes } from '../../web/rig/inbetweens';
-import { CANONICAL_ROLE_VERTEX } from '../../web/mocap/marker-roles';
-import { correspondMarkers, type MarkerSurface } from '../../web/mocap/correspond';
+import { correspondMarkers } from '../../web/mocap/correspond';
+import { type CanonicalRig } from '../../web/mocap/marker-rig';
+export { canonicalRig } from '../../web/mocap/marker-rig';
 import { markerTake, type MarkerTake } from '../../web/mocap/marker-take';
 import { retargetMarkers, markerResponse } from '../../web/mocap/retarget-markers';
 import { stabiliseMarkers } from '../../web/core';
 import { mapColumns, type Take } from '../../web/record/take';
 import { seededRandom } from '../../tests/support/random.mjs';
-
-export interface CanonicalRig { core: CoreRig; names: string[]; surface: MarkerSurface; neutral: Float32Array }
-
-/** The built-in face (its glTF document) as a core rig, with its skin as the marker surface. */
-export function canonicalRig(doc: Document): CanonicalRig {
-  const mesh = doc.getRoot().listMeshes()[0];
-  const prims = mesh.listPrimitives();
-  const names = (mesh.getExtras() as { targetNames: string[] }).targetNames;
-  const counts = prims.map((p) => p.getAttribute('POSITION')!.getCount());
-  const nv = counts.reduce((a, b) => a + b, 0);
-  const neutral = new Float32Array(nv * 3);
-  let o = 0;
-  for (const p of prims) { neutral.set(p.getAttribute('POSITION')!.getArray() as Float32Array, o * 3); o += p.getAttribute('POSITION')!.getCount(); }
-  const shapeDelta = (j: number) => {
-    const d = new Float32Array(nv * 3);
-    let q = 0;
-    for (const p of prims) {
-      const a = p.listTargets()[j].getAttribute('POSITION')!;
-      const arr = new Float32Array(a.getCount() * 3);
-      for (let i = 0; i < a.getCount(); i++) { const e = a.getElement(i, [0, 0, 0]); arr.set(e, i * 3); }
-      d.set(arr, q * 3);
-      q += a.getCount();
-    }
-    return d;
-  };
-  const groups = groupShapes(names);
-  const targets: CoreTarget[] = groups.map((g) => ({ name: g.name, shapes: g.knots.map((knot, i) => ({ knot, delta: shapeDelta(g.shapeIdx[i]) })) }));
-  const core = CoreRig.create(neutral, targets);
-  const skin = prims[0];
-  const tris = Uint32Array.from(skin.getIndices()!.getArray() as ArrayLike<number>);
-  const surface: MarkerSurface = { positions: neutral.subarray(0, counts[0] * 3), triangles: tris, landmark: CANONICAL_ROLE_VERTEX };
-  return { core, names: groups.map((g) => g.name), surface, neutral };
-}
 
 export interface JudgeResult {
   mae: Record<string, number>;

@@ -167,7 +167,8 @@ test('the camera drives a full-body avatar: its head bone turns, its feet stay; 
   await s.page.setInputFiles('#rig-file', rpm);
   await s.page.waitForFunction(() => window.blendface.rig()?.label === 'rpm_avatar_arkit52_visemes.glb', null, { timeout: 30_000 });
   const feet0 = await s.page.evaluate(() => window.blendface.drawn('Wolf3D_Outfit_Footwear'));
-  const frames = (await s.page.evaluate(() => window.blendface.collectTracking(3000, 8))).filter((f) => f.found);
+  // decoded frames of the clip, tracked one after another: the same on any machine
+  const frames = (await s.page.evaluate(([u, fps]) => window.blendface.trackFrames(u, fps), [clipFrames.slice(0, 40), 25])).filter((f) => f.found);
   assert.ok(frames.length > 5, `${frames.length} frames`);
   // the avatar's own ARKit targets follow the face, its visemes are left alone
   const w = await s.page.evaluate(() => window.blendface.weights());

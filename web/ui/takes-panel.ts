@@ -45,9 +45,9 @@ export class TakesPanel {
     this.recordButton.addEventListener('click', () => a.toggleRecord());
     this.playButton.addEventListener('click', () => a.togglePlay());
     this.scrub.addEventListener('input', () => a.seek(Number(this.scrub.value)));
-    const csvInput = el('input', { id: 'csv-file', type: 'file', accept: '.csv,text/csv', multiple: true, hidden: true });
+    const csvInput = el('input', { id: 'csv-file', type: 'file', accept: '.csv,text/csv,.c3d,.trc', multiple: true, hidden: true });
     csvInput.addEventListener('change', () => { if (csvInput.files?.length) a.importCsv([...csvInput.files]); csvInput.value = ''; });
-    const importCsv = el('button', { id: 'import-csv', textContent: 'Import CSV…', title: 'Import Live Link Face CSV takes' });
+    const importCsv = el('button', { id: 'import-csv', textContent: 'Import take…', title: 'Import Live Link Face CSV takes, or marker mocap (C3D, TRC, marker CSV) retargeted to ARKit weights' });
     importCsv.addEventListener('click', () => csvInput.click());
     const exportCsv = el('button', { id: 'export-csv', textContent: 'Export CSV', title: 'Export the selected take as Live Link Face CSV' });
     exportCsv.addEventListener('click', () => a.exportCsv());
