@@ -148,7 +148,7 @@ export function editBench(): Line[] {
   out.push(['edit.brush_vs_js', core / js, 'x (core ÷ TypeScript, same step, same thread)']);
 
   // --- mirror map, split
-  out.push(['edit.mirror_map_ms', timeMedian(() => mirrorMap(pos, 1e-4), 5, 9), `ms (${nv} vertices, shuffled order does not matter: spatial hash)`]);
+  out.push(['edit.mirror_map_ms', timeMedian(() => mirrorMap(pos, 1e-4), 5, 9), `ms (${nv} vertices, spatial hash; tolerance 1e-4)`]);
   out.push(['edit.split_ms', timeMedian(() => splitLeftRight(pos, bump, 0.1), 20), `ms (${nv} vertices, left + right halves)`]);
 
   // --- PCA of 52 dense targets, K = 20
