@@ -52,10 +52,12 @@ import { retargetMarkers } from './mocap/retarget-markers';
 import { CorrespondenceError } from './mocap/correspond';
 import { createTake } from './record/take';
 import { WebIO } from '@gltf-transform/core';
+import { MarkerPoints } from './view/marker-points';
 import * as THREE from 'three';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 
 export const DEFAULT_RIG_URL = `${import.meta.env.BASE_URL}generated/canonical-face.glb`;
+const BUILTIN_LABEL = 'Canonical face (built-in)';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 const messages = new Messages($('message'));
@@ -584,6 +586,7 @@ async function importMarkers(files: File[]) {
       const rows = Array.from({ length: F }, (_, i) => r.weights.subarray(i * n, (i + 1) * n));
       const rotation = Array.from({ length: F }, (_, i) => r.rotation.subarray(i * 4, i * 4 + 4));
       const t = createTake(take.name, rig.names, r.times, rows, { rotation }, `mocap: ${f.name}`);
+      t.markers = { labels: take.labels, xyz: r.targets, valid: take.valid };
       library.add(t);
       let missing = 0;
       for (let i = 0; i < take.valid.length; i++) if (!take.valid[i]) missing++;
@@ -674,7 +677,15 @@ const timeline = new Timeline($<HTMLCanvasElement>('timeline'), $('timeline-cont
   changing: (t) => { if (player.take === t) player.seek(player.time); },
   edited: (t) => { library.changed(t); if (player.take === t) player.seek(player.time); },
 });
-player.onTime = (t) => { panel.setTime(t, player.take ? duration(player.take) : 0); timeline.setTime(t); if (!player.playing) panel.setState(recorder.recording, false); };
+// a marker take's markers over the built-in face (where they were solved) as it plays
+const markerPoints = new MarkerPoints();
+const showMarkers = (t: number) => {
+  const face = model && model.label === BUILTIN_LABEL ? model.bindings[0]?.mesh ?? null : null;
+  markerPoints.show(face, player.take, t);
+  view.requestRender();
+};
+player.onTime = (t) => {
+  showMarkers(t); panel.setTime(t, player.take ? duration(player.take) : 0); timeline.setTime(t); if (!player.playing) panel.setState(recorder.recording, false); };
 let shownTake: Take | null = null;
 library.on(() => {
   panel.setTakes(library.takes, library.selectedId);
@@ -684,6 +695,7 @@ library.on(() => {
     timeline.setTake(sel);
     player.load(sel);
     if (sel) player.seek(0);
+    else showMarkers(0);
     const missing = sel ? player.unmatched() : [];
     panel.report.textContent = sel ? `${sel.source}${missing.length ? ` · rig targets without a column (held at 0): ${missing.slice(0, 8).join(', ')}${missing.length > 8 ? ` and ${missing.length - 8} more` : ''}` : ''}` : '';
   }
@@ -783,7 +795,7 @@ const ready = (async () => {
   try {
     const { gltf, source: from } = await loadGltfUrl(DEFAULT_RIG_URL, view.renderer);
     if (from.kind === 'glb') builtinBytes = from.bytes;
-    useRig(gltf, 'Canonical face (built-in)', from);
+    useRig(gltf, BUILTIN_LABEL, from);
     // the tracking model is the built-in face itself (its 468 vertices are the network's landmarks),
     // copied out of the same file (posing never changes the geometry)
     await setUpTracker(gltf);
@@ -793,4 +805,4 @@ const ready = (async () => {
   updateButtons();
 })();
 
-exposeTestApi({ editor: { get editor() { return editor; }, sculpt, panel: editPanel, preview: splitPreview, save: async (format: 'glb' | 'gltf') => { lastSaved = null; await saveEditedRig(format); return lastSaved; }, bytes: (format: 'glb' | 'gltf') => saveRig(source!, model!, (mesh) => primitiveIndex.get(mesh), { format }), analyse: (k: number) => analyseTargets(model!, readTargets(model!), k), targetNamed: (n: string) => targetNamed(readTargets(model!), n) }, options: studioOptions, get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });
+exposeTestApi({ markerPoints, editor: { get editor() { return editor; }, sculpt, panel: editPanel, preview: splitPreview, save: async (format: 'glb' | 'gltf') => { lastSaved = null; await saveEditedRig(format); return lastSaved; }, bytes: (format: 'glb' | 'gltf') => saveRig(source!, model!, (mesh) => primitiveIndex.get(mesh), { format }), analyse: (k: number) => analyseTargets(model!, readTargets(model!), k), targetNamed: (n: string) => targetNamed(readTargets(model!), n) }, options: studioOptions, get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });

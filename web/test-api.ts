@@ -34,6 +34,8 @@ export interface EditorApi {
 }
 
 export interface Studio {
+  /** A marker take's markers drawn over the built-in face. */
+  markerPoints: import('./view/marker-points').MarkerPoints;
   /** The rig editor (targets, sculpting, save). */
   editor: EditorApi;
   /** Studio switches for tests (`morphOnCpu`: draw the next rigs loaded by CPU morphing). */
@@ -201,6 +203,15 @@ export function exposeTestApi(s: Studio) {
       return { face: [...f.min.toArray(), ...f.max.toArray()], target: s.view.controls.target.toArray(), distance: s.view.camera.position.distanceTo(s.view.controls.target) };
     },
     renderNow: () => s.view.renderNow(),
+    /** The markers drawn over the face now (world positions), and the drawn face's vertices (world) to measure them against. */
+    markersDrawn: () => {
+      const m = s.model!;
+      const pts = s.markerPoints.worldPositions();
+      const mesh = m.bindings[0].mesh;
+      const p = m.core.evaluated(), v = new THREE.Vector3(), face: number[][] = [];
+      for (let i = 0; i < mesh.geometry.attributes.position.count; i++) face.push(m.root.localToWorld(v.set(p[i * 3], p[i * 3 + 1], p[i * 3 + 2])).toArray());
+      return { points: pts, face };
+    },
     /** One take's data (names, frames, weights frame-major, head rotations). */
     takeData: (id: string) => { const t = s.library.takes.find((x) => x.id === id)!; return { names: [...t.names], frames: t.times.length, weights: Array.from(t.weights), rotation: Array.from(t.rotation) }; },
     takes: () => s.library.takes.map((t) => ({ id: t.id, name: t.name, frames: t.times.length, duration: t.times[t.times.length - 1] ?? 0, names: [...t.names], keys: t.keys?.times.length ?? 0, source: t.source })),

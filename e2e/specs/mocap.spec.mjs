@@ -25,6 +25,15 @@ test('the AnimFace Jaw take (C3D) imports as an ARKit take that opens and closes
   const lo = Math.min(...jaw), hi = Math.max(...jaw);
   assert.ok(hi > 0.3, `the jaw opens (max jawOpen ${hi.toFixed(3)})`);
   assert.ok(lo < 0.05, `and closes (min ${lo.toFixed(3)})`);
+  // its markers are drawn over the face as it plays, and sit on the face as drawn
+  await s.page.locator('#scrub').fill(String(jaw.indexOf(hi) / 60));
+  await s.page.locator('#scrub').dispatchEvent('input');
+  const d = await api(() => window.blendface.markersDrawn());
+  assert.equal(d.points.length, 41);
+  const size = (() => { const lo = [Infinity, Infinity, Infinity], up = [-Infinity, -Infinity, -Infinity]; for (const p of d.face) for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], p[k]); up[k] = Math.max(up[k], p[k]); } return Math.hypot(up[0] - lo[0], up[1] - lo[1], up[2] - lo[2]); })();
+  const gaps = d.points.map((p) => Math.min(...d.face.map((q) => Math.hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2])))).sort((a, b) => a - b);
+  console.log(`markers off the drawn face at the widest jaw: median ${(100 * gaps[20] / size).toFixed(2)}%, worst ${(100 * gaps[40] / size).toFixed(2)}% of its size`);
+  assert.ok(gaps[20] < 0.03 * size && gaps[40] < 0.1 * size, `markers ${gaps[20]}…${gaps[40]} from the face (size ${size})`);
   // TRC of the same take: the same weights
   const n1 = await api(() => window.blendface.settled());
   await s.page.setInputFiles('#csv-file', join(MARKERS, 'animface_Jaw.trc'));

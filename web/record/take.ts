@@ -30,6 +30,8 @@ export interface Take {
   timecode?: { start: number; fps: number };
   /** frames × 6: LeftEyeYaw, LeftEyePitch, LeftEyeRoll, RightEyeYaw, RightEyePitch, RightEyeRoll (radians), when the source had them. */
   eyes?: Float32Array;
+  /** A marker take's markers as solved on the built-in face (its skin mesh's own space, the head's motion out): frames × markers × 3, and which were seen. */
+  markers?: { labels: string[]; xyz: Float32Array; valid: Uint8Array };
 }
 
 export type TangentMode = 'auto' | 'flat' | 'linear' | 'free';
