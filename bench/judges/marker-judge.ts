@@ -10,7 +10,7 @@ import { correspondMarkers } from '../../web/mocap/correspond';
 import { type CanonicalRig } from '../../web/mocap/marker-rig';
 export { canonicalRig } from '../../web/mocap/marker-rig';
 import { markerTake, type MarkerTake } from '../../web/mocap/marker-take';
-import { retargetMarkers, markerResponse } from '../../web/mocap/retarget-markers';
+import { retargetMarkers } from '../../web/mocap/retarget-markers';
 import { stabiliseMarkers } from '../../web/core';
 import { mapColumns, type Take } from '../../web/record/take';
 import { seededRandom } from '../../tests/support/random.mjs';
@@ -103,8 +103,6 @@ export function sameFaceJudge(rig: CanonicalRig, animface: MarkerTake, curves: T
     return Math.sqrt(sq / c) / mm;
   };
   const fitMm = fitAt(r.weights), truthFitMm = fitAt(truth);
-  const resp = markerResponse(core, vertices, bary);
-  const most = Math.max(...resp);
   const mae: Record<string, number> = {};
   let sum = 0, zero = 0, sumSeen = 0, zeroSeen = 0, nSeen = 0;
   rig.names.forEach((name, k) => {
@@ -113,7 +111,7 @@ export function sameFaceJudge(rig: CanonicalRig, animface: MarkerTake, curves: T
     mae[name] = e / (F - 1);
     sum += e / (F - 1);
     zero += z / (F - 1);
-    if (resp[k] >= 0.05 * most) { sumSeen += e / (F - 1); zeroSeen += z / (F - 1); nSeen++; }
+    if (r.seen[k]) { sumSeen += e / (F - 1); zeroSeen += z / (F - 1); nSeen++; }
   });
   return { mae, maeMean: sum / n, zeroMean: zero / n, maeSeen: sumSeen / nSeen, zeroSeen: zeroSeen / nSeen, seen: nSeen, frames: F - 1, solveMs, frameMs: r.ms.solve / F, headMarkers: r.headMarkers, markerResidual: r.correspondence.residual / mm, fitMm, truthFitMm };
 }

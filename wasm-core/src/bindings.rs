@@ -313,10 +313,7 @@ impl RigCore {
 
     /// Shape `s`'s delta, dense (x y z per vertex; a copy).
     pub fn shape_delta(&self, s: usize) -> Result<Vec<f32>, JsError> {
-        let shape = self.rig.targets.iter().flat_map(|t| t.shapes.iter()).nth(s).ok_or_else(|| JsError::new("shape_delta: no such shape"))?;
-        let mut d = vec![0.0f32; self.rig.neutral.len()];
-        eval::add_delta(&mut d, &shape.delta, 1.0);
-        Ok(d)
+        self.dense_shape(s).ok_or_else(|| JsError::new("shape_delta: no such shape"))
     }
 
     /// Sets the mesh up for sculpting: its triangles (3 vertex indices each) and mirror twins (one
@@ -434,15 +431,21 @@ impl RigCore {
     /// The Laplacian energy of shape `s` over vertices `first..end` (see `edit::brush`).
     pub fn laplacian_energy(&mut self, s: usize, first: usize, end: usize) -> Result<f64, JsError> {
         let sculpt = self.sculpt.as_ref().ok_or_else(|| JsError::new("laplacian_energy: call sculpt_setup first"))?;
-        let shape = self.rig.targets.iter().flat_map(|t| t.shapes.iter()).nth(s).ok_or_else(|| JsError::new("laplacian_energy: no such shape"))?;
-        let mut d = vec![0.0f32; self.rig.neutral.len()];
-        eval::add_delta(&mut d, &shape.delta, 1.0);
+        let d = self.dense_shape(s).ok_or_else(|| JsError::new("laplacian_energy: no such shape"))?;
         Ok(sculpt.laplacian_energy(&d, first, end))
     }
 }
 
 /// The drag step's parts (not exported: `drag_pins` is the one call).
 impl RigCore {
+    /// Shape `s` (flattened order) as a dense delta (a copy), or None.
+    fn dense_shape(&self, s: usize) -> Option<Vec<f32>> {
+        let shape = self.rig.targets.iter().flat_map(|t| t.shapes.iter()).nth(s)?;
+        let mut d = vec![0.0f32; self.rig.neutral.len()];
+        eval::add_delta(&mut d, &shape.delta, 1.0);
+        Some(d)
+    }
+
     fn set_pins(&mut self, vertices: &[u32], data: &[f32]) -> Result<(), JsError> {
         let n = vertices.len() / 3;
         if data.len() != n * 13 || vertices.len() != n * 3 {
@@ -633,6 +636,25 @@ impl FaceFitCore {
     pub fn reset_calibration(&mut self) {
         self.fit.reset_calibration();
     }
+}
+
+/// The similarity (scale, rotation, translation) minimising Σ wᵢ ‖s R aᵢ + t − bᵢ‖² (see
+/// `pose::weighted_similarity`): x y z per point in `a` and `b`, one weight per point. Returns
+/// [s, R row-major (9), t (3)].
+#[wasm_bindgen]
+pub fn similarity_fit(a: &[f32], b: &[f32], w: &[f32]) -> Result<Vec<f64>, JsError> {
+    if a.len() != b.len() || a.len() != w.len() * 3 {
+        return Err(JsError::new("similarity_fit: 3 values per point in both sets, one weight per point"));
+    }
+    let pa: Vec<[f64; 3]> = a.chunks_exact(3).map(|p| [p[0] as f64, p[1] as f64, p[2] as f64]).collect();
+    let pb: Vec<[f64; 3]> = b.chunks_exact(3).map(|p| [p[0] as f64, p[1] as f64, p[2] as f64]).collect();
+    let ww: Vec<f64> = w.iter().map(|&x| x as f64).collect();
+    let m = crate::pose::weighted_similarity(&pa, &pb, &ww);
+    let mut out = Vec::with_capacity(13);
+    out.push(m.s);
+    out.extend_from_slice(&m.r);
+    out.extend_from_slice(&m.t);
+    Ok(out)
 }
 
 /// A marker take with the head's motion taken out (see `retarget::stabilise`).

@@ -13,4 +13,4 @@ export { CoreSolver, SolveStatus } from './solver';
 export { FaceFit, type FaceFitBasis, type FaceFitOptions } from './face-fit';
 export { mirrorMap, type MirrorMap } from './mirror';
 export { splitLeftRight, flipped, pca, type PcaResult } from './edit';
-export { stabiliseMarkers, type Stabilised, type StabiliseOptions } from './retarget';
+export { stabiliseMarkers, similarityFit, type Stabilised, type StabiliseOptions, type SimilarityMap } from './retarget';

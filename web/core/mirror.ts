@@ -27,3 +27,4 @@ export function mirrorMap(positions: Float32Array, tolerance: number): MirrorMap
   });
   return { twin, unmatched, worst };
 }
+

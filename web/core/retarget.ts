@@ -7,7 +7,7 @@
  * s.xyz;     // frame-major, in the reference frame's head pose
  * s.poses;   // per frame R (9, row-major) and t (3)
  */
-import { StabilisedMarkers } from './pkg/blendface_core.js';
+import { StabilisedMarkers, similarity_fit } from './pkg/blendface_core.js';
 import { guard } from './memory';
 
 export interface Stabilised {
@@ -33,4 +33,20 @@ export function stabiliseMarkers(take: { xyz: Float32Array; valid: Uint8Array; l
   } finally {
     raw.free();
   }
+}
+
+/** A similarity map x ↦ s R x + t (R row-major). */
+export interface SimilarityMap { s: number; r: number[]; t: number[] }
+
+/**
+ * The similarity (scale, rotation, translation) taking points `a` onto `b` in the least-squares
+ * sense (the core's weighted Umeyama fit; a proper rotation), x y z per point, optional weights.
+ *
+ * @example
+ * const m = similarityFit(markers, landmarks);  // m.s, m.r (row-major 3×3), m.t
+ */
+export function similarityFit(a: ArrayLike<number>, b: ArrayLike<number>, w?: ArrayLike<number>): SimilarityMap {
+  const n = a.length / 3;
+  const out = guard(() => similarity_fit(Float32Array.from(a), Float32Array.from(b), w ? Float32Array.from(w) : new Float32Array(n).fill(1)));
+  return { s: out[0], r: Array.from(out.subarray(1, 10)), t: Array.from(out.subarray(10, 13)) };
 }

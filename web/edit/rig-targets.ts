@@ -10,6 +10,7 @@
  * const next = renameTarget(targets, 'jawOpen', 'jaw_open');
  */
 import type { RigModel } from '../rig/rig-model';
+import { shapeCoefficients } from '../rig/inbetweens';
 
 export interface EditShape {
   knot: number;
@@ -46,8 +47,9 @@ export function shapeDelta(model: RigModel, shape: EditShape): Float32Array {
 }
 
 /** A target's delta at weight `w` (its shapes' hat-function blend, Eq 2.3), dense. */
-export function targetDeltaAt(model: RigModel, target: EditTarget, w: number, coeffs: (knots: number[], w: number) => number[]): Float32Array {
-  const c = coeffs(target.shapes.map((s) => s.knot), w);
+export function targetDeltaAt(model: RigModel, target: EditTarget, w: number): Float32Array {
+  const c = new Array<number>(target.shapes.length).fill(0);
+  shapeCoefficients(target.shapes.map((s) => s.knot), w, c);
   const out = new Float32Array(model.core.vertexCount * 3);
   target.shapes.forEach((s, j) => {
     if (!c[j]) return;

@@ -15,7 +15,7 @@ import * as THREE from 'three';
 import type { Viewport } from '../view/viewport';
 import type { RigModel, MorphBinding } from '../rig/rig-model';
 import { rigMirrorMap } from './mirror-maps';
-import { normalDelta, shallowGeometry, triangles } from './write-targets';
+import { normalDelta, positionsOf, shallowGeometry, triangles } from './write-targets';
 import { vertexNormals } from '../rig/default-face/mesh-tools';
 
 export const BRUSHES = ['grab', 'smooth', 'inflate', 'relax', 'mask'] as const;
@@ -300,8 +300,7 @@ export class SculptTool {
     const d = delta.slice(o, o + n * 3);
     ng.morphAttributes.position = g.morphAttributes.position!.map((a, i) => (i === j ? new THREE.Float32BufferAttribute(d, 3) : a));
     if (g.morphAttributes.normal?.length) {
-      const p = g.attributes.position, base = new Float32Array(n * 3);
-      for (let i = 0; i < n; i++) { base[i * 3] = p.getX(i); base[i * 3 + 1] = p.getY(i); base[i * 3 + 2] = p.getZ(i); }
+      const base = positionsOf(g);
       const tris = triangles(g);
       const nd = normalDelta(base, d, tris, vertexNormals(base, tris));
       ng.morphAttributes.normal = g.morphAttributes.normal.map((a, i) => (i === j ? new THREE.Float32BufferAttribute(nd, 3) : a));

@@ -62,7 +62,7 @@ export function triangles(g: THREE.BufferGeometry): Uint32Array {
 }
 
 /** The neutral positions of a geometry as a flat array. */
-function positionsOf(g: THREE.BufferGeometry): Float32Array {
+export function positionsOf(g: THREE.BufferGeometry): Float32Array {
   const p = g.attributes.position, out = new Float32Array(p.count * 3);
   for (let i = 0; i < p.count; i++) { out[i * 3] = p.getX(i); out[i * 3 + 1] = p.getY(i); out[i * 3 + 2] = p.getZ(i); }
   return out;

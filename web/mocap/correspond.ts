@@ -9,6 +9,8 @@
  * c.points[m];   // { vertices, bary } on the rig
  * c.toRig;       // marker space → rig space
  */
+import * as THREE from 'three';
+import { similarityFit, type SimilarityMap } from '../core';
 import { markerRole, type MarkerRole } from './marker-roles';
 
 /** The rig surface markers land on: rest positions (root space), triangles, and where its landmarks are. */
@@ -18,7 +20,7 @@ export interface MarkerSurface {
   landmark: Partial<Record<MarkerRole, number>>;
 }
 
-export interface Similarity { s: number; r: number[]; t: number[] }
+export type Similarity = SimilarityMap;
 
 export interface Correspondence {
   points: { vertices: [number, number, number]; bary: [number, number, number] }[];
@@ -36,71 +38,30 @@ export const applySim = (m: Similarity, p: ArrayLike<number>, o = 0): [number, n
   return [m.s * (r[0] * x + r[1] * y + r[2] * z) + m.t[0], m.s * (r[3] * x + r[4] * y + r[5] * z) + m.t[1], m.s * (r[6] * x + r[7] * y + r[8] * z) + m.t[2]];
 };
 
-/** Umeyama's similarity a → b (3×3 SVD by Jacobi on the cross-covariance's symmetric square). */
+/**
+ * The similarity a → b (the core's Umeyama fit), refusing point sets that are each other's mirror
+ * image (the cross-covariance's determinant is negative: left and right labels swapped), which a
+ * rotation cannot map.
+ */
 export function similarity(a: number[][], b: number[][]): Similarity {
   const n = a.length;
   const ca = [0, 0, 0], cb = [0, 0, 0];
   for (let i = 0; i < n; i++) for (let k = 0; k < 3; k++) { ca[k] += a[i][k] / n; cb[k] += b[i][k] / n; }
   const C = [[0, 0, 0], [0, 0, 0], [0, 0, 0]];
-  let va = 0;
-  for (let i = 0; i < n; i++) {
-    const da = a[i].map((v, k) => v - ca[k]), db = b[i].map((v, k) => v - cb[k]);
-    for (let r = 0; r < 3; r++) for (let c = 0; c < 3; c++) C[r][c] += (db[r] * da[c]) / n;
-    va += (da[0] ** 2 + da[1] ** 2 + da[2] ** 2) / n;
-  }
-  // polar decomposition by Newton iteration: R = C (CᵀC)^(-1/2), with the determinant made +1
-  let R = C.map((row) => [...row]);
-  for (let it = 0; it < 50; it++) {
-    const inv = inverse3(R);
-    if (!inv) break;
-    const next = R.map((row, i) => row.map((v, j) => 0.5 * (v + inv[j][i])));
-    const d = Math.max(...next.flat().map((v, k) => Math.abs(v - R.flat()[k])));
-    R = next;
-    if (d < 1e-12) break;
-  }
-  if (det3(R) < 0) throw new CorrespondenceError('the markers are a mirror image of the rig (left and right labels swapped?)');
-  let num = 0;
-  for (let i = 0; i < n; i++) {
-    const da = a[i].map((v, k) => v - ca[k]), db = b[i].map((v, k) => v - cb[k]);
-    const rda = [0, 1, 2].map((r) => R[r][0] * da[0] + R[r][1] * da[1] + R[r][2] * da[2]);
-    num += (rda[0] * db[0] + rda[1] * db[1] + rda[2] * db[2]) / n;
-  }
-  const s = va > 0 ? num / va : 1;
-  const r = R.flat();
-  const t = [0, 1, 2].map((k) => cb[k] - s * (r[k * 3] * ca[0] + r[k * 3 + 1] * ca[1] + r[k * 3 + 2] * ca[2]));
-  return { s, r, t };
+  for (let i = 0; i < n; i++) for (let r = 0; r < 3; r++) for (let c = 0; c < 3; c++) C[r][c] += (b[i][r] - cb[r]) * (a[i][c] - ca[c]);
+  const det = C[0][0] * (C[1][1] * C[2][2] - C[1][2] * C[2][1]) - C[0][1] * (C[1][0] * C[2][2] - C[1][2] * C[2][0]) + C[0][2] * (C[1][0] * C[2][1] - C[1][1] * C[2][0]);
+  if (det < 0) throw new CorrespondenceError('the markers are a mirror image of the rig (left and right labels swapped?)');
+  return similarityFit(a.flat(), b.flat());
 }
 
-function det3(m: number[][]) {
-  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-}
-function inverse3(m: number[][]): number[][] | null {
-  const d = det3(m);
-  if (!Number.isFinite(d) || Math.abs(d) < 1e-300) return null;
-  const [[a, b, c], [e, f, g], [h, i, j]] = m;
-  return [[(f * j - g * i) / d, (c * i - b * j) / d, (b * g - c * f) / d], [(g * h - e * j) / d, (a * j - c * h) / d, (c * e - a * g) / d], [(e * i - f * h) / d, (b * h - a * i) / d, (a * f - b * e) / d]];
-}
-
-/** The closest point of triangle abc to p, as barycentric weights (Ericson, Real-Time Collision Detection 5.1.5). */
+/** The closest point of triangle abc to p, as barycentric weights. */
 export function closestBary(p: number[], a: number[], b: number[], c: number[]): [number, number, number] {
-  const sub = (x: number[], y: number[]) => [x[0] - y[0], x[1] - y[1], x[2] - y[2]];
-  const dot = (x: number[], y: number[]) => x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
-  const ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
-  const d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) return [1, 0, 0];
-  const bp = sub(p, b), d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return [0, 1, 0];
-  const vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) { const v = d1 / (d1 - d3); return [1 - v, v, 0]; }
-  const cp = sub(p, c), d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return [0, 0, 1];
-  const vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) { const w = d2 / (d2 - d6); return [1 - w, 0, w]; }
-  const va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) { const w = (d4 - d3) / (d4 - d3 + (d5 - d6)); return [0, 1 - w, w]; }
-  const den = 1 / (va + vb + vc), v = vb * den, w = vc * den;
-  return [1 - v - w, v, w];
+  tri.set(va.fromArray(a), vb.fromArray(b), vc.fromArray(c));
+  tri.closestPointToPoint(vp.fromArray(p), q);
+  if (!tri.getBarycoord(q, w)) return [1, 0, 0]; // a degenerate triangle: its first corner
+  return [w.x, w.y, w.z];
 }
+const tri = new THREE.Triangle(), va = new THREE.Vector3(), vb = new THREE.Vector3(), vc = new THREE.Vector3(), vp = new THREE.Vector3(), q = new THREE.Vector3(), w = new THREE.Vector3();
 
 /** The closest surface point to `p` over every triangle. */
 export function closestSurfacePoint(surface: MarkerSurface, p: number[]) {

@@ -10,6 +10,7 @@
  * const r = retargetMarkers(take, rig.core, surface);
  * createTake(take.name, rig.names, r.times, r.rows, { rotation: r.rotation });
  */
+import * as THREE from 'three';
 import { stabiliseMarkers, FaceFit, type CoreRig } from '../core';
 import type { MarkerTake } from './marker-take';
 import { applySim, correspondMarkers, type Correspondence, type MarkerSurface } from './correspond';
@@ -42,6 +43,8 @@ export interface RetargetResult {
   rotation: Float32Array;
   translation: Float32Array;
   correspondence: Correspondence;
+  /** Per target, whether the markers see it (the others were held at 0). */
+  seen: boolean[];
   /** The markers' rig-space targets per frame (frames × markers × 3), for drawing and measuring. */
   targets: Float32Array;
   /** Markers used for the head fit. */
@@ -49,38 +52,32 @@ export interface RetargetResult {
   ms: { stabilise: number; correspond: number; solve: number };
 }
 
-/** Row-major 3×3 → quaternion (x y z w). */
-function quat(r: ArrayLike<number>): [number, number, number, number] {
-  const [m00, m01, m02, m10, m11, m12, m20, m21, m22] = Array.from(r);
-  const tr = m00 + m11 + m22;
-  let x, y, z, w;
-  if (tr > 0) { const s = Math.sqrt(tr + 1) * 2; w = s / 4; x = (m21 - m12) / s; y = (m02 - m20) / s; z = (m10 - m01) / s; }
-  else if (m00 > m11 && m00 > m22) { const s = Math.sqrt(1 + m00 - m11 - m22) * 2; w = (m21 - m12) / s; x = s / 4; y = (m01 + m10) / s; z = (m02 + m20) / s; }
-  else if (m11 > m22) { const s = Math.sqrt(1 + m11 - m00 - m22) * 2; w = (m02 - m20) / s; x = (m01 + m10) / s; y = s / 4; z = (m12 + m21) / s; }
-  else { const s = Math.sqrt(1 + m22 - m00 - m11) * 2; w = (m10 - m01) / s; x = (m02 + m20) / s; y = (m12 + m21) / s; z = s / 4; }
-  const n = Math.hypot(x, y, z, w) || 1;
-  return [x / n, y / n, z / n, w / n];
-}
-
-/** Per target, the largest marker displacement it makes at full weight (rig units). */
-export function markerResponse(core: CoreRig, vertices: Uint32Array, bary: Float32Array): number[] {
-  const n = core.targetCount;
+/**
+ * The markers' rest points on the rig and each target's marker displacement at full weight
+ * (target-major, 3 per marker), the basis the solves fit, and per target its largest displacement.
+ */
+export function markerBasis(core: CoreRig, vertices: Uint32Array, bary: Float32Array): { rest: Float32Array; basis: Float32Array; response: number[] } {
+  const n = core.targetCount, M = vertices.length / 3;
   core.weights.fill(0);
   core.updateCoefficients();
   const rest = core.points(vertices, bary).slice();
-  const out: number[] = [];
+  const basis = new Float32Array(n * M * 3);
+  const response: number[] = [];
   for (let k = 0; k < n; k++) {
     core.weights.fill(0);
     core.weights[k] = 1;
     core.updateCoefficients();
     const p = core.points(vertices, bary);
     let most = 0;
-    for (let m = 0; m < rest.length / 3; m++) most = Math.max(most, Math.hypot(p[m * 3] - rest[m * 3], p[m * 3 + 1] - rest[m * 3 + 1], p[m * 3 + 2] - rest[m * 3 + 2]));
-    out.push(most);
+    for (let m = 0; m < M; m++) {
+      for (let a = 0; a < 3; a++) basis[k * M * 3 + m * 3 + a] = p[m * 3 + a] - rest[m * 3 + a];
+      most = Math.max(most, Math.hypot(basis[k * M * 3 + m * 3], basis[k * M * 3 + m * 3 + 1], basis[k * M * 3 + m * 3 + 2]));
+    }
+    response.push(most);
   }
   core.weights.fill(0);
   core.updateCoefficients();
-  return out;
+  return { rest, basis, response };
 }
 
 /**
@@ -90,22 +87,10 @@ export function markerResponse(core: CoreRig, vertices: Uint32Array, bary: Float
  * marker displacement at full weight as its basis; the take's reference frame calibrates the
  * actor's own neutral.
  */
-function jointFit(take: MarkerTake, core: CoreRig, vertices: Uint32Array, bary: Float32Array, seen: boolean[], skull: Uint8Array, o: RetargetOptions): Float32Array {
-  const M = take.labels.length, F = take.frames, n = core.targetCount;
-  core.weights.fill(0);
-  core.updateCoefficients();
-  const neutral = core.points(vertices, bary).slice();
-  const basis = new Float32Array(n * M * 3);
-  for (let k = 0; k < n; k++) {
-    if (!seen[k]) continue;
-    core.weights.fill(0);
-    core.weights[k] = 1;
-    core.updateCoefficients();
-    const p = core.points(vertices, bary);
-    for (let i = 0; i < M * 3; i++) basis[k * M * 3 + i] = p[i] - neutral[i];
-  }
-  core.weights.fill(0);
-  core.updateCoefficients();
+function jointFit(take: MarkerTake, model: { rest: Float32Array; basis: Float32Array }, seen: boolean[], skull: Uint8Array, o: RetargetOptions): Float32Array {
+  const M = take.labels.length, F = take.frames, n = seen.length;
+  const neutral = model.rest, basis = model.basis.slice();
+  seen.forEach((x, k) => { if (!x) basis.fill(0, k * M * 3, (k + 1) * M * 3); });
   const lo = new Float32Array(n), hi = Float32Array.from(seen, (x) => (x ? 1 : 0));
   const rows = new Float32Array(M * 3).fill(1);
   const poseIds = Uint32Array.from({ length: M }, (_, m) => m);
@@ -172,29 +157,29 @@ export function retargetMarkers(take: MarkerTake, core: CoreRig, surface: Marker
   const vertices = Uint32Array.from(corr.points.flatMap((p) => p.vertices));
   const bary = Float32Array.from(corr.points.flatMap((p) => p.bary));
   // targets the markers cannot see (eye rotations, the tongue: they move no marker much) stay at 0
-  const response = markerResponse(core, vertices, bary);
-  const most = Math.max(...response);
-  const seen = response.map((x) => x >= (o.minResponse ?? 0.05) * most);
+  const model = markerBasis(core, vertices, bary);
+  const most = Math.max(...model.response);
+  const seen = model.response.map((x) => x >= (o.minResponse ?? 0.05) * most);
   core.setDragFree(seen);
-  core.weights.fill(0);
-  core.updateCoefficients();
   let weights: Float32Array;
-  if ((o.method ?? 'joint') === 'joint') weights = jointFit(take, core, vertices, bary, seen, pick, o);
+  if ((o.method ?? 'joint') === 'joint') weights = jointFit(take, model, seen, pick, o);
   else weights = core.retargetMarkers(vertices, bary, targets, valid, F, { temporal: o.temporal ?? 1e-2, l2: o.l2 ?? 1e-2, l1: o.l1 ?? 1e-3 });
   const t3 = performance.now();
   // the head: each frame's rigid map from the reference, expressed in rig space (R' = Ra R Raᵀ)
   const rotation = new Float32Array(F * 4), translation = new Float32Array(F * 3);
+  const q = new THREE.Quaternion(), m4 = new THREE.Matrix4();
   const Ra = r;
   for (let f = 0; f < F; f++) {
     const p = st.poses.subarray(f * 12, f * 12 + 12);
     const R = Array.from(p.subarray(0, 9));
     const out = new Array(9).fill(0);
     for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) { let acc = 0; for (let a = 0; a < 3; a++) for (let b = 0; b < 3; b++) acc += Ra[i * 3 + a] * R[a * 3 + b] * Ra[j * 3 + b]; out[i * 3 + j] = acc; }
-    rotation.set(quat(out), f * 4);
+    const [a, b, c, d, e, g, h, i, j] = out;
+    rotation.set(q.setFromRotationMatrix(m4.set(a, b, c, 0, d, e, g, 0, h, i, j, 0, 0, 0, 0, 1)).toArray(), f * 4);
     const t = applySim({ s, r: Ra, t: [0, 0, 0] }, p, 9);
     translation.set(t, f * 3);
   }
   const times = Float64Array.from({ length: F }, (_, f) => f / take.rate);
   const headMarkers = take.labels.filter((_, m) => st.weights[m] > 0);
-  return { times, weights, rotation, translation, correspondence: corr, targets, headMarkers, ms: { stabilise: t1 - t0, correspond: t2 - t1, solve: t3 - t2 } };
+  return { times, weights, rotation, translation, correspondence: corr, seen, targets, headMarkers, ms: { stabilise: t1 - t0, correspond: t2 - t1, solve: t3 - t2 } };
 }

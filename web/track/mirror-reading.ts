@@ -17,6 +17,7 @@
  * unflip(raw, mirrored, twins, 192);             // raw[i] ← mirrored[twins[i]] flipped back
  * const avg = new AlternateMirror(); avg.push(lm, mirrored); // per tracked frame (image px), averaged in place
  */
+import { nearestMirrorImage } from '../math/mirror-image';
 
 /** The attention model's iris points (468–477: a centre, then four on the rim, per eye) and their twins, as measured on a frontal face. */
 export const IRIS_TWINS: readonly number[] = [473, 476, 475, 474, 477, 468, 471, 470, 469, 472];
@@ -31,15 +32,7 @@ export const IRIS_TWINS: readonly number[] = [473, 476, 475, 474, 477, 468, 471,
  */
 export function landmarkTwins(neutral: ArrayLike<number>, count = neutral.length / 3): Int32Array {
   const twins = new Int32Array(count);
-  for (let i = 0; i < count; i++) {
-    const x = -neutral[i * 3], y = neutral[i * 3 + 1], z = neutral[i * 3 + 2];
-    let best = -1, bd = Infinity;
-    for (let j = 0; j < count; j++) {
-      const d = (neutral[j * 3] - x) ** 2 + (neutral[j * 3 + 1] - y) ** 2 + (neutral[j * 3 + 2] - z) ** 2;
-      if (d < bd) { bd = d; best = j; }
-    }
-    twins[i] = best;
-  }
+  for (let i = 0; i < count; i++) twins[i] = nearestMirrorImage(neutral, i, count).index;
   for (let i = 0; i < count; i++) if (twins[twins[i]] !== i) throw new Error(`the face is not symmetric: landmark ${i}'s mirror twin ${twins[i]} pairs with ${twins[twins[i]]}`);
   return twins;
 }

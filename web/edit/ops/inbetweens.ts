@@ -8,10 +8,7 @@
  * t = moveInbetween(t, 'jawOpen', 0.5, 0.4);
  */
 import type { RigModel } from '../../rig/rig-model';
-import { shapeCoefficients } from '../../rig/inbetweens';
 import { EditError, targetDeltaAt, targetNamed, type EditTarget } from '../rig-targets';
-
-const coeffs = (knots: number[], w: number) => { const c = new Array<number>(knots.length).fill(0); shapeCoefficients(knots, w, c); return c; };
 
 function checkKnot(t: EditTarget, knot: number, except?: number) {
   if (!Number.isFinite(knot) || knot === 0) throw new EditError('an in-between sits at a weight other than 0');
@@ -24,7 +21,7 @@ export function addInbetween(model: RigModel, targets: EditTarget[], name: strin
   const t = targetNamed(targets, name);
   if (t.drivers) throw new EditError('combination targets have no in-betweens');
   checkKnot(t, knot);
-  const d = delta ?? targetDeltaAt(model, t, knot, coeffs);
+  const d = delta ?? targetDeltaAt(model, t, knot);
   const shapes = [...t.shapes, { knot, delta: d }].sort((a, b) => a.knot - b.knot);
   return targets.map((x) => (x === t ? { ...x, shapes } : x));
 }

@@ -10,6 +10,7 @@
  */
 import type { RigModel } from '../../rig/rig-model';
 import { flipped } from '../../core';
+import { nearestMirrorImage } from '../../math/mirror-image';
 import { EditError, shapeDelta, targetNamed, uniqueName, type EditTarget } from '../rig-targets';
 import { rigMirrorMap } from '../mirror-maps';
 import { otherSide } from './side-names';
@@ -56,14 +57,9 @@ export function withStrays(neutral: Float32Array, twin: Int32Array): { twin: Int
   for (let v = 0; v < n; v++) {
     if (out[v] >= 0) continue;
     strays++;
-    const x = -neutral[v * 3], y = neutral[v * 3 + 1], z = neutral[v * 3 + 2];
-    let best = -1, bd = Infinity;
-    for (let u = 0; u < n; u++) {
-      const d = (neutral[u * 3] - x) ** 2 + (neutral[u * 3 + 1] - y) ** 2 + (neutral[u * 3 + 2] - z) ** 2;
-      if (d < bd) { bd = d; best = u; }
-    }
-    out[v] = best;
-    farthest = Math.max(farthest, Math.sqrt(bd));
+    const { index, d2 } = nearestMirrorImage(neutral, v, n);
+    out[v] = index;
+    farthest = Math.max(farthest, Math.sqrt(d2));
   }
   return { twin: out, strays, farthest };
 }

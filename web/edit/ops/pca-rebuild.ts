@@ -11,7 +11,6 @@
  */
 import type { RigModel } from '../../rig/rig-model';
 import { pca } from '../../core';
-import { shapeCoefficients } from '../../rig/inbetweens';
 import { EditError, targetDeltaAt, uniqueName, type EditTarget } from '../rig-targets';
 
 export interface TargetPca {
@@ -26,13 +25,11 @@ export interface TargetPca {
   coords: Float32Array;
 }
 
-const coeffs = (knots: number[], w: number) => { const c = new Array<number>(knots.length).fill(0); shapeCoefficients(knots, w, c); return c; };
-
 /** PCA of the primary targets at full weight, keeping `k` components. */
 export function analyseTargets(model: RigModel, targets: EditTarget[], k: number): TargetPca {
   const primary = targets.filter((t) => !t.drivers);
   if (!primary.length) throw new EditError('the rig has no targets to analyse');
-  const r = pca(primary.map((t) => targetDeltaAt(model, t, 1, coeffs)), Math.max(1, Math.round(k)));
+  const r = pca(primary.map((t) => targetDeltaAt(model, t, 1)), Math.max(1, Math.round(k)));
   const variance = Array.from(r.variance);
   const total = variance.reduce((a, b) => a + b, 0) || 1;
   let acc = 0;
