@@ -398,6 +398,21 @@ test('on the avatar, mirror carries a Left target onto the artist\'s Right one c
   assert.ok(coloured.left > 100 && coloured.right > 100, `left ${coloured.left}, right ${coloured.right}`);
   await s.page.setChecked('#edit-split-preview', false);
   assert.deepEqual(await api(() => window.blendface.previewColours()), { left: 0, right: 0 });
+  // the avatar as edited, saved and opened again, evaluates the same (skinned, every mesh)
+  await select('mouthSmileLeft');
+  await s.page.click('#edit-mirror');
+  const w = { mouthSmileLeft: 0.7, mouthSmileRight: 0.6, jawOpen: 0.4, eyeBlinkLeft: 0.5 };
+  await setWeights(w);
+  const before = await api(() => window.blendface.evaluated());
+  const bytes = Buffer.from(await api(async () => Array.from(await window.blendface.edit.bytes('glb'))));
+  await s.page.setInputFiles('#rig-file', { name: 'avatar-edited.glb', mimeType: 'model/gltf-binary', buffer: bytes });
+  await s.page.waitForFunction(() => window.blendface.rig()?.label === 'avatar-edited.glb', null, { timeout: 60000 });
+  await setWeights(w);
+  const after = await api(() => window.blendface.evaluated());
+  assert.equal(after.length, before.length);
+  let worst = 0;
+  for (let i = 0; i < after.length; i++) worst = Math.max(worst, Math.abs(after[i] - before[i]));
+  assert.ok(worst <= 1e-5, `the reloaded avatar differs by ${worst}`);
 });
 
 for (const sample of readdirSync(KHRONOS).sort()) {
