@@ -3,6 +3,8 @@
  */
 import { initCore } from './core';
 import { loadGltfFiles, loadGltfUrl, RigFileError, type RigSource } from './io/load-gltf';
+import { AutoRigPanel } from './rigging/auto-rig-panel';
+import { templateFrom, type Template } from './rigging/template';
 import { TakeStore } from './io/take-store';
 import { CsvError, writeLiveLinkCsv } from './io/llf-csv';
 import { importCsvFile } from './io/import-csv';
@@ -283,6 +285,7 @@ function updateButtons() {
 // --- toolbar, keys, drop
 const fileInput = $<HTMLInputElement>('rig-file');
 $('open-rig').addEventListener('click', () => fileInput.click());
+$('auto-rig').addEventListener('click', () => autoRigPanel.show());
 fileInput.addEventListener('change', () => { if (fileInput.files?.length) openFiles([...fileInput.files]); fileInput.value = ''; });
 $('undo').addEventListener('click', undo);
 $('redo').addEventListener('click', redo);
@@ -305,7 +308,9 @@ window.addEventListener('drop', (e) => {
   const files = [...(e.dataTransfer?.files ?? [])];
   const csv = files.filter((f) => /\.(csv|c3d|trc)$/i.test(f.name));
   if (csv.length) importCsv(csv);
-  const rest = files.filter((f) => !/\.(csv|c3d|trc)$/i.test(f.name));
+  const heads = files.filter((f) => /\.(obj|ply)$/i.test(f.name));
+  if (heads.length) void autoRigPanel.openFiles(heads);
+  const rest = files.filter((f) => !/\.(csv|c3d|trc|obj|ply)$/i.test(f.name));
   if (rest.length) openFiles(rest);
 });
 
@@ -779,6 +784,18 @@ async function setUpTracker(gltf: GLTF) {
   }).observe(panelEl);
 }
 
+// --- auto-rig: a head without targets becomes a rig
+let template: Promise<Template> | null = null;
+const autoRigPanel = new AutoRigPanel($('view'), {
+  detect: async (image) => {
+    if (!tracker) throw new Error('the face models are not ready (the built-in rig did not load)');
+    const r = await tracker.landmarksOf(image, null, false);
+    return r.found ? r.landmarks : null;
+  },
+  template: () => (template ??= loadGltfUrl(DEFAULT_RIG_URL).then(({ gltf }) => templateFrom(gltf.scene)).catch((e) => { template = null; throw e; })),
+  open: (file) => openFiles([file]),
+});
+
 // --- start on the built-in rig
 const ready = (async () => {
   await initCore();
@@ -805,4 +822,4 @@ const ready = (async () => {
   updateButtons();
 })();
 
-exposeTestApi({ markerPoints, editor: { get editor() { return editor; }, sculpt, panel: editPanel, preview: splitPreview, save: async (format: 'glb' | 'gltf') => { lastSaved = null; await saveEditedRig(format); return lastSaved; }, bytes: (format: 'glb' | 'gltf') => saveRig(source!, model!, (mesh) => primitiveIndex.get(mesh), { format }), analyse: (k: number) => analyseTargets(model!, readTargets(model!), k), targetNamed: (n: string) => targetNamed(readTargets(model!), n) }, options: studioOptions, get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });
+exposeTestApi({ autoRig: autoRigPanel, markerPoints, editor: { get editor() { return editor; }, sculpt, panel: editPanel, preview: splitPreview, save: async (format: 'glb' | 'gltf') => { lastSaved = null; await saveEditedRig(format); return lastSaved; }, bytes: (format: 'glb' | 'gltf') => saveRig(source!, model!, (mesh) => primitiveIndex.get(mesh), { format }), analyse: (k: number) => analyseTargets(model!, readTargets(model!), k), targetNamed: (n: string) => targetNamed(readTargets(model!), n) }, options: studioOptions, get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });

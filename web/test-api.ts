@@ -34,6 +34,8 @@ export interface EditorApi {
 }
 
 export interface Studio {
+  /** The auto-rig dialog (`openFiles`, `run`, `last`). */
+  autoRig: import('./rigging/auto-rig-panel').AutoRigPanel;
   /** A marker take's markers drawn over the built-in face. */
   markerPoints: import('./view/marker-points').MarkerPoints;
   /** The rig editor (targets, sculpting, save). */
@@ -88,6 +90,8 @@ export function exposeTestApi(s: Studio) {
     set: (name: string, v: number) => s.pose.set(name, v, 'api'),
     /** The rig editor (operations, sculpt tool, panel, save). */
     edit: s.editor,
+    /** The auto-rig dialog: `openFiles(files)`, `run()`, and `last` (the finished rig's measures). */
+    autoRig: s.autoRig,
     /** Target `name`'s shape at `knot` (default: its last) as the core holds it (dense x y z per vertex). */
     shapeDelta: (name: string, knot?: number) => {
       const m = s.model!;

@@ -776,3 +776,157 @@ pub fn mirror_map(positions: &[f32], tolerance: f32) -> Result<Vec<i32>, JsError
     }
     Ok(crate::edit::mirror::mirror_map(positions, tolerance).twin)
 }
+
+use crate::rigging::{closest::ClosestPoints, mesh::TriMesh, nicp::*, onto_mesh::Binding, transfer::Transfer};
+use glam::DVec3;
+
+fn dvecs(p: &[f32]) -> Vec<DVec3> {
+    p.chunks_exact(3).map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64)).collect()
+}
+
+fn flat(p: &[DVec3]) -> Vec<f32> {
+    p.iter().flat_map(|v| [v.x as f32, v.y as f32, v.z as f32]).collect()
+}
+
+/// A non-rigid ICP registration of the template onto a head (see `rigging::nicp`), run a round at
+/// a time so the caller can show progress and cancel between rounds.
+#[wasm_bindgen]
+pub struct RegistrationCore {
+    nicp: Nicp,
+    target: ClosestPoints,
+    normals: Vec<DVec3>,
+}
+
+#[wasm_bindgen]
+impl RegistrationCore {
+    /// The template (placed near the head) and the head, as x y z and triangle indices, both in
+    /// the template's frame; landmarks as template vertex, point (x y z) and weight; the options
+    /// of `NicpOptions` (an empty `stiffness` keeps its default schedule).
+    #[wasm_bindgen(constructor)]
+    pub fn new(template: &[f32], template_tri: &[u32], head: &[f32], head_tri: &[u32], lm_vertex: &[u32], lm_point: &[f32], lm_weight: &[f32], stiffness: &[f64], rounds: usize, landmark_weight: f64, reject: f64, normal_cos: f64, plane: f64) -> Result<RegistrationCore, JsError> {
+        if lm_point.len() != lm_vertex.len() * 3 || lm_weight.len() != lm_vertex.len() {
+            return Err(JsError::new("RegistrationCore: one point (3 values) and one weight per landmark"));
+        }
+        let t = TriMesh::from_flat(template, template_tri).map_err(|e| JsError::new(&format!("template: {e}")))?;
+        let h = TriMesh::from_flat(head, head_tri).map_err(|e| JsError::new(&format!("head: {e}")))?;
+        if h.tri.is_empty() {
+            return Err(JsError::new("the head has no triangles"));
+        }
+        let lms = lm_vertex
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| Landmark { vertex: v, point: DVec3::new(lm_point[i * 3] as f64, lm_point[i * 3 + 1] as f64, lm_point[i * 3 + 2] as f64), weight: lm_weight[i] as f64 })
+            .collect();
+        let mut o = NicpOptions { rounds: rounds.max(1), landmark_weight, reject, normal_cos, plane, ..Default::default() };
+        if !stiffness.is_empty() {
+            o.stiffness = stiffness.to_vec();
+        }
+        let normals = h.normals_at(&h.pos);
+        Ok(RegistrationCore { target: ClosestPoints::new(&h), normals, nicp: Nicp::new(t, lms, o) })
+    }
+    /// Runs one round; returns the fraction done.
+    pub fn step(&mut self) -> Result<f64, JsError> {
+        self.nicp.step(&self.target, &self.normals).map_err(|e| JsError::new(&e))?;
+        Ok(self.nicp.progress())
+    }
+    pub fn done(&self) -> bool {
+        self.nicp.done()
+    }
+    /// The template's current positions (x y z).
+    pub fn positions(&self) -> Vec<f32> {
+        flat(self.nicp.positions())
+    }
+    /// [fit RMS, accepted correspondences, landmark RMS] of the last round.
+    pub fn report(&self) -> Vec<f64> {
+        let r = self.nicp.report();
+        vec![r.fit_rms, r.accepted as f64, r.landmark_rms]
+    }
+    /// Distance from each of `points` (x y z) to the head surface (∞ beyond `reach`).
+    pub fn distances(&self, points: &[f32], reach: f64) -> Vec<f64> {
+        dvecs(points).into_iter().map(|p| self.target.nearest(p, reach).map_or(f64::INFINITY, |h| h.dist)).collect()
+    }
+}
+
+/// Deformation transfer from the template to its registered copy, and the binding that carries
+/// the registered copy's displacements onto the head's own vertices (see `rigging::transfer`,
+/// `rigging::onto_mesh`). Everything in the template's frame.
+#[wasm_bindgen]
+pub struct TransferCore {
+    transfer: Transfer,
+    source: Vec<DVec3>,
+    binding: Binding,
+    hold_below: f64,
+}
+
+#[wasm_bindgen]
+impl TransferCore {
+    /// The template's rest positions and triangles, its registered positions, and the head's
+    /// vertices; head vertices within `near` of the registered template move fully, fading to
+    /// none at `far`. Source vertices moving less than `hold_below` are held in place.
+    #[wasm_bindgen(constructor)]
+    pub fn new(template: &[f32], template_tri: &[u32], registered: &[f32], head: &[f32], near: f64, far: f64, hold_below: f64) -> Result<TransferCore, JsError> {
+        if registered.len() != template.len() {
+            return Err(JsError::new("TransferCore: the registered template must have the template's vertices"));
+        }
+        let src = TriMesh::from_flat(template, template_tri).map_err(|e| JsError::new(&format!("template: {e}")))?;
+        let reg = TriMesh { pos: dvecs(registered), tri: src.tri.clone() };
+        let transfer = Transfer::new(&src, &reg.pos).map_err(|e| JsError::new(&e))?;
+        let binding = crate::rigging::onto_mesh::bind(&reg, &dvecs(head), near, far);
+        Ok(TransferCore { transfer, source: src.pos, binding, hold_below })
+    }
+    /// The registered template's displacement for one template target (x y z per template vertex).
+    pub fn template_shape(&self, delta: &[f32]) -> Result<Vec<f32>, JsError> {
+        expect_len("template_shape", delta.len(), self.source.len() * 3)?;
+        let d = dvecs(delta);
+        let hold: Vec<bool> = d.iter().map(|v| v.length() < self.hold_below).collect();
+        let out = self.transfer.shape(&self.source, &d, &hold).map_err(|e| JsError::new(&e))?;
+        Ok(flat(&out))
+    }
+    /// The head's displacement (x y z per head vertex) for a registered-template displacement;
+    /// `naive` copies the nearest template vertex's instead of interpolating.
+    pub fn carry(&self, template_delta: &[f32], naive: bool) -> Result<Vec<f32>, JsError> {
+        expect_len("carry", template_delta.len(), self.source.len() * 3)?;
+        let d = dvecs(template_delta);
+        let mut out = vec![0.0f32; self.binding.weight.len() * 3];
+        if naive {
+            self.binding.copy_nearest(&d, &mut out);
+        } else {
+            self.binding.carry(&d, &mut out);
+        }
+        Ok(out)
+    }
+    /// Per head vertex, how much the template moves it (0 … 1).
+    pub fn weights(&self) -> Vec<f32> {
+        self.binding.weight.iter().map(|&w| w as f32).collect()
+    }
+}
+
+/// Pushes displaced vertices (`rest`, `delta`: x y z per vertex) that end inside the sphere
+/// (`center`, `radius`) back out to `radius + margin`; returns the delta and how many moved.
+#[wasm_bindgen]
+pub fn keep_outside_sphere(rest: &[f32], delta: &mut [f32], center: &[f32], radius: f64, margin: f64) -> Result<usize, JsError> {
+    expect_len("keep_outside_sphere", delta.len(), rest.len())?;
+    expect_len("keep_outside_sphere center", center.len(), 3)?;
+    let c = DVec3::new(center[0] as f64, center[1] as f64, center[2] as f64);
+    Ok(crate::rigging::onto_mesh::keep_outside(&dvecs(rest), delta, c, radius, margin))
+}
+
+/// Personalised targets from examples (see `rigging::personalise`): `prior` is `k` targets of
+/// `len` values one after another, `examples` `m` deltas of `len`, `weights` m × k (refined in
+/// place). Returns the k targets one after another.
+#[wasm_bindgen]
+pub fn personalise_targets(prior: &[f32], k: usize, examples: &[f32], m: usize, weights: &mut [f64], prior_weight: f64, keep_weights: f64, rounds: usize) -> Result<Vec<f32>, JsError> {
+    if k == 0 || m == 0 || prior.len() % k != 0 || examples.len() != m * (prior.len() / k) || weights.len() != m * k {
+        return Err(JsError::new("personalise_targets: array sizes do not match"));
+    }
+    let len = prior.len() / k;
+    let p: Vec<Vec<f32>> = prior.chunks_exact(len).map(|c| c.to_vec()).collect();
+    let e: Vec<Vec<f32>> = examples.chunks_exact(len).map(|c| c.to_vec()).collect();
+    let mut w: Vec<Vec<f64>> = weights.chunks_exact(k).map(|c| c.to_vec()).collect();
+    let o = crate::rigging::personalise::PersonaliseOptions { prior: prior_weight, keep_weights, rounds };
+    let b = crate::rigging::personalise::personalise(&p, &e, &mut w, &o).map_err(|e| JsError::new(&e))?;
+    for (j, row) in w.iter().enumerate() {
+        weights[j * k..(j + 1) * k].copy_from_slice(row);
+    }
+    Ok(b.concat())
+}

@@ -7,6 +7,8 @@
 //! - [`pose`]: rigid fits (weighted Procrustes).
 //! - [`retarget`]: marker mocap onto a rig: stabilising the head, solving the weights at the markers.
 //! - [`skin`]: linear blend skinning after the morph (skinned and posed meshes, as three.js draws them).
+//! - [`rigging`]: auto-rigging a head without targets: NICP registration, deformation transfer,
+//!   binding onto the head's vertices, example-based personalisation.
 //! - [`edit`]: editing targets: sculpting brushes, the X-symmetry map, left/right splits, flips to
 //!   the other side, principal components.
 //!
@@ -16,6 +18,7 @@ pub mod edit;
 pub mod eval;
 pub mod pose;
 pub mod retarget;
+pub mod rigging;
 pub mod rig;
 pub mod skin;
 pub mod solve;

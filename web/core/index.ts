@@ -13,4 +13,5 @@ export { CoreSolver, SolveStatus } from './solver';
 export { FaceFit, type FaceFitBasis, type FaceFitOptions } from './face-fit';
 export { mirrorMap, type MirrorMap } from './mirror';
 export { splitLeftRight, flipped, pca, type PcaResult } from './edit';
+export { Registration, TemplateTransfer, keepOutsideSphere, personaliseTargets, type Surface, type SurfaceLandmarks, type RegistrationOptions, type TransferOptions, type PersonaliseOptions } from './rigging';
 export { stabiliseMarkers, similarityFit, type Stabilised, type StabiliseOptions, type SimilarityMap } from './retarget';

@@ -35,18 +35,18 @@ const namesOf = (m: THREE.Mesh) => {
   return out;
 };
 
-/** Writes the edited targets of `model` into the glTF document `doc` (the rig's own file). */
-export function writeEditedTargets(doc: Document, model: RigModel, primitiveOf: PrimitiveOf) {
+/** Writes the morph targets of the three.js `meshes` (a rig's, as edited) into the glTF document `doc` (their own file). */
+export function writeEditedTargets(doc: Document, meshes3: THREE.Mesh[], primitiveOf: PrimitiveOf) {
   const root = doc.getRoot();
   const meshes = root.listMeshes();
   const buffer = root.listBuffers()[0] ?? doc.createBuffer();
   const byMesh = new Map<Mesh, { prim: number; mesh: THREE.Mesh }[]>();
-  for (const b of model.bindings) {
-    const at = primitiveOf(b.mesh);
+  for (const mesh of meshes3) {
+    const at = primitiveOf(mesh);
     const m = at && meshes[at.mesh];
-    if (!m || !m.listPrimitives()[at.primitive]) throw new SaveError(`the mesh "${b.mesh.name || 'unnamed'}" is not in the rig's file`);
+    if (!m || !m.listPrimitives()[at.primitive]) throw new SaveError(`the mesh "${mesh.name || 'unnamed'}" is not in the rig's file`);
     if (!byMesh.has(m)) byMesh.set(m, []);
-    byMesh.get(m)!.push({ prim: at.primitive, mesh: b.mesh });
+    byMesh.get(m)!.push({ prim: at.primitive, mesh });
   }
   for (const [gm, parts] of byMesh) {
     const oldNames = (gm.getExtras() as { targetNames?: string[] }).targetNames ?? Array.from({ length: gm.listPrimitives()[0]?.listTargets().length ?? 0 }, (_, i) => `target ${i}`);
@@ -117,7 +117,7 @@ function remapWeightAnimations(doc: Document, mesh: Mesh, oldNames: string[], na
 export async function saveRig(source: RigSource, model: RigModel, primitiveOf: PrimitiveOf, options: SaveOptions = {}): Promise<Uint8Array | string> {
   const io = await makeIO(options.io);
   const doc = oneBuffer(await readRigDocument(source, io));
-  writeEditedTargets(doc, model, primitiveOf);
+  writeEditedTargets(doc, model.meshes, primitiveOf);
   doc.getRoot().getAsset().generator = 'Blendface';
   if ((options.format ?? 'glb') === 'glb') return io.writeBinary(doc);
   const { json, resources } = await io.writeJSON(doc, { format: Format.GLTF });

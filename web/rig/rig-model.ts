@@ -87,7 +87,7 @@ export class RigModel {
       const m = o as THREE.Mesh;
       if (m.isMesh && m.geometry?.morphAttributes?.position?.length) meshes.push(m);
     });
-    if (!meshes.length) throw new Error('this file has no morph targets (blendshapes), so there is nothing to pose');
+    if (!meshes.length) throw new Error('this file has no morph targets (blendshapes), so there is nothing to pose (Auto-rig… gives a head the 52 ARKit targets)');
     for (const m of meshes) {
       const e = m.matrixWorld.elements;
       if (!e.every(Number.isFinite) || Math.abs(m.matrixWorld.determinant()) < 1e-30) throw new Error(`its mesh "${m.name || 'unnamed'}" is scaled to nothing or has a broken transform`);

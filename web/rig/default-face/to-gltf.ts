@@ -1,6 +1,6 @@
 /**
  * Writes the sculpted default face as a glTF document (glTF-Transform): one mesh "Face" with two
- * primitives (skin; eyes + mouth parts) sharing the same morph targets, NORMAL deltas included,
+ * primitives (skin; eyes + mouth parts, each vertex's part in `_PART`) sharing the same morph targets, NORMAL deltas included,
  * `mesh.extras.targetNames` naming each morph target. In-between shapes are extra morph targets
  * named `<target>@<knot>` (e.g. `jawOpen@0.5`); Blendface's loader folds them back into their
  * target, other tools show them as ordinary targets.
@@ -50,6 +50,8 @@ export function defaultFaceDocument(face: DefaultFace): Document {
     .setAttribute('POSITION', acc('VEC3', face.parts.positions))
     .setAttribute('NORMAL', acc('VEC3', pn0))
     .setAttribute('COLOR_0', acc('VEC3', face.parts.colors))
+    // which inner part each vertex belongs to (Part in parts.ts): auto-rig reads the eyes' and teeth's motion from it
+    .setAttribute('_PART', acc('SCALAR', Float32Array.from(face.parts.part)))
     .setIndices(acc('SCALAR', Uint16Array.from(face.parts.indices)))
     .setMaterial(inner);
 
@@ -71,7 +73,7 @@ export function defaultFaceDocument(face: DefaultFace): Document {
   }
   const mesh = doc.createMesh('Face').addPrimitive(skinPrim).addPrimitive(partsPrim)
     .setWeights(new Array(names.length).fill(0))
-    .setExtras({ targetNames: names, blendface: { inbetweens, units: 'cm', hinge: face.hinge } });
+    .setExtras({ targetNames: names, blendface: { inbetweens, units: 'cm', hinge: face.hinge, eyes: face.eyes } });
   // metres, as glTF expects: the face is modelled in centimetres
   const node = doc.createNode('Head').setMesh(mesh).setScale([0.01, 0.01, 0.01]);
   doc.createScene('Blendface default face').addChild(node);

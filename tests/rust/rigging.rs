@@ -1,0 +1,159 @@
+//! The auto-rig core: closest points, NICP registration, deformation transfer, binding onto a
+//! head's vertices, example-based personalisation.
+
+use blendface_core::rigging::closest::{closest_on_triangle, ClosestPoints};
+use blendface_core::rigging::mesh::TriMesh;
+use blendface_core::rigging::nicp::{Landmark, Nicp, NicpOptions};
+use blendface_core::rigging::onto_mesh::{bind, keep_outside};
+use blendface_core::rigging::personalise::{personalise, PersonaliseOptions};
+use blendface_core::rigging::transfer::Transfer;
+use glam::{DMat3, DVec3};
+
+/// A patch of the sphere of radius `r` around +z, `n`×`n` vertices over ±`half` radians.
+fn cap(n: usize, half: f64, r: f64) -> TriMesh {
+    let mut pos = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let a = -half + 2.0 * half * i as f64 / (n - 1) as f64;
+            let b = -half + 2.0 * half * j as f64 / (n - 1) as f64;
+            pos.push(DVec3::new(r * a.sin() * b.cos(), r * b.sin(), r * a.cos() * b.cos()));
+        }
+    }
+    let mut tri = Vec::new();
+    for j in 0..n - 1 {
+        for i in 0..n - 1 {
+            let v = (j * n + i) as u32;
+            let n = n as u32;
+            tri.push([v, v + 1, v + n + 1]);
+            tri.push([v, v + n + 1, v + n]);
+        }
+    }
+    TriMesh { pos, tri }
+}
+
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
+    }
+}
+
+#[test]
+fn closest_points_match_brute_force() {
+    let m = cap(30, 1.0, 5.0);
+    let grid = ClosestPoints::new(&m);
+    let mut rng = Lcg(7);
+    for _ in 0..300 {
+        let p = DVec3::new(rng.next() * 8.0 - 4.0, rng.next() * 8.0 - 4.0, rng.next() * 8.0);
+        let brute = m
+            .tri
+            .iter()
+            .map(|t| {
+                let (q, _) = closest_on_triangle(p, m.pos[t[0] as usize], m.pos[t[1] as usize], m.pos[t[2] as usize]);
+                (q - p).length()
+            })
+            .fold(f64::INFINITY, f64::min);
+        let hit = grid.nearest(p, 100.0).expect("a hit within 100");
+        assert!((hit.dist - brute).abs() < 1e-9, "grid {} vs brute {}", hit.dist, brute);
+        let t = grid.triangle(hit.tri);
+        let back = m.pos[t[0] as usize] * hit.bary[0] + m.pos[t[1] as usize] * hit.bary[1] + m.pos[t[2] as usize] * hit.bary[2];
+        assert!((back - hit.point).length() < 1e-9);
+    }
+    // nothing within a small reach of a far point
+    assert!(grid.nearest(DVec3::new(0.0, 0.0, 50.0), 1.0).is_none());
+}
+
+#[test]
+fn nicp_lands_a_coarse_template_on_a_finer_warped_surface() {
+    // template: a coarse cap of radius 5; target: a finer cap of radius 6, bulged and shifted
+    let template = cap(12, 0.9, 5.0);
+    let mut target = cap(60, 1.1, 6.0);
+    for p in &mut target.pos {
+        p.z += 0.6 * (-(p.x * p.x + p.y * p.y) / 4.0).exp();
+        *p += DVec3::new(0.2, -0.1, 0.0);
+    }
+    let normals = target.normals_at(&target.pos);
+    let grid = ClosestPoints::new(&target);
+    let size = template.size();
+    // landmarks: the corners and the middle, at the matching points of the target
+    let to_target = |p: DVec3| {
+        let h = grid.nearest(p * 1.2 + DVec3::new(0.2, -0.1, 0.0), 10.0).unwrap();
+        h.point
+    };
+    let lms: Vec<Landmark> = [0u32, 11, 132, 143, 66].iter().map(|&v| Landmark { vertex: v, point: to_target(template.pos[v as usize]), weight: 1.0 }).collect();
+    let before: f64 = template.pos.iter().map(|&p| grid.nearest(p, 100.0).unwrap().dist.powi(2)).sum::<f64>() / template.pos.len() as f64;
+    let mut nicp = Nicp::new(template.clone(), lms, NicpOptions { reject: 0.5, ..Default::default() });
+    while !nicp.done() {
+        nicp.step(&grid, &normals).unwrap();
+    }
+    let x = nicp.positions();
+    let after: f64 = x.iter().map(|&p| grid.nearest(p, 100.0).unwrap().dist.powi(2)).sum::<f64>() / x.len() as f64;
+    assert!(before.sqrt() / size > 0.05, "the start is far: {}", before.sqrt() / size);
+    assert!(after.sqrt() / size < 2e-3, "registered RMS {} of the size", after.sqrt() / size);
+    // the mesh did not fold: every triangle keeps its orientation
+    let n0 = template.normals_at(&template.pos);
+    let n1 = template.normals_at(x);
+    assert!(n0.iter().zip(&n1).all(|(a, b)| a.dot(*b) > 0.5));
+}
+
+#[test]
+fn transfer_scales_with_the_target() {
+    let src = cap(15, 0.8, 5.0);
+    // a local bump as the source target; the edge rows stay in place
+    let delta: Vec<DVec3> = src.pos.iter().map(|p| DVec3::new(0.0, 0.3, 0.5) * (-(p.x * p.x + p.y * p.y) / 2.0).exp()).collect();
+    let hold: Vec<bool> = delta.iter().map(|d| d.length() < 1e-3).collect();
+    // gradients are transferred as they are: the two meshes face the same way
+    let r = DMat3::IDENTITY;
+    let target_rest: Vec<DVec3> = src.pos.iter().map(|&p| r * p * 2.0 + DVec3::new(1.0, 2.0, 3.0)).collect();
+    let t = Transfer::new(&src, &target_rest).unwrap();
+    let d = t.shape(&src.pos, &delta, &hold).unwrap();
+    let peak = delta.iter().map(|v| v.length()).fold(0.0, f64::max) * 2.0;
+    let err = d.iter().zip(&delta).map(|(a, b)| (*a - r * *b * 2.0).length()).fold(0.0, f64::max);
+    assert!(err < 0.02 * peak, "max error {err} vs peak {peak}");
+    // held vertices stay
+    assert!(d.iter().zip(&hold).filter(|(_, h)| **h).all(|(v, _)| v.length() < 1e-3 * peak));
+}
+
+#[test]
+fn binding_carries_template_deltas_and_fades_off_it() {
+    let t = cap(10, 0.8, 5.0);
+    let delta: Vec<DVec3> = t.pos.iter().map(|p| DVec3::new(p.x, 0.0, 0.0) * 0.1).collect();
+    let head = vec![t.pos[45], (t.pos[45] + t.pos[46]) * 0.5, t.pos[45] * 1.5];
+    let b = bind(&t, &head, 0.05, 1.0);
+    let mut out = vec![0.0f32; 9];
+    b.carry(&delta, &mut out);
+    assert!((out[0] as f64 - delta[45].x).abs() < 1e-6);
+    // a point between two vertices gets the average (the delta is linear in x)
+    assert!((out[3] as f64 - (delta[45].x + delta[46].x) * 0.5).abs() < 1e-3);
+    assert_eq!(&out[6..9], &[0.0, 0.0, 0.0]);
+    let mut naive = vec![0.0f32; 9];
+    b.copy_nearest(&delta, &mut naive);
+    assert!((naive[3] as f64 - delta[45].x).abs() < 1e-6 || (naive[3] as f64 - delta[46].x).abs() < 1e-6);
+}
+
+#[test]
+fn lids_are_kept_out_of_the_eyeball() {
+    let rest = vec![DVec3::new(0.0, 0.0, 1.2), DVec3::new(0.0, 0.0, 0.5)];
+    let mut delta = vec![0.0, 0.0, -0.5, 0.0, 0.0, 0.1];
+    let moved = keep_outside(&rest, &mut delta, DVec3::ZERO, 1.0, 0.05);
+    assert_eq!(moved, 1);
+    assert!((1.2 + delta[2] as f64 - 1.05).abs() < 1e-6);
+    // the vertex inside the sphere from the start is left alone
+    assert_eq!(delta[5], 0.1);
+}
+
+#[test]
+fn personalisation_recovers_targets_from_examples() {
+    let (k, len) = (6usize, 60usize);
+    let mut rng = Lcg(3);
+    let truth: Vec<Vec<f32>> = (0..k).map(|_| (0..len).map(|_| (rng.next() - 0.5) as f32).collect()).collect();
+    let prior: Vec<Vec<f32>> = truth.iter().map(|t| t.iter().map(|v| v + 0.3 * (rng.next() - 0.5) as f32).collect()).collect();
+    let true_w: Vec<Vec<f64>> = (0..10).map(|_| (0..k).map(|_| if rng.next() < 0.5 { rng.next() } else { 0.0 }).collect()).collect();
+    let examples: Vec<Vec<f32>> = true_w.iter().map(|w| (0..len).map(|e| (0..k).map(|a| w[a] * truth[a][e] as f64).sum::<f64>() as f32).collect()).collect();
+    // approximate weights: off by up to ±20%
+    let mut w: Vec<Vec<f64>> = true_w.iter().map(|w| w.iter().map(|v| (v * (0.8 + 0.4 * rng.next())).min(1.0)).collect()).collect();
+    let b = personalise(&prior, &examples, &mut w, &PersonaliseOptions::default()).unwrap();
+    let err = |x: &[Vec<f32>]| -> f64 { x.iter().zip(&truth).map(|(a, t)| a.iter().zip(t).map(|(p, q)| ((p - q) as f64).powi(2)).sum::<f64>()).sum::<f64>().sqrt() };
+    assert!(err(&b) < 0.5 * err(&prior), "personalised {} vs prior {}", err(&b), err(&prior));
+}

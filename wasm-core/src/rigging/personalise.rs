@@ -1,0 +1,121 @@
+//! Example-based personalisation (Li et al. 2010, survey §3.2): given the neutral, example poses
+//! s_j of the same mesh and approximate weights w_j, find targets B near the prior (transferred)
+//! targets B* that reproduce the examples, s_j − b₀ ≈ B w_j, alternating
+//!
+//! 1. B = argmin Σ_j ‖B w_j − (s_j − b₀)‖² + β Σ_k ‖B_k − B*_k‖²   (weights fixed), and
+//! 2. w_j = argmin ‖B w − (s_j − b₀)‖² + γ ‖w − w_j⁰‖², 0 ≤ w ≤ 1  (targets fixed, the shared solver).
+//!
+//! Li et al. state step 1 in deformation-gradient space. With the gradients taken on the fixed
+//! neutral, both terms are measured with one metric M = ∇ᵀ A ∇; the minimiser of a sum of M-norms
+//! whose unknowns mix only across targets (the K×K system (WᵀW + βI) is the same at every vertex)
+//! does not depend on M, so step 1 is solved per vertex here, exactly.
+
+use crate::solve::Solver;
+use nalgebra::DMatrix;
+
+/// How the personalisation runs.
+#[derive(Clone, Debug)]
+pub struct PersonaliseOptions {
+    /// β: pull towards the prior targets, relative to one example at weight 1 (default 0.05).
+    pub prior: f64,
+    /// γ: pull of each example's weights towards the ones given (default 0.05).
+    pub keep_weights: f64,
+    /// Alternations of the two steps (default 3; 1 keeps the weights as given).
+    pub rounds: usize,
+}
+
+impl Default for PersonaliseOptions {
+    fn default() -> Self {
+        PersonaliseOptions { prior: 0.05, keep_weights: 0.05, rounds: 3 }
+    }
+}
+
+/// Personalised targets (K deltas of `3n` each) from `prior` targets, `examples` (M deltas from
+/// the neutral, `3n` each) and their approximate `weights` (M rows of K, refined in place).
+pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec<f64>], o: &PersonaliseOptions) -> Result<Vec<Vec<f32>>, String> {
+    let k = prior.len();
+    let m = examples.len();
+    if k == 0 || m == 0 || weights.len() != m || weights.iter().any(|w| w.len() != k) {
+        return Err("need targets, examples and one weight per target for each example".into());
+    }
+    let len = prior[0].len();
+    if prior.iter().chain(examples.iter()).any(|d| d.len() != len) {
+        return Err("every target and example must have the same vertices".into());
+    }
+    let w0: Vec<Vec<f64>> = weights.to_vec();
+    let mut b: Vec<Vec<f32>> = prior.to_vec();
+    for round in 0..o.rounds.max(1) {
+        if round > 0 {
+            refine_weights(&b, examples, weights, &w0, o.keep_weights);
+        }
+        // step 1: (WᵀW + βI) B = Wᵀ E + β B*, the same K×K matrix for every coordinate
+        let mut g = DMatrix::<f64>::zeros(k, k);
+        for w in weights.iter() {
+            for a in 0..k {
+                if w[a] == 0.0 {
+                    continue;
+                }
+                for c in 0..k {
+                    g[(a, c)] += w[a] * w[c];
+                }
+            }
+        }
+        for a in 0..k {
+            g[(a, a)] += o.prior;
+        }
+        let chol = g.cholesky().ok_or("the example weights give a singular system")?;
+        let mut rhs = DMatrix::<f64>::zeros(k, len);
+        for a in 0..k {
+            for e in 0..len {
+                rhs[(a, e)] = o.prior * prior[a][e] as f64;
+            }
+        }
+        for (j, w) in weights.iter().enumerate() {
+            for a in 0..k {
+                if w[a] == 0.0 {
+                    continue;
+                }
+                for e in 0..len {
+                    rhs[(a, e)] += w[a] * examples[j][e] as f64;
+                }
+            }
+        }
+        let x = chol.solve(&rhs);
+        for a in 0..k {
+            for e in 0..len {
+                b[a][e] = x[(a, e)] as f32;
+            }
+        }
+    }
+    Ok(b)
+}
+
+/// Step 2: each example's weights given the targets, bounded to [0, 1], near the weights given.
+fn refine_weights(b: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec<f64>], w0: &[Vec<f64>], gamma: f64) {
+    let k = b.len();
+    let len = b[0].len();
+    let mut gram = vec![0.0; k * k];
+    for a in 0..k {
+        for c in a..k {
+            let s: f64 = (0..len).map(|e| b[a][e] as f64 * b[c][e] as f64).sum();
+            gram[a * k + c] = s;
+            gram[c * k + a] = s;
+        }
+    }
+    let scale = (0..k).map(|a| gram[a * k + a]).sum::<f64>() / k as f64;
+    for (j, ex) in examples.iter().enumerate() {
+        let atb: Vec<f64> = (0..k).map(|a| (0..len).map(|e| b[a][e] as f64 * ex[e] as f64).sum()).collect();
+        let btb: f64 = ex.iter().map(|v| (*v as f64) * (*v as f64)).sum();
+        let mut s = Solver::new(k);
+        s.set_normal_equations(&gram, &atb, btb);
+        s.lo = vec![0.0; k];
+        s.hi = vec![1.0; k];
+        s.anchor = gamma * scale;
+        s.w0 = w0[j].clone();
+        let mut w = weights[j].clone();
+        s.solve(&mut w);
+        if w.iter().all(|v| v.is_finite()) {
+            weights[j] = w;
+        }
+    }
+}

@@ -1,0 +1,116 @@
+//! Deformation transfer (Sumner & Popović 2004) between two meshes of the same topology: each
+//! source triangle's deformation gradient S = [ẽ₁ ẽ₂ ñ] [e₁ e₂ n]⁻¹ (n scaled by 1/√|e₁×e₂|) is
+//! applied to the target triangle, and the target's vertices are the least-squares fit of those
+//! gradients, Σ_t area_t ‖∇_t(X) − S_t‖², a sparse Poisson system (∇_t the target's per-triangle
+//! gradient operator [x₁−x₀, x₂−x₀] E⁺). Vertices the source leaves in place are held in place.
+//! Gradients are applied as they are, so the two meshes must face the same way (register first).
+
+use super::mesh::TriMesh;
+use super::sparse::{factor, Triplets};
+use glam::{DMat3, DVec3};
+
+/// The target's gradient operators and the source's rest frames, reused for every shape.
+pub struct Transfer {
+    tri: Vec<[u32; 3]>,
+    /// Per triangle, the inverse of the source rest frame [e₁ e₂ n].
+    src_inv: Vec<Option<DMat3>>,
+    /// Per triangle, the gradient rows of its three vertices and its area.
+    grad: Vec<([DVec3; 3], f64)>,
+    target_rest: Vec<DVec3>,
+    /// Σ area gᵢ·gⱼ, the system without holds.
+    poisson: Triplets,
+    mean_diag: f64,
+}
+
+fn frame(a: DVec3, b: DVec3, c: DVec3) -> Option<DMat3> {
+    let e1 = b - a;
+    let e2 = c - a;
+    let n = e1.cross(e2);
+    let l = n.length();
+    if !(l > 1e-20) {
+        return None;
+    }
+    Some(DMat3::from_cols(e1, e2, n / l.sqrt()))
+}
+
+impl Transfer {
+    /// Prepares a transfer from `source` (rest positions) to `target_rest` (same triangles).
+    pub fn new(source: &TriMesh, target_rest: &[DVec3]) -> Result<Transfer, String> {
+        if source.pos.len() != target_rest.len() {
+            return Err("source and target must have the same vertices".into());
+        }
+        let n = target_rest.len();
+        let mut poisson = Triplets::new(n);
+        let mut diag = vec![0.0; n];
+        let mut src_inv = Vec::with_capacity(source.tri.len());
+        let mut grad = Vec::with_capacity(source.tri.len());
+        for t in &source.tri {
+            let [a, b, c] = t.map(|i| source.pos[i as usize]);
+            src_inv.push(frame(a, b, c).and_then(|m| if m.determinant().abs() > 1e-30 { Some(m.inverse()) } else { None }));
+            let [p, q, r] = t.map(|i| target_rest[i as usize]);
+            let (e1, e2) = (q - p, r - p);
+            let area = 0.5 * e1.cross(e2).length();
+            // E⁺ = (EᵀE)⁻¹ Eᵀ for E = [e1 e2]
+            let (g11, g12, g22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+            let det = g11 * g22 - g12 * g12;
+            if !(area > 1e-20) || !(det.abs() > 1e-30) {
+                grad.push(([DVec3::ZERO; 3], 0.0));
+                continue;
+            }
+            let r1 = (e1 * g22 - e2 * g12) / det;
+            let r2 = (e2 * g11 - e1 * g12) / det;
+            let g = [-(r1 + r2), r1, r2];
+            for i in 0..3 {
+                for j in 0..3 {
+                    let v = area * g[i].dot(g[j]);
+                    poisson.add(t[i] as usize, t[j] as usize, v);
+                    if i == j {
+                        diag[t[i] as usize] += v;
+                    }
+                }
+            }
+            grad.push((g, area));
+        }
+        let mean_diag = diag.iter().sum::<f64>() / n.max(1) as f64;
+        Ok(Transfer { tri: source.tri.clone(), src_inv, grad, target_rest: target_rest.to_vec(), poisson, mean_diag })
+    }
+
+    /// The target's displacement for the source deformed to `source_rest + source_delta`.
+    /// Vertices with `hold[i]` keep their rest position.
+    pub fn shape(&self, source_rest: &[DVec3], source_delta: &[DVec3], hold: &[bool]) -> Result<Vec<DVec3>, String> {
+        let n = self.target_rest.len();
+        let mut sys = self.poisson.clone();
+        let mu = 1e4 * self.mean_diag.max(1e-12);
+        let mut any = false;
+        for (i, &h) in hold.iter().enumerate().take(n) {
+            if h {
+                sys.add(i, i, mu);
+                any = true;
+            }
+        }
+        // with nothing held, a faint pull to rest fixes the free translation
+        sys.add_identity(if any { 1e-9 * self.mean_diag } else { 1e-6 * self.mean_diag });
+        let mut rhs = vec![[0.0; 3]; n];
+        for (t, tri) in self.tri.iter().enumerate() {
+            let (g, area) = self.grad[t];
+            let Some(inv) = self.src_inv[t] else { continue };
+            if area == 0.0 {
+                continue;
+            }
+            let [a, b, c] = tri.map(|i| source_rest[i as usize] + source_delta[i as usize]);
+            let Some(def) = frame(a, b, c) else { continue };
+            // S − I: the gradient of the displacement the source triangle asks for
+            let s = def * inv - DMat3::IDENTITY;
+            for k in 0..3 {
+                // coordinate c of the right-hand side is area · (S−I)[c,:]·gₖ
+                let v = s * g[k] * area;
+                let i = tri[k] as usize;
+                rhs[i][0] += v.x;
+                rhs[i][1] += v.y;
+                rhs[i][2] += v.z;
+            }
+        }
+        let spd = factor(&sys)?;
+        Ok(spd.solve3(&rhs).into_iter().map(DVec3::from).collect())
+    }
+}
