@@ -142,7 +142,17 @@ async function editFigures(ctx, _page, server) {
   await page.close();
 }
 
+/** The auto-rig of the avatar stripped of its targets, judged against its artist's targets, and timed on a 10k-vertex head. */
+async function autoRigFigures(_ctx, page) {
+  const { bareHead, RPM } = await import('../tests/support/bare-head.mjs');
+  const bare = readFileSync(await bareHead()).toString('base64'), artist = readFileSync(RPM).toString('base64');
+  const r = await page.evaluate(([b, a]) => window.runAutoRig(b, a), [bare, artist]);
+  for (const [id, v, unit] of r.lines) emit(id, v, unit);
+  for (const t of r.personalise.targets) console.log(`  autorig target ${t.name.padEnd(20)} transfer ${t.transfer.toFixed(3)}  naive ${t.naive.toFixed(3)}  personalised ${t.personalised.toFixed(3)}`);
+}
+
 if (only === 'rig') await withBenchPage('none', rigFigures);
+if (only === 'autorig') await withBenchPage('none', autoRigFigures);
 if (only === 'edit') await withBenchPage('edit', async (ctx, page, server) => {
   for (const [id, v, unit] of await page.evaluate(() => window.benchResults)) emit(id, v, unit);
   await editFigures(ctx, page, server);
@@ -153,6 +163,7 @@ if (only === 'all' || only === 'browser') {
   await withBenchPage('all', async (ctx, page, server) => {
     for (const [id, v, unit] of await page.evaluate(() => window.benchResults)) emit(id, v, unit);
     await rigFigures(ctx, page, server);
+    await autoRigFigures(ctx, page, server);
     await editFigures(ctx, page, server);
     await corpusFigures(ctx, page, server);
     // tracker: 150 decoded frames of the real webcam clip (ffmpeg → JPEG), and the closed-loop quality harness

@@ -915,7 +915,7 @@ pub fn keep_outside_sphere(rest: &[f32], delta: &mut [f32], center: &[f32], radi
 /// `len` values one after another, `examples` `m` deltas of `len`, `weights` m × k (refined in
 /// place). Returns the k targets one after another.
 #[wasm_bindgen]
-pub fn personalise_targets(prior: &[f32], k: usize, examples: &[f32], m: usize, weights: &mut [f64], prior_weight: f64, keep_weights: f64, rounds: usize) -> Result<Vec<f32>, JsError> {
+pub fn personalise_targets(prior: &[f32], k: usize, examples: &[f32], m: usize, weights: &mut [f64], prior_weight: f64, keep_weights: f64, rounds: usize, kappa: f64, theta: f64) -> Result<Vec<f32>, JsError> {
     if k == 0 || m == 0 || prior.len() % k != 0 || examples.len() != m * (prior.len() / k) || weights.len() != m * k {
         return Err(JsError::new("personalise_targets: array sizes do not match"));
     }
@@ -923,7 +923,7 @@ pub fn personalise_targets(prior: &[f32], k: usize, examples: &[f32], m: usize, 
     let p: Vec<Vec<f32>> = prior.chunks_exact(len).map(|c| c.to_vec()).collect();
     let e: Vec<Vec<f32>> = examples.chunks_exact(len).map(|c| c.to_vec()).collect();
     let mut w: Vec<Vec<f64>> = weights.chunks_exact(k).map(|c| c.to_vec()).collect();
-    let o = crate::rigging::personalise::PersonaliseOptions { prior: prior_weight, keep_weights, rounds };
+    let o = crate::rigging::personalise::PersonaliseOptions { prior: prior_weight, keep_weights, rounds, kappa, theta };
     let b = crate::rigging::personalise::personalise(&p, &e, &mut w, &o).map_err(|e| JsError::new(&e))?;
     for (j, row) in w.iter().enumerate() {
         weights[j * k..(j + 1) * k].copy_from_slice(row);

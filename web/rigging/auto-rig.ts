@@ -47,6 +47,8 @@ export interface AutoRig {
   deltas: Float32Array[];
   naive: Float32Array[];
   parts: RigidPart[];
+  /** The file's eyeballs as spheres (scene space): no target puts a head vertex inside one. */
+  eyes: { center: [number, number, number]; radius: number }[];
   timings: RigOutput['timings'];
 }
 
@@ -207,5 +209,5 @@ export async function autoRig(template: Template, head: HeadMesh, inner: { eyes:
   // lids ride over the eyeballs: nothing a target moves ends inside one
   for (const e of eyeSpheres) for (const d of deltas) keepOutsideSphere(head.positions, d, e.center, e.radius, 0.03 * e.radius);
 
-  return { head, template, sim, kept, registered, report: { ...out.report, fitRms: out.report.fitRms * sim.s, landmarkRms: out.report.landmarkRms * sim.s, size: size * sim.s }, deltas, naive, parts, timings: out.timings };
+  return { head, template, sim, kept, registered, report: { ...out.report, fitRms: out.report.fitRms * sim.s, landmarkRms: out.report.landmarkRms * sim.s, size: size * sim.s }, deltas, naive, parts, eyes: eyeSpheres, timings: out.timings };
 }

@@ -5,10 +5,12 @@
 //! 1. B = argmin Σ_j ‖B w_j − (s_j − b₀)‖² + β Σ_k ‖B_k − B*_k‖²   (weights fixed), and
 //! 2. w_j = argmin ‖B w − (s_j − b₀)‖² + γ ‖w − w_j⁰‖², 0 ≤ w ≤ 1  (targets fixed, the shared solver).
 //!
-//! Li et al. state step 1 in deformation-gradient space. With the gradients taken on the fixed
-//! neutral, both terms are measured with one metric M = ∇ᵀ A ∇; the minimiser of a sum of M-norms
-//! whose unknowns mix only across targets (the K×K system (WᵀW + βI) is the same at every vertex)
-//! does not depend on M, so step 1 is solved per vertex here, exactly.
+//! Li et al. state step 1 in deformation-gradient space, with the prior's pull on each triangle
+//! weighted by how little the prior target deforms it, ω = ((1 + m) / (κ + m))^θ (m: the prior's
+//! deformation there), so an example's residual is given to the targets that move that part of the
+//! face and not spread over every target active in the example. Here the same is done per vertex
+//! (m: the prior's displacement there over its largest), which makes step 1 one small K×K solve per
+//! vertex, shared by its three coordinates.
 
 use crate::solve::Solver;
 use nalgebra::DMatrix;
@@ -22,11 +24,15 @@ pub struct PersonaliseOptions {
     pub keep_weights: f64,
     /// Alternations of the two steps (default 3; 1 keeps the weights as given).
     pub rounds: usize,
+    /// κ and θ of the locality weight ω = ((1 + m) / (κ + m))^θ (default 0.1 and 2, Li et al.'s;
+    /// θ = 0 pulls every vertex towards the prior alike).
+    pub kappa: f64,
+    pub theta: f64,
 }
 
 impl Default for PersonaliseOptions {
     fn default() -> Self {
-        PersonaliseOptions { prior: 0.05, keep_weights: 0.05, rounds: 3 }
+        PersonaliseOptions { prior: 0.05, keep_weights: 0.05, rounds: 3, kappa: 0.1, theta: 2.0 }
     }
 }
 
@@ -42,13 +48,18 @@ pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec
     if prior.iter().chain(examples.iter()).any(|d| d.len() != len) {
         return Err("every target and example must have the same vertices".into());
     }
+    if len % 3 != 0 {
+        return Err("targets must be x y z per vertex".into());
+    }
     let w0: Vec<Vec<f64>> = weights.to_vec();
+    // each prior target's largest displacement, the scale of its locality weight
+    let peak: Vec<f64> = prior.iter().map(|d| d.chunks_exact(3).map(|p| norm(p[0], p[1], p[2])).fold(0.0, f64::max)).collect();
     let mut b: Vec<Vec<f32>> = prior.to_vec();
     for round in 0..o.rounds.max(1) {
         if round > 0 {
             refine_weights(&b, examples, weights, &w0, o.keep_weights);
         }
-        // step 1: (WᵀW + βI) B = Wᵀ E + β B*, the same K×K matrix for every coordinate
+        // step 1, per vertex: (WᵀW + β diag ω_v) B_v = Wᵀ E_v + β diag ω_v B*_v
         let mut g = DMatrix::<f64>::zeros(k, k);
         for w in weights.iter() {
             for a in 0..k {
@@ -60,34 +71,50 @@ pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec
                 }
             }
         }
-        for a in 0..k {
-            g[(a, a)] += o.prior;
-        }
-        let chol = g.cholesky().ok_or("the example weights give a singular system")?;
-        let mut rhs = DMatrix::<f64>::zeros(k, len);
-        for a in 0..k {
-            for e in 0..len {
-                rhs[(a, e)] = o.prior * prior[a][e] as f64;
+        for v in 0..len / 3 {
+            let moves = |d: &Vec<f32>| d[v * 3] != 0.0 || d[v * 3 + 1] != 0.0 || d[v * 3 + 2] != 0.0;
+            if !examples.iter().any(moves) {
+                // nothing to reproduce here: the prior stands
+                continue;
             }
-        }
-        for (j, w) in weights.iter().enumerate() {
+            let mut sys = g.clone();
+            let mut rhs = DMatrix::<f64>::zeros(k, 3);
             for a in 0..k {
-                if w[a] == 0.0 {
-                    continue;
-                }
-                for e in 0..len {
-                    rhs[(a, e)] += w[a] * examples[j][e] as f64;
+                let wa = o.prior * locality(prior[a][v * 3], prior[a][v * 3 + 1], prior[a][v * 3 + 2], peak[a], o);
+                sys[(a, a)] += wa;
+                for c in 0..3 {
+                    rhs[(a, c)] = wa * prior[a][v * 3 + c] as f64;
                 }
             }
-        }
-        let x = chol.solve(&rhs);
-        for a in 0..k {
-            for e in 0..len {
-                b[a][e] = x[(a, e)] as f32;
+            for (j, w) in weights.iter().enumerate() {
+                for a in 0..k {
+                    if w[a] != 0.0 {
+                        for c in 0..3 {
+                            rhs[(a, c)] += w[a] * examples[j][v * 3 + c] as f64;
+                        }
+                    }
+                }
+            }
+            let Some(chol) = sys.cholesky() else { return Err("the example weights give a singular system".into()) };
+            let x = chol.solve(&rhs);
+            for a in 0..k {
+                for c in 0..3 {
+                    b[a][v * 3 + c] = x[(a, c)] as f32;
+                }
             }
         }
     }
     Ok(b)
+}
+
+fn norm(x: f32, y: f32, z: f32) -> f64 {
+    ((x as f64).powi(2) + (y as f64).powi(2) + (z as f64).powi(2)).sqrt()
+}
+
+/// Li et al.'s ω for a prior displacement `(x, y, z)` of a target whose largest is `peak`.
+fn locality(x: f32, y: f32, z: f32, peak: f64, o: &PersonaliseOptions) -> f64 {
+    let m = if peak > 0.0 { norm(x, y, z) / peak } else { 0.0 };
+    ((1.0 + m) / (o.kappa + m)).powf(o.theta)
 }
 
 /// Step 2: each example's weights given the targets, bounded to [0, 1], near the weights given.

@@ -1,0 +1,122 @@
+/**
+ * The auto-rig benchmark (issue 19 §7) in the bench page: the Ready Player Me avatar with its
+ * targets stripped goes through the studio's own steps (landmarks on a render by the studio's
+ * network, registration, transfer, the shapes written on the file's meshes) and is judged against
+ * the artist's targets (bench/judges/autorig-judge.ts); the same head tessellated to 10k vertices
+ * is timed end to end.
+ *
+ * @example
+ * const { lines, judge } = await autoRigBench(bareGlb, artistGlb);
+ */
+import * as THREE from 'three';
+import { TessellateModifier } from 'three/examples/jsm/modifiers/TessellateModifier.js';
+import { mergeVertices } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
+import { loadGltfUrl } from '../../web/io/load-gltf';
+import { loadHeadFiles } from '../../web/io/load-head';
+import { headChoices, headMesh, innerMeshes, type HeadMesh } from '../../web/rigging/head-mesh';
+import { findLandmarks } from '../../web/rigging/find-landmarks';
+import { autoRig, type AutoRig } from '../../web/rigging/auto-rig';
+import { applyShapes } from '../../web/rigging/apply-shapes';
+import { templateFrom, type Template } from '../../web/rigging/template';
+import { artistDeltas, heldOutLandmarkError, judgeAutoRig, judgePersonalise, type AutoRigJudge, type PersonaliseJudge } from '../judges/autorig-judge';
+import { benchTracker } from './bench-tracker';
+import type { Line } from './timing';
+
+let template: Promise<Template> | null = null;
+const loadTemplate = () => (template ??= loadGltfUrl(`${import.meta.env.BASE_URL}generated/canonical-face.glb`).then(({ gltf }) => templateFrom(gltf.scene)));
+
+async function detector() {
+  const { tracker } = await benchTracker();
+  return async (image: HTMLCanvasElement) => {
+    const r = await tracker.landmarksOf(image, null, false);
+    return r.found ? r.landmarks : null;
+  };
+}
+
+/** One auto-rig of the file's likeliest head, as the studio's dialog runs it; seconds per step. */
+async function rigFile(scene: THREE.Object3D, head: HeadMesh, detect: Awaited<ReturnType<typeof detector>>, naive: boolean) {
+  const t0 = performance.now();
+  const inner = innerMeshes(scene, head);
+  const found = await findLandmarks(head, { draw: [...inner.eyes, ...inner.teeth], detect });
+  if (!found) throw new Error('no face found on the render of the head');
+  const t1 = performance.now();
+  const rig = await autoRig(await loadTemplate(), head, inner, found.points, { naive });
+  applyShapes(rig);
+  const t2 = performance.now();
+  return { rig, points: found.points, landmarksS: (t1 - t0) / 1000, rigS: (t2 - t1) / 1000, totalS: (t2 - t0) / 1000 };
+}
+
+/** The head as one plain mesh tessellated until it has at least `vertices` (UVs and material kept, skin dropped). */
+function denseCopy(head: HeadMesh, vertices: number): { scene: THREE.Object3D; head: HeadMesh } {
+  const src = head.primitives[0].mesh;
+  let g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(head.positions.slice(), 3));
+  if (src.geometry.attributes.uv && head.primitives.length === 1) g.setAttribute('uv', src.geometry.attributes.uv.clone());
+  g.setIndex(new THREE.BufferAttribute(head.triangles.slice(), 1));
+  g = g.toNonIndexed();
+  let edge = 0;
+  const p = g.attributes.position;
+  for (let i = 0; i < p.count; i += 3) edge += new THREE.Vector3().fromBufferAttribute(p, i).distanceTo(new THREE.Vector3().fromBufferAttribute(p, i + 1));
+  edge /= p.count / 3;
+  let out = g;
+  for (let k = 1; k < 12; k++) {
+    out = mergeVertices(new TessellateModifier(edge / (1 + 0.25 * k), 8).modify(g.clone()).deleteAttribute('normal'), 1e-7);
+    if (out.attributes.position.count >= vertices) break;
+  }
+  out.computeVertexNormals();
+  const mesh = new THREE.Mesh(out, src.material);
+  mesh.name = 'DenseHead';
+  const scene = new THREE.Group().add(mesh);
+  scene.updateMatrixWorld(true);
+  return { scene, head: headMesh(scene, [mesh]) };
+}
+
+export interface AutoRigBench { lines: Line[]; judge: AutoRigJudge; personalise: PersonaliseJudge; rig: AutoRig }
+
+export async function autoRigBench(bare: File, artist: File): Promise<AutoRigBench> {
+  const detect = await detector();
+  const loaded = await loadHeadFiles([bare]);
+  const choice = headChoices(loaded.scene)[0];
+  const head = headMesh(loaded.scene, choice.meshes);
+  const done = await rigFile(loaded.scene, head, detect, true);
+  const rig = done.rig;
+  const truth = artistDeltas((await loadHeadFiles([artist])).scene, head);
+  const judge = judgeAutoRig(rig, truth);
+  const landmarkErr = heldOutLandmarkError(rig, done.points);
+  const personalise = judgePersonalise(rig, truth, judge);
+  // timing on a 10k-vertex head: the same surface tessellated (the landmarks found on it again)
+  const dense = denseCopy(head, 10_000);
+  const runs: Awaited<ReturnType<typeof rigFile>>[] = [];
+  for (let i = 0; i < 3; i++) runs.push(await rigFile(dense.scene, dense.head, detect, false));
+  runs.sort((a, b) => a.totalS - b.totalS);
+  const mid = runs[1];
+  const n = dense.head.positions.length / 3;
+  return {
+    rig, judge, personalise,
+    lines: [
+      ['autorig.total_s', mid.totalS, `s (the bare avatar head tessellated to ${n} vertices: landmarks on a render, registration, transfer of ${rig.template.shapes.length} shapes, written as morph targets; median of 3)`],
+      ['autorig.nicp_s', mid.rig.timings.nicpMs / 1000, `s (non-rigid ICP of the 468-vertex template onto the ${n}-vertex head, in the worker; same run)`],
+      ['autorig.transfer_s', mid.rig.timings.transferMs / 1000, `s (deformation transfer of ${rig.template.shapes.length} shapes and the binding onto the head; same run)`],
+      ['autorig.landmarks_s', mid.landmarksS, 's (rendering the head and finding the 468 landmarks; same run)'],
+      ['autorig.rpm_total_s', done.totalS, `s (the bare avatar head as shipped, ${head.positions.length / 3} vertices; one run)`],
+      ['autorig.fit_rms_frac', judge.fitRmsFrac, 'of the face\'s size (RMS distance of the registered template to the avatar head, measured afresh)'],
+      ['autorig.solver_fit_rms_frac', rig.report.fitRms / rig.report.size, 'of the face\'s size (the registration\'s own last-round figure)'],
+      ['autorig.landmark_err_frac', landmarkErr, 'of the face\'s size (RMS, every fifth landmark held out of the registration vs where the network put it)'],
+      ['autorig.transfer_err_median', judge.transferMedian, `‖Δ_auto − Δ_artist‖/‖Δ_artist‖ over ${judge.faceVertices} face vertices, median of ${judge.targets.length} targets`],
+      ['autorig.naive_err_median', judge.naiveMedian, 'the same for the naive baseline (nearest registered template vertex\'s delta), same rig'],
+      ['autorig.transfer_vs_naive', judge.transferMedian / judge.naiveMedian, 'ratio (lower is better)'],
+      ['autorig.zero_err_median', 1, 'the do-nothing baseline (no motion: error 1 on every target)'],
+      ['autorig.personalised_err_median', personalise.personalisedMedian, `the same after personalisation from ${personalise.examples} artist poses (weights ±0.1), median`],
+      ['autorig.personalised_vs_transfer', personalise.personalisedMedian / personalise.transferMedian, 'ratio (lower is better)'],
+      ['autorig.heldout_pose_err_transfer', personalise.heldOutTransfer, '‖Bw − e‖/‖e‖ on 10 held-out artist poses, transferred targets'],
+      ['autorig.heldout_pose_err_personalised', personalise.heldOutPersonalised, 'the same, personalised targets'],
+      ['autorig.personalise_ms', personalise.ms, `ms (${personalise.examples} examples × ${personalise.targets.length} targets)`],
+      ['autorig.blink_gap_frac', judge.blinkGapFrac, 'lid margin gap over the eye\'s centre at eyeBlink = 1, over the open gap (worse eye)'],
+      ['autorig.artist_blink_gap_frac', judge.artistBlinkGapFrac, 'the same for the artist\'s targets'],
+      ['autorig.lid_inside_eye', judge.lidInsideEye, 'head vertices a blink carries into an eyeball'],
+      ['autorig.jaw_open_ratio', judge.jawRatio, 'lip opening (midlines) at jawOpen = 1 over the artist\'s'],
+      ['autorig.smile_lift_frac', Math.min(...judge.smileLift), `of the face's size (corner rise at its smile, lower corner; artist ${Math.min(...judge.artistSmileLift).toFixed(4)})`],
+      ['autorig.back_move_frac', judge.backMoveFrac, 'of the face\'s size (most any target moves a vertex of the back of the head)'],
+    ],
+  };
+}
