@@ -92,6 +92,9 @@ export function exposeTestApi(s: Studio) {
     edit: s.editor,
     /** The auto-rig dialog: `openFiles(files)`, `run()`, and `last` (the finished rig's measures). */
     autoRig: s.autoRig,
+    /** The viewport (camera, controls) and the loaded rig's scene, for screenshots that frame a part of the face. */
+    view: s.view,
+    scene: () => s.model?.root ?? null,
     /** Target `name`'s shape at `knot` (default: its last) as the core holds it (dense x y z per vertex). */
     shapeDelta: (name: string, knot?: number) => {
       const m = s.model!;

@@ -47,13 +47,19 @@ export function artistDeltas(artistScene: THREE.Object3D, like: HeadMesh): Map<s
   return out;
 }
 
-export interface TargetScore { name: string; transfer: number; naive: number; personalised?: number }
+export interface TargetScore {
+  name: string; transfer: number; naive: number; personalised?: number;
+  /** The same errors after each target's best uniform scale (how much is amplitude, how much is shape). */
+  transferScaled: number; naiveScaled: number;
+}
 
 export interface AutoRigJudge {
   /** Per target (the 52 with artist motion on the face): ‖Δ_auto − Δ_artist‖ / ‖Δ_artist‖ over the face. */
   targets: TargetScore[];
   transferMedian: number;
   naiveMedian: number;
+  transferScaledMedian: number;
+  naiveScaledMedian: number;
   /** Face vertices (those some artist target moves by 0.5% of the face's size). */
   faceVertices: number;
   /** RMS distance of the registered template to the head, fraction of the face's size (recomputed, not the solver's figure). */
@@ -72,6 +78,12 @@ export interface AutoRigJudge {
   backMoveFrac: number;
 }
 
+/** min over s of ‖s a − b‖² / ‖b‖², as a root. */
+const scaledErr = (a: Float32Array, b: Float32Array, face: number[]) => {
+  let ab = 0, aa = 0, bb = 0;
+  for (const i of face) for (let c = 0; c < 3; c++) { ab += a[i * 3 + c] * b[i * 3 + c]; aa += a[i * 3 + c] ** 2; bb += b[i * 3 + c] ** 2; }
+  return aa > 0 ? Math.sqrt(Math.max(0, 1 - (ab * ab) / (aa * bb))) : 1;
+};
 const norm2 = (d: Float32Array, face: number[]) => { let t = 0; for (const i of face) t += d[i * 3] ** 2 + d[i * 3 + 1] ** 2 + d[i * 3 + 2] ** 2; return t; };
 const diff2 = (a: Float32Array, b: Float32Array, face: number[]) => { let t = 0; for (const i of face) for (let c = 0; c < 3; c++) t += (a[i * 3 + c] - b[i * 3 + c]) ** 2; return t; };
 const median = (xs: number[]) => { const s = [...xs].sort((a, b) => a - b); return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2; };
@@ -106,7 +118,10 @@ export function judgeAutoRig(rig: AutoRig, artist: Map<string, Float32Array>): A
     if (!a || !d) continue;
     const ref = norm2(a, face);
     if (ref < (0.01 * size) ** 2) continue; // the artist's target does not move the face (tongueOut)
-    targets.push({ name: t.name, transfer: Math.sqrt(diff2(d, a, face) / ref), naive: nv ? Math.sqrt(diff2(nv, a, face) / ref) : NaN });
+    targets.push({
+      name: t.name, transfer: Math.sqrt(diff2(d, a, face) / ref), naive: nv ? Math.sqrt(diff2(nv, a, face) / ref) : NaN,
+      transferScaled: scaledErr(d, a, face), naiveScaled: nv ? scaledErr(nv, a, face) : NaN,
+    });
   }
   // the registration's fit, measured afresh against the head's surface
   const reg = new Registration(rig.template.surface, { positions: head.positions, triangles: head.triangles }, { vertex: new Uint32Array(0), point: new Float32Array(0), weight: new Float32Array(0) });
@@ -179,6 +194,8 @@ export function judgeAutoRig(rig: AutoRig, artist: Map<string, Float32Array>): A
     targets,
     transferMedian: median(targets.map((t) => t.transfer)),
     naiveMedian: median(targets.map((t) => t.naive)),
+    transferScaledMedian: median(targets.map((t) => t.transferScaled)),
+    naiveScaledMedian: median(targets.map((t) => t.naiveScaled)),
     faceVertices: face.length,
     fitRmsFrac,
     blinkGapFrac, artistBlinkGapFrac, lidInsideEye,

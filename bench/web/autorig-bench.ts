@@ -105,6 +105,8 @@ export async function autoRigBench(bare: File, artist: File): Promise<AutoRigBen
       ['autorig.transfer_err_median', judge.transferMedian, `‖Δ_auto − Δ_artist‖/‖Δ_artist‖ over ${judge.faceVertices} face vertices, median of ${judge.targets.length} targets`],
       ['autorig.naive_err_median', judge.naiveMedian, 'the same for the naive baseline (nearest registered template vertex\'s delta), same rig'],
       ['autorig.transfer_vs_naive', judge.transferMedian / judge.naiveMedian, 'ratio (lower is better)'],
+      ['autorig.transfer_err_scaled_median', judge.transferScaledMedian, 'the transfer\'s error after each target\'s best uniform scale (what is left is shape, not amplitude)'],
+      ['autorig.naive_err_scaled_median', judge.naiveScaledMedian, 'the same for the naive baseline'],
       ['autorig.zero_err_median', 1, 'the do-nothing baseline (no motion: error 1 on every target)'],
       ['autorig.personalised_err_median', personalise.personalisedMedian, `the same after personalisation from ${personalise.examples} artist poses (weights ±0.1), median`],
       ['autorig.personalised_vs_transfer', personalise.personalisedMedian / personalise.transferMedian, 'ratio (lower is better)'],

@@ -107,12 +107,60 @@ fn transfer_scales_with_the_target() {
     let r = DMat3::IDENTITY;
     let target_rest: Vec<DVec3> = src.pos.iter().map(|&p| r * p * 2.0 + DVec3::new(1.0, 2.0, 3.0)).collect();
     let t = Transfer::new(&src, &target_rest).unwrap();
-    let d = t.shape(&src.pos, &delta, &hold).unwrap();
+    let d = t.shape(&src.pos, &delta, &hold, &[]).unwrap();
     let peak = delta.iter().map(|v| v.length()).fold(0.0, f64::max) * 2.0;
     let err = d.iter().zip(&delta).map(|(a, b)| (*a - r * *b * 2.0).length()).fold(0.0, f64::max);
     assert!(err < 0.02 * peak, "max error {err} vs peak {peak}");
     // held vertices stay
     assert!(d.iter().zip(&hold).filter(|(_, h)| **h).all(|(v, _)| v.length() < 1e-3 * peak));
+}
+
+/// Two lids: a flat grid (`n` columns, 4 rows each) above and below an opening of `gap`.
+fn lids(n: usize, gap: f64) -> TriMesh {
+    let mut pos = Vec::new();
+    for (y0, dir) in [(gap / 2.0, 1.0), (-gap / 2.0, -1.0)] {
+        for j in 0..4 {
+            for i in 0..n {
+                pos.push(DVec3::new(i as f64, y0 + dir * j as f64, 0.0));
+            }
+        }
+    }
+    let mut tri = Vec::new();
+    for band in 0..2 {
+        for j in 0..3 {
+            for i in 0..n - 1 {
+                let v = (band * 4 * n + j * n + i) as u32;
+                let n = n as u32;
+                tri.push([v, v + 1, v + n + 1]);
+                tri.push([v, v + n + 1, v + n]);
+            }
+        }
+    }
+    TriMesh { pos, tri }
+}
+
+#[test]
+fn transfer_keeps_the_contacts_of_the_source() {
+    // the source's upper margin comes down onto its lower margin; the target's opening is 2.5× wider
+    let n = 8;
+    let src = lids(n, 1.0);
+    let target = lids(n, 2.5);
+    let delta: Vec<DVec3> = (0..src.pos.len()).map(|i| {
+        let (band, row) = (i / (4 * n), (i / n) % 4);
+        if band == 0 { DVec3::new(0.0, -1.0 * (3 - row) as f64 / 3.0, 0.0) } else { DVec3::ZERO }
+    }).collect();
+    let hold: Vec<bool> = delta.iter().map(|d| d.length() < 1e-9).collect();
+    let t = Transfer::new(&src, &target.pos).unwrap();
+    let contacts = t.contacts(&src.pos, &delta);
+    assert_eq!(contacts.len(), n, "one contact per upper margin vertex");
+    let d = t.shape(&src.pos, &delta, &hold, &contacts).unwrap();
+    for i in 0..n {
+        let (up, low) = (target.pos[i] + d[i], target.pos[4 * n + i] + d[4 * n + i]);
+        assert!((up - low).length() < 0.02 * 2.5, "column {i}: gap {} of 2.5", (up - low).length());
+    }
+    // without the contacts the wider opening stays open (the gradients alone move it by about 1)
+    let free = t.shape(&src.pos, &delta, &hold, &[]).unwrap();
+    assert!((target.pos[0] + free[0] - target.pos[4 * n]).length() > 1.0);
 }
 
 #[test]

@@ -879,7 +879,8 @@ impl TransferCore {
         expect_len("template_shape", delta.len(), self.source.len() * 3)?;
         let d = dvecs(delta);
         let hold: Vec<bool> = d.iter().map(|v| v.length() < self.hold_below).collect();
-        let out = self.transfer.shape(&self.source, &d, &hold).map_err(|e| JsError::new(&e))?;
+        let contacts = self.transfer.contacts(&self.source, &d);
+        let out = self.transfer.shape(&self.source, &d, &hold, &contacts).map_err(|e| JsError::new(&e))?;
         Ok(flat(&out))
     }
     /// The head's displacement (x y z per head vertex) for a registered-template displacement;

@@ -2,7 +2,10 @@
 //! source triangle's deformation gradient S = [ẽ₁ ẽ₂ ñ] [e₁ e₂ n]⁻¹ (n scaled by 1/√|e₁×e₂|) is
 //! applied to the target triangle, and the target's vertices are the least-squares fit of those
 //! gradients, Σ_t area_t ‖∇_t(X) − S_t‖², a sparse Poisson system (∇_t the target's per-triangle
-//! gradient operator [x₁−x₀, x₂−x₀] E⁺). Vertices the source leaves in place are held in place.
+//! gradient operator [x₁−x₀, x₂−x₀] E⁺). Vertices the source leaves in place are held in place,
+//! and contacts the source makes are kept: two vertices apart at rest that the source shape brings
+//! together (closed lids, pressed lips) meet on the target too, at the same fraction of the way
+//! between them, however far apart they are on the target.
 //! Gradients are applied as they are, so the two meshes must face the same way (register first).
 
 use super::mesh::TriMesh;
@@ -75,9 +78,45 @@ impl Transfer {
         Ok(Transfer { tri: source.tri.clone(), src_inv, grad, target_rest: target_rest.to_vec(), poisson, mean_diag })
     }
 
+    /// The source's contacts in a shape and where they put each vertex on the target: for every
+    /// moved vertex a, the vertex b nearest it in the shape, if the shape brings them within 2% of
+    /// their rest distance (and that distance is more than 0.5% of the source's size); a and b then
+    /// meet at X_a + t (X_b − X_a) on the target, t the fraction of the way a moved towards b.
+    pub fn contacts(&self, source_rest: &[DVec3], source_delta: &[DVec3]) -> Vec<(usize, DVec3)> {
+        let n = source_rest.len().min(self.target_rest.len());
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for p in source_rest {
+            lo = lo.min(*p);
+            hi = hi.max(*p);
+        }
+        let min_rest = 0.005 * (hi - lo).length();
+        let moved: Vec<usize> = (0..n).filter(|&i| source_delta[i].length() > 0.1 * min_rest).collect();
+        let mut out = Vec::new();
+        for &a in &moved {
+            let pa = source_rest[a] + source_delta[a];
+            let mut best: Option<(usize, f64)> = None;
+            for b in 0..n {
+                let rest = (source_rest[b] - source_rest[a]).length();
+                if b == a || rest < min_rest {
+                    continue;
+                }
+                let d = (source_rest[b] + source_delta[b] - pa).length();
+                if d < 0.02 * rest && best.is_none_or(|(_, e)| d < e) {
+                    best = Some((b, d));
+                }
+            }
+            let Some((b, _)) = best else { continue };
+            let line = source_rest[b] - source_rest[a];
+            let t = (source_delta[a].dot(line) / line.length_squared()).clamp(0.0, 1.0);
+            let (xa, xb) = (self.target_rest[a], self.target_rest[b]);
+            out.push((a, xa + (xb - xa) * t - xa));
+        }
+        out
+    }
+
     /// The target's displacement for the source deformed to `source_rest + source_delta`.
-    /// Vertices with `hold[i]` keep their rest position.
-    pub fn shape(&self, source_rest: &[DVec3], source_delta: &[DVec3], hold: &[bool]) -> Result<Vec<DVec3>, String> {
+    /// Vertices with `hold[i]` keep their rest position; `fixed` vertices get the displacement given.
+    pub fn shape(&self, source_rest: &[DVec3], source_delta: &[DVec3], hold: &[bool], fixed: &[(usize, DVec3)]) -> Result<Vec<DVec3>, String> {
         let n = self.target_rest.len();
         let mut sys = self.poisson.clone();
         let mu = 1e4 * self.mean_diag.max(1e-12);
@@ -85,6 +124,14 @@ impl Transfer {
         for (i, &h) in hold.iter().enumerate().take(n) {
             if h {
                 sys.add(i, i, mu);
+                any = true;
+            }
+        }
+        let mut pinned = vec![None; n];
+        for &(i, d) in fixed {
+            if i < n && !hold[i] {
+                sys.add(i, i, mu);
+                pinned[i] = Some(d);
                 any = true;
             }
         }
@@ -108,6 +155,13 @@ impl Transfer {
                 rhs[i][0] += v.x;
                 rhs[i][1] += v.y;
                 rhs[i][2] += v.z;
+            }
+        }
+        for (i, p) in pinned.iter().enumerate() {
+            if let Some(d) = p {
+                rhs[i][0] += mu * d.x;
+                rhs[i][1] += mu * d.y;
+                rhs[i][2] += mu * d.z;
             }
         }
         let spd = factor(&sys)?;
