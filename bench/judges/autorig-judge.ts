@@ -71,6 +71,9 @@ export interface AutoRigJudge {
   lidInsideEye: number;
   /** Lip opening (upper to lower lip midline) at jawOpen = 1 over the artist's. */
   jawRatio: number;
+  /** Lip opening at jawOpen = 1 over the face's size: the template's own, and the artist's on the head. */
+  templateJawFrac: number;
+  artistJawFrac: number;
   /** Each corner's rise along the face's up axis at its smile (fraction of the face's size), and the artist's. */
   smileLift: number[];
   artistSmileLift: number[];
@@ -174,6 +177,12 @@ export function judgeAutoRig(rig: AutoRig, artist: Map<string, Float32Array>): A
   const vertexOf = (m: number) => nearestVertex(head, rig.registered, m * 3);
   const opening = (d: Float32Array | null) => at(head, d, vertexOf(LIPS[0])).distanceTo(at(head, d, vertexOf(LIPS[1])));
   const jawRatio = (opening(shapeOf(rig, 'jawOpen')) - opening(null)) / (opening(artist.get('jawOpen') ?? null) - opening(null));
+  // the template's own jaw opening, as a fraction of its size, beside the artist's (of the head's)
+  const tj = rig.template.shapes.find((x) => x.target === 'jawOpen' && x.knot === 1);
+  const tpos = rig.template.surface.positions;
+  const tOpen = (d: Float32Array | null) => Math.hypot(...[0, 1, 2].map((c) => tpos[LIPS[0] * 3 + c] + (d ? d[LIPS[0] * 3 + c] : 0) - tpos[LIPS[1] * 3 + c] - (d ? d[LIPS[1] * 3 + c] : 0)));
+  const templateJawFrac = tj ? (tOpen(tj.face) - tOpen(null)) / (size / rig.sim.s) : NaN;
+  const artistJawFrac = (opening(artist.get('jawOpen') ?? null) - opening(null)) / size;
   const lift = (d: Float32Array | null | undefined, v: number) => (d ? new THREE.Vector3(d[v * 3], d[v * 3 + 1], d[v * 3 + 2]).dot(up) / size : NaN);
   const corners = Object.entries(CORNERS).map(([name, m]) => ({ name, v: vertexOf(m) }));
   // the back of the head: behind the midpoint of the template's rearmost vertex and the head's (template frame, +z forward)
@@ -199,7 +208,7 @@ export function judgeAutoRig(rig: AutoRig, artist: Map<string, Float32Array>): A
     faceVertices: face.length,
     fitRmsFrac,
     blinkGapFrac, artistBlinkGapFrac, lidInsideEye,
-    jawRatio,
+    jawRatio, templateJawFrac, artistJawFrac,
     smileLift: corners.map((c) => lift(shapeOf(rig, c.name), c.v)),
     artistSmileLift: corners.map((c) => lift(artist.get(c.name), c.v)),
     backMoveFrac: backMove / size,

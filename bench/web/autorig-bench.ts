@@ -73,7 +73,8 @@ function denseCopy(head: HeadMesh, vertices: number): { scene: THREE.Object3D; h
 
 export interface AutoRigBench { lines: Line[]; judge: AutoRigJudge; personalise: PersonaliseJudge; rig: AutoRig }
 
-export async function autoRigBench(bare: File, artist: File): Promise<AutoRigBench> {
+/** `timing: false` skips the 10k-vertex timing runs (the e2e test judges quality only). */
+export async function autoRigBench(bare: File, artist: File, o: { timing?: boolean } = {}): Promise<AutoRigBench> {
   const detect = await detector();
   const loaded = await loadHeadFiles([bare]);
   const choice = headChoices(loaded.scene)[0];
@@ -85,11 +86,12 @@ export async function autoRigBench(bare: File, artist: File): Promise<AutoRigBen
   const landmarkErr = heldOutLandmarkError(rig, done.points);
   const personalise = judgePersonalise(rig, truth, judge);
   // timing on a 10k-vertex head: the same surface tessellated (the landmarks found on it again)
-  const dense = denseCopy(head, 10_000);
+  const dense = o.timing === false ? { scene: loaded.scene, head } : denseCopy(head, 10_000);
   const runs: Awaited<ReturnType<typeof rigFile>>[] = [];
-  for (let i = 0; i < 3; i++) runs.push(await rigFile(dense.scene, dense.head, detect, false));
+  for (let i = 0; i < (o.timing === false ? 0 : 3); i++) runs.push(await rigFile(dense.scene, dense.head, detect, false));
+  if (!runs.length) runs.push(done);
   runs.sort((a, b) => a.totalS - b.totalS);
-  const mid = runs[1];
+  const mid = runs[Math.floor(runs.length / 2)];
   const n = dense.head.positions.length / 3;
   return {
     rig, judge, personalise,
@@ -117,6 +119,8 @@ export async function autoRigBench(bare: File, artist: File): Promise<AutoRigBen
       ['autorig.artist_blink_gap_frac', judge.artistBlinkGapFrac, 'the same for the artist\'s targets'],
       ['autorig.lid_inside_eye', judge.lidInsideEye, 'head vertices a blink carries into an eyeball'],
       ['autorig.jaw_open_ratio', judge.jawRatio, 'lip opening (midlines) at jawOpen = 1 over the artist\'s'],
+      ['autorig.template_jaw_open_frac', judge.templateJawFrac, 'of the template\'s size (the built-in face\'s own lip opening at jawOpen = 1)'],
+      ['autorig.artist_jaw_open_frac', judge.artistJawFrac, 'of the head\'s size (the artist\'s lip opening at jawOpen = 1)'],
       ['autorig.smile_lift_frac', Math.min(...judge.smileLift), `of the face's size (corner rise at its smile, lower corner; artist ${Math.min(...judge.artistSmileLift).toFixed(4)})`],
       ['autorig.back_move_frac', judge.backMoveFrac, 'of the face\'s size (most any target moves a vertex of the back of the head)'],
     ],

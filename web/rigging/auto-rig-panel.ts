@@ -47,8 +47,9 @@ export class AutoRigPanel {
   private manual: number[] | null = null;
   private abort: AbortController | null = null;
   private drag = -1;
-  /** The last finished rig (for tests and benchmarks). */
+  /** The last finished rig and the file written for it (for tests and benchmarks). */
   last: AutoRig | null = null;
+  lastFile: Uint8Array | null = null;
 
   constructor(container: HTMLElement, private d: AutoRigDeps) {
     const pick = el('button', { id: 'autorig-pick', textContent: 'Choose head…' });
@@ -209,6 +210,7 @@ export class AutoRigPanel {
       const bytes = await riggedGlb(this.loaded.source, this.loaded.scene, riggedMeshes(rig), this.loaded.primitiveOf);
       const name = `${this.loaded.label.replace(/\.(glb|gltf|obj|ply)$/i, '')}-rigged.glb`;
       this.last = rig;
+      this.lastFile = bytes;
       await this.d.open(new File([bytes as BlobPart], name, { type: 'model/gltf-binary' }));
       this.say(`Rigged in ${((performance.now() - t0) / 1000).toFixed(1)} s: ${template.targets.length} targets. Fit ${(100 * rig.report.fitRms / rig.report.size).toFixed(2)}% of the face's size.`);
       this.hide();
