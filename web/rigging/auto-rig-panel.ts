@@ -113,8 +113,7 @@ export class AutoRigPanel {
       return;
     }
     if (!this.found) {
-      this.say(`No face was found on a render of "${c.name}" from any side (a stylised head the network does not see?). Click the points as asked on the render to place them by hand.`, 'error');
-      await this.startManual();
+      await this.startManual(`No face was found on a render of "${c.name}" from any side (a stylised head the network does not see?): place the points by hand.`);
       return;
     }
     await this.showRender();
@@ -124,7 +123,7 @@ export class AutoRigPanel {
   }
 
   /** The manual route: a plain front render, and the named points clicked one after another. */
-  private async startManual() {
+  private async startManual(why: string) {
     if (!this.head || !this.loaded) return;
     const inner = innerMeshes(this.loaded.scene, this.head);
     // render once more, accepting the first view, so there is something to click on
@@ -134,7 +133,7 @@ export class AutoRigPanel {
     this.found.pixels.fill(NaN);
     this.manual = [];
     await this.showRender();
-    this.say(`Click: ${MANUAL_POINTS[0][1]}.`);
+    this.say(`${why} Click: ${MANUAL_POINTS[0][1]}.`, 'error');
   }
 
   private async showRender() {

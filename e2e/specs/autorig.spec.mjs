@@ -1,0 +1,169 @@
+// Auto-rig as a user runs it: the Ready Player Me avatar with every target stripped goes through
+// *Auto-rig…* (pick the file, the landmarks found on a render, Go), comes back as a 52-target rig
+// the sliders drive, its eyes and teeth carried; its file and *Save rig* are validator-clean and
+// nothing leaves the origin. Cancel and a broken file leave the current rig as it was; a head the
+// network sees no face on gets the manual route. The quality against the artist's own targets is
+// judged in the bench page with the bench's judge (bench/judges/autorig-judge.ts).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import validator from 'gltf-validator';
+import { openStudio } from '../harness.mjs';
+import { bareHead, RPM } from '../../tests/support/bare-head.mjs';
+
+let s;
+before(async () => { s = await openStudio({ viewport: { width: 1280, height: 900 } }); });
+after(async () => { await s.close(); });
+
+const api = (fn, arg) => s.page.evaluate(fn, arg);
+const status = () => api(() => ({ text: document.getElementById('autorig-status').textContent, kind: document.getElementById('autorig-status').dataset.kind }));
+const rigLabel = () => api(() => window.blendface.rig()?.label);
+
+/** The rigged file the dialog wrote ('rigged') or *Save rig*'s bytes ('saved'), carried out as base64. */
+async function bytesOf(which) {
+  const b64 = await s.page.evaluate(async (w) => {
+    const bytes = w === 'rigged' ? window.blendface.autoRig.lastFile : await window.blendface.edit.bytes('glb');
+    const url = await new Promise((resolve) => { const r = new FileReader(); r.onload = () => resolve(r.result); r.readAsDataURL(new Blob([bytes])); });
+    return url.slice(url.indexOf(',') + 1);
+  }, which);
+  return Buffer.from(b64, 'base64');
+}
+
+async function validate(bytes, uri) {
+  const r = await validator.validateBytes(new Uint8Array(bytes), { uri, maxIssues: 20 });
+  return { errors: r.issues.numErrors, messages: r.issues.messages.filter((m) => m.severity === 0).map((m) => `${m.code} ${m.pointer}: ${m.message}`) };
+}
+
+/** A UV sphere as OBJ text: a head-sized ball with no face on it. */
+function ballObj(n = 24) {
+  const v = [], f = [];
+  for (let j = 0; j <= n; j++) for (let i = 0; i <= n; i++) {
+    const th = (Math.PI * j) / n, ph = (2 * Math.PI * i) / n;
+    v.push(`v ${(10 * Math.sin(th) * Math.cos(ph)).toFixed(4)} ${(12 * Math.cos(th)).toFixed(4)} ${(10 * Math.sin(th) * Math.sin(ph)).toFixed(4)}`);
+  }
+  for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) {
+    const a = j * (n + 1) + i + 1, b = a + n + 1;
+    f.push(`f ${a} ${b} ${a + 1}`, `f ${a + 1} ${b} ${b + 1}`);
+  }
+  return `${v.join('\n')}\n${f.join('\n')}\n`;
+}
+
+test('a broken head file is refused with a message and the current rig stays', async () => {
+  const before = await rigLabel();
+  await s.page.click('#auto-rig');
+  await s.page.setInputFiles('#autorig-file', { name: 'broken.glb', mimeType: 'model/gltf-binary', buffer: Buffer.from('glTF\u0002\u0000\u0000\u0000garbage that is no GLB at all') });
+  await s.page.waitForFunction(() => document.getElementById('autorig-status').dataset.kind === 'error');
+  const st = await status();
+  assert.match(st.text, /broken\.glb/);
+  assert.match(st.text, /Nothing else was changed/);
+  assert.equal(await api(() => document.getElementById('autorig-go').disabled), true);
+  assert.equal(await rigLabel(), before);
+});
+
+test('a head with no face on it gets the manual route: eight named points clicked on the render', async () => {
+  await s.page.setInputFiles('#autorig-file', { name: 'ball.obj', mimeType: 'text/plain', buffer: Buffer.from(ballObj()) });
+  await s.page.waitForFunction(() => /Click: /.test(document.getElementById('autorig-status').textContent), null, { timeout: 120_000 });
+  assert.match((await status()).text, /No face was found/);
+  assert.match((await status()).text, /right eye, outer corner/);
+  // eight clicks on the ball (the middle of the render), each asking for the next point
+  const box = await s.page.locator('#autorig-view').boundingBox();
+  const at = [[0.42, 0.42], [0.47, 0.42], [0.53, 0.42], [0.58, 0.42], [0.5, 0.5], [0.44, 0.58], [0.56, 0.58], [0.5, 0.66]];
+  for (const [i, [x, y]] of at.entries()) {
+    assert.equal(await api(() => document.getElementById('autorig-go').disabled), true, `Go is enabled before point ${i + 1}`);
+    await s.page.mouse.click(box.x + x * box.width, box.y + y * box.height);
+  }
+  assert.match((await status()).text, /All points placed/);
+  assert.equal(await api(() => document.getElementById('autorig-go').disabled), false);
+});
+
+test('the avatar stripped of its targets is auto-rigged through the dialog: 52 targets on its own meshes, eyes and teeth carried', async () => {
+  const before = await rigLabel();
+  await s.page.setInputFiles('#autorig-file', await bareHead());
+  await s.page.waitForFunction(() => !document.getElementById('autorig-go').disabled || document.getElementById('autorig-status').dataset.kind === 'error', null, { timeout: 120_000 });
+  const found = await status();
+  assert.notEqual(found.kind, 'error', found.text);
+  const on = Number(/(\d+) of 468 landmarks/.exec(found.text)?.[1]);
+  assert.ok(on >= 420, `only ${on} of 468 landmarks on the head`);
+  // Cancel straight after Go: nothing changes, Go is offered again
+  await api(() => { document.getElementById('autorig-go').click(); document.getElementById('autorig-cancel').click(); });
+  await s.page.waitForFunction(() => /Cancelled/.test(document.getElementById('autorig-status').textContent));
+  assert.equal(await rigLabel(), before);
+  assert.equal(await api(() => document.getElementById('autorig-go').disabled), false);
+  // Go, watching the progress bar move
+  const seen = api(() => new Promise((resolve) => {
+    const p = document.getElementById('autorig-progress'), values = new Set();
+    const tick = () => { if (!p.hidden) values.add(Math.round(p.value * 10)); if (window.blendface.rig()?.label === 'rpm-bare-rigged.glb') resolve([...values]); else requestAnimationFrame(tick); };
+    tick();
+  }));
+  await s.page.click('#autorig-go');
+  const progress = await seen;
+  assert.ok(progress.length >= 3, `the progress bar showed only ${progress}`);
+  await s.page.waitForFunction(() => document.querySelector('[data-target="jawOpen"] input'));
+  assert.equal(await api(() => document.getElementById('autorig').hidden), true);
+  const names = await api(() => window.blendface.names());
+  assert.equal(names.length, 52);
+  for (const n of ['jawOpen', 'eyeBlinkLeft', 'mouthSmileRight', 'tongueOut', 'cheekPuff']) assert.ok(names.includes(n), n);
+  // every target but tongueOut and the gaze (the eyes turn, not the skin) moves the head; the back of the head and the weights' bounds hold
+  const r = await api(() => {
+    const rig = window.blendface.autoRig.last;
+    const moves = Object.fromEntries(rig.template.shapes.filter((t) => t.knot === 1).map((t, _, all) => {
+      const d = rig.deltas[rig.template.shapes.indexOf(t)];
+      let m = 0;
+      for (let i = 0; i < d.length; i += 3) m = Math.max(m, Math.hypot(d[i], d[i + 1], d[i + 2]));
+      return [t.target, m / rig.report.size];
+    }));
+    const motion = (p, target) => {
+      const d = p.deltas[rig.template.shapes.findIndex((t) => t.target === target && t.knot === 1)];
+      let m = 0;
+      for (let i = 0; i < d.length; i += 3) m = Math.max(m, Math.hypot(d[i], d[i + 1], d[i + 2]));
+      return m / rig.report.size;
+    };
+    const teeth = rig.parts.filter((p) => /teeth/i.test(p.mesh.name)).map((p) => motion(p, 'jawOpen'));
+    const eyes = rig.parts.filter((p) => /eye/i.test(p.mesh.name)).map((p) => [motion(p, 'eyeLookUpLeft'), motion(p, 'eyeLookUpRight')]);
+    const b = window.blendface;
+    b.set('jawOpen', 2);
+    return { moves, teeth, eyes, jaw: b.weights().jawOpen, fit: rig.report.fitRms / rig.report.size };
+  });
+  for (const [n, m] of Object.entries(r.moves)) if (n !== 'tongueOut' && !n.startsWith('eyeLook')) assert.ok(m > 0.004, `${n} moves the head only ${m} of its size`);
+  assert.ok(r.teeth.length >= 1 && r.teeth.every((m) => m > 0.01), `the teeth do not follow jawOpen: ${r.teeth}`);
+  // each eye turns with its own eyeLookUp and not with the other's
+  assert.equal(r.eyes.length, 2);
+  assert.ok(r.eyes.every(([l, rr]) => Math.max(l, rr) > 0.002 && Math.min(l, rr) === 0), `the eyes' motion at eyeLookUpLeft/Right: ${JSON.stringify(r.eyes)}`);
+  assert.ok(r.eyes[0][0] > 0 !== r.eyes[1][0] > 0, 'eyeLookUpLeft turns exactly one eye');
+  assert.equal(r.jaw, 1, 'weights stay within their bounds');
+  assert.ok(r.fit < 0.005, `registration fit ${r.fit}`);
+  // the rigged file and Save rig are validator-clean and open as the same rig
+  const file = await bytesOf('rigged');
+  const v = await validate(file, 'rpm-bare-rigged.glb');
+  assert.equal(v.errors, 0, v.messages.join('\n'));
+  const saved = await bytesOf('saved');
+  const w = await validate(saved, 'saved.glb');
+  assert.equal(w.errors, 0, w.messages.join('\n'));
+  assert.deepEqual(s.offOrigin(), []);
+  assert.deepEqual(s.errors, []);
+});
+
+test('against the artist\'s own targets the transfer beats the naive copy and the do-nothing rig; lids close, the jaw opens, smiles rise, personalisation helps', async () => {
+  const page = await s.context.newPage();
+  try {
+    await page.goto(new URL('bench.html?suite=none', s.page.url()).href);
+    await page.waitForFunction(() => window.benchResults || window.benchError, null, { timeout: 120_000 });
+    const bare = readFileSync(await bareHead()).toString('base64'), artist = readFileSync(RPM).toString('base64');
+    const r = await page.evaluate(([b, a]) => window.runAutoRig(b, a, false), [bare, artist]);
+    const j = r.judge, p = r.personalise;
+    assert.ok(j.targets.length >= 50, `${j.targets.length} targets judged`);
+    // do nothing scores 1 on every target
+    assert.ok(j.transferMedian < 0.85, `transfer error median ${j.transferMedian}`);
+    assert.ok(j.transferMedian <= j.naiveMedian, `transfer ${j.transferMedian} vs naive ${j.naiveMedian}`);
+    assert.ok(j.blinkGapFrac <= 0.1, `lid gap at eyeBlink = 1: ${j.blinkGapFrac} of open`);
+    assert.equal(j.lidInsideEye, 0);
+    assert.ok(j.jawRatio > 0.35 && j.jawRatio < 1.6, `jaw opening ${j.jawRatio}× the artist's`);
+    assert.ok(j.smileLift.every((x) => x > 0.01), `smile lifts ${j.smileLift}`);
+    assert.ok(j.backMoveFrac < 1e-3, `the back of the head moves ${j.backMoveFrac} of the size`);
+    assert.ok(j.fitRmsFrac < 0.005, `fit ${j.fitRmsFrac}`);
+    assert.ok(p.personalisedMedian < 0.85 * p.transferMedian, `personalised ${p.personalisedMedian} vs transferred ${p.transferMedian}`);
+    assert.ok(p.heldOutPersonalised < p.heldOutTransfer, `held-out poses: personalised ${p.heldOutPersonalised} vs transferred ${p.heldOutTransfer}`);
+  } finally {
+    await page.close();
+  }
+});
