@@ -146,7 +146,8 @@ async function editFigures(ctx, _page, server) {
 async function autoRigFigures(_ctx, page) {
   const { bareHead, RPM } = await import('../tests/support/bare-head.mjs');
   const bare = readFileSync(await bareHead()).toString('base64'), artist = readFileSync(RPM).toString('base64');
-  const r = await page.evaluate(([b, a]) => window.runAutoRig(b, a), [bare, artist]);
+  const visemes = readFileSync(await bareHead(RPM, /^viseme_/)).toString('base64');
+  const r = await page.evaluate(([b, a, v]) => window.runAutoRig(b, a, true, v), [bare, artist, visemes]);
   for (const [id, v, unit] of r.lines) emit(id, v, unit);
   for (const t of r.personalise.targets) console.log(`  autorig target ${t.name.padEnd(20)} transfer ${t.transfer.toFixed(3)}  naive ${t.naive.toFixed(3)}  personalised ${t.personalised.toFixed(3)}`);
 }

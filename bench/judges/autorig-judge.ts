@@ -12,10 +12,10 @@
  * j.transferMedian, j.naiveMedian, j.blinkGapFrac;
  */
 import * as THREE from 'three';
-import { personaliseTargets, Registration } from '../../web/core';
+import { personaliseTargets, Registration, type PersonaliseOptions } from '../../web/core';
 import { alignTemplate, type AutoRig } from '../../web/rigging/auto-rig';
 import type { HeadMesh } from '../../web/rigging/head-mesh';
-import { headMesh } from '../../web/rigging/head-mesh';
+import { headMesh, sceneDeltas } from '../../web/rigging/head-mesh';
 import { seededRandom } from '../../tests/support/random.mjs';
 
 /** MediaPipe vertices of the lip midlines (outer: a closed mouth's inner lips may share vertices) and the mouth corners. */
@@ -30,21 +30,7 @@ export function artistDeltas(artistScene: THREE.Object3D, like: HeadMesh): Map<s
   meshes.sort((a, b) => names.indexOf(a.name) - names.indexOf(b.name));
   const head = headMesh(artistScene, meshes);
   if (head.positions.length !== like.positions.length) throw new Error(`the artist's head has ${head.positions.length / 3} vertices, the rig's ${like.positions.length / 3}`);
-  const out = new Map<string, Float32Array>();
-  const L = new THREE.Matrix3(), v = new THREE.Vector3();
-  for (const p of head.primitives) {
-    const dict = p.mesh.morphTargetDictionary ?? {}, attrs = p.mesh.geometry.morphAttributes.position ?? [];
-    for (const [name, i] of Object.entries(dict)) {
-      if (!out.has(name)) out.set(name, new Float32Array(head.positions.length));
-      const d = out.get(name)!, a = attrs[i];
-      for (let k = 0; k < p.count; k++) {
-        L.fromArray(head.toBind, (p.offset + k) * 9).invert();
-        v.fromBufferAttribute(a, k).applyMatrix3(L);
-        d.set([v.x, v.y, v.z], (p.offset + k) * 3);
-      }
-    }
-  }
-  return out;
+  return sceneDeltas(head);
 }
 
 export interface TargetScore {
@@ -261,7 +247,7 @@ export interface PersonaliseJudge {
  * weights (every judged target in two poses), given to Li et al.'s optimiser with the weights off
  * by up to ±`noise`; the transferred targets are the prior.
  */
-export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>, judged: AutoRigJudge, o: { examples?: number; noise?: number; seed?: number } = {}): PersonaliseJudge {
+export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>, judged: AutoRigJudge, o: { examples?: number; noise?: number; seed?: number; options?: PersonaliseOptions } = {}): PersonaliseJudge {
   const m = o.examples ?? 20, noise = o.noise ?? 0.1, rnd = seededRandom(o.seed ?? 19);
   const names = judged.targets.map((t) => t.name), k = names.length, len = rig.head.positions.length;
   const prior = names.map((nm) => shapeOf(rig, nm)!), truth = names.map((nm) => artist.get(nm)!);
@@ -274,7 +260,8 @@ export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>
   const examples = trueW.map(pose);
   const given = trueW.map((w) => w.map((x) => (x ? Math.min(1, Math.max(0, x + noise * (2 * rnd() - 1))) : 0)));
   const t0 = performance.now();
-  const mine = personaliseTargets(prior, examples, given);
+  // as the studio runs it for examples whose weights are given (personalise-rig.ts): one round
+  const mine = personaliseTargets(prior, examples, given, { rounds: 1, ...o.options });
   const ms = performance.now() - t0;
   const face: number[] = [];
   // the same face as the judge: vertices some artist target moves by 0.5% of the size

@@ -13,7 +13,8 @@ import { TessellateModifier } from 'three/examples/jsm/modifiers/TessellateModif
 import { mergeVertices } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
 import { loadGltfUrl } from '../../web/io/load-gltf';
 import { loadHeadFiles } from '../../web/io/load-head';
-import { headChoices, headMesh, innerMeshes, type HeadMesh } from '../../web/rigging/head-mesh';
+import { headChoices, headMesh, innerMeshes, sceneDeltas, type HeadMesh } from '../../web/rigging/head-mesh';
+import { personaliseRig } from '../../web/rigging/personalise-rig';
 import { findLandmarks } from '../../web/rigging/find-landmarks';
 import { autoRig, type AutoRig } from '../../web/rigging/auto-rig';
 import { applyShapes } from '../../web/rigging/apply-shapes';
@@ -22,6 +23,7 @@ import { artistDeltas, heldOutLandmarkError, judgeAutoRig, judgePersonalise, typ
 import { benchTracker } from './bench-tracker';
 import type { Line } from './timing';
 
+const median = (xs: number[]) => { const s = [...xs].sort((a, b) => a - b); return s.length ? (s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2) : NaN; };
 let template: Promise<Template> | null = null;
 const loadTemplate = () => (template ??= loadGltfUrl(`${import.meta.env.BASE_URL}generated/canonical-face.glb`).then(({ gltf }) => templateFrom(gltf.scene)));
 
@@ -71,10 +73,14 @@ function denseCopy(head: HeadMesh, vertices: number): { scene: THREE.Object3D; h
   return { scene, head: headMesh(scene, [mesh]) };
 }
 
-export interface AutoRigBench { lines: Line[]; judge: AutoRigJudge; personalise: PersonaliseJudge; rig: AutoRig }
+export interface AutoRigBench { lines: Line[]; judge: AutoRigJudge; personalise: PersonaliseJudge; rig: AutoRig; visemes?: { judge: AutoRigJudge; personalised: AutoRigJudge; shapes: number; used: string[]; usedTransfer: number; usedPersonalised: number } }
 
-/** `timing: false` skips the 10k-vertex timing runs (the e2e test judges quality only). */
-export async function autoRigBench(bare: File, artist: File, o: { timing?: boolean } = {}): Promise<AutoRigBench> {
+/**
+ * `timing: false` skips the 10k-vertex timing runs (the e2e test judges quality only); `visemes`,
+ * the avatar with only its viseme shapes left, is rigged and personalised from those as the
+ * dialog does (weights unknown) and judged the same way.
+ */
+export async function autoRigBench(bare: File, artist: File, o: { timing?: boolean; visemes?: File } = {}): Promise<AutoRigBench> {
   const detect = await detector();
   const loaded = await loadHeadFiles([bare]);
   const choice = headChoices(loaded.scene)[0];
@@ -85,6 +91,19 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
   const judge = judgeAutoRig(rig, truth);
   const landmarkErr = heldOutLandmarkError(rig, done.points);
   const personalise = judgePersonalise(rig, truth, judge);
+  const more = judgePersonalise(rig, truth, judge, { examples: 40 });
+  let visemes: AutoRigBench['visemes'];
+  if (o.visemes) {
+    const vl = await loadHeadFiles([o.visemes]);
+    const vh = headMesh(vl.scene, headChoices(vl.scene)[0].meshes);
+    const examples = [...sceneDeltas(vh)].map(([name, delta]) => ({ name, delta }));
+    const vr = (await rigFile(vl.scene, vh, detect, true)).rig;
+    const p = personaliseRig(vr, examples);
+    const used = new Set(p.weights.flatMap((w) => Object.entries(w).filter(([, x]) => x > 0.05).map(([n]) => n)));
+    const j0 = judgeAutoRig(vr, truth), j1 = judgeAutoRig({ ...vr, deltas: p.deltas }, truth);
+    const over = (j: AutoRigJudge) => median(j.targets.filter((t) => used.has(t.name)).map((t) => t.transfer));
+    visemes = { judge: j0, personalised: j1, shapes: examples.length, used: [...used], usedTransfer: over(j0), usedPersonalised: over(j1) };
+  }
   // timing on a 10k-vertex head: the same surface tessellated (the landmarks found on it again)
   const dense = o.timing === false ? { scene: loaded.scene, head } : denseCopy(head, 10_000);
   const runs: Awaited<ReturnType<typeof rigFile>>[] = [];
@@ -94,8 +113,16 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
   const mid = runs[Math.floor(runs.length / 2)];
   const n = dense.head.positions.length / 3;
   return {
-    rig, judge, personalise,
+    rig, judge, personalise, visemes,
     lines: [
+      ...(visemes ? [
+        ['autorig.viseme_transfer_err_median', visemes.judge.transferMedian, 'the transfer\'s error on the avatar that kept its 15 visemes (its own rig run)'] as Line,
+        ['autorig.viseme_personalised_err_median', visemes.personalised.transferMedian, `the same after personalising from its ${visemes.shapes} viseme shapes (weights unknown, found by the optimiser)`] as Line,
+        ['autorig.viseme_personalised_vs_transfer', visemes.personalised.transferMedian / visemes.judge.transferMedian, 'ratio (lower is better)'] as Line,
+        ['autorig.viseme_used_transfer_err_median', visemes.usedTransfer, `the transfer's error over the ${visemes.used.length} targets the visemes were found to use (weight > 0.05)`] as Line,
+        ['autorig.viseme_used_personalised_err_median', visemes.usedPersonalised, 'the same after personalising from the visemes'] as Line,
+        ['autorig.viseme_used_personalised_vs_transfer', visemes.usedPersonalised / visemes.usedTransfer, 'ratio (lower is better)'] as Line,
+      ] : []),
       ['autorig.total_s', mid.totalS, `s (the bare avatar head tessellated to ${n} vertices: landmarks on a render, registration, transfer of ${rig.template.shapes.length} shapes, written as morph targets; median of 3)`],
       ['autorig.nicp_s', mid.rig.timings.nicpMs / 1000, `s (non-rigid ICP of the 468-vertex template onto the ${n}-vertex head, in the worker; same run)`],
       ['autorig.transfer_s', mid.rig.timings.transferMs / 1000, `s (deformation transfer of ${rig.template.shapes.length} shapes and the binding onto the head; same run)`],
@@ -112,6 +139,7 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
       ['autorig.zero_err_median', 1, 'the do-nothing baseline (no motion: error 1 on every target)'],
       ['autorig.personalised_err_median', personalise.personalisedMedian, `the same after personalisation from ${personalise.examples} artist poses (weights ±0.1), median`],
       ['autorig.personalised_vs_transfer', personalise.personalisedMedian / personalise.transferMedian, 'ratio (lower is better)'],
+      ['autorig.personalised_vs_transfer_40', more.personalisedMedian / more.transferMedian, 'ratio with 40 artist poses instead of 20 (how the figure moves with the examples)'],
       ['autorig.heldout_pose_err_transfer', personalise.heldOutTransfer, '‖Bw − e‖/‖e‖ on 10 held-out artist poses, transferred targets'],
       ['autorig.heldout_pose_err_personalised', personalise.heldOutPersonalised, 'the same, personalised targets'],
       ['autorig.personalise_ms', personalise.ms, `ms (${personalise.examples} examples × ${personalise.targets.length} targets)`],

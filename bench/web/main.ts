@@ -189,11 +189,11 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   return clipWeights(frames, fit);
 };
 // the auto-rig on the avatar stripped of its targets, judged against the artist's (bytes passed in by the runner)
-(window as unknown as { runAutoRig: unknown }).runAutoRig = async (bare: string, artist: string, timing = true) => {
+(window as unknown as { runAutoRig: unknown }).runAutoRig = async (bare: string, artist: string, timing = true, visemes?: string) => {
   const { autoRigBench } = await import('./autorig-bench');
   const { base64ToBytes } = await import('../../web/io/base64');
   await initCore();
   const file = (b64: string, name: string) => new File([base64ToBytes(b64) as BlobPart], name, { type: 'model/gltf-binary' });
-  const r = await autoRigBench(file(bare, 'rpm-bare.glb'), file(artist, 'rpm.glb'), { timing });
-  return { lines: r.lines, judge: r.judge, personalise: r.personalise, report: r.rig.report, kept: r.rig.kept.reduce((a, b) => a + b, 0) };
+  const r = await autoRigBench(file(bare, 'rpm-bare.glb'), file(artist, 'rpm.glb'), { timing, visemes: visemes ? file(visemes, 'rpm-visemes.glb') : undefined });
+  return { lines: r.lines, judge: r.judge, personalise: r.personalise, visemes: r.visemes, report: r.rig.report, kept: r.rig.kept.reduce((a, b) => a + b, 0) };
 };

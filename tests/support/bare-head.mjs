@@ -10,27 +10,32 @@ import { DATA } from './fixtures.mjs';
 /** The shared avatar (never modified). */
 export const RPM = join(DATA, 'rigs/readyplayerme/rpm_avatar_arkit52_visemes.glb');
 
-let made = null;
+const made = new Map();
 
 /**
- * A copy of `file` (default the avatar) without morph targets, weights animations or target names.
+ * A copy of `file` (default the avatar) without morph targets, weights animations or target names;
+ * targets whose names match `keep` stay (e.g. /^viseme_/: a head with a few expressions of its own).
  *
  * @example
  * const path = await bareHead(); // …/rpm-bare.glb
+ * const withVisemes = await bareHead(RPM, /^viseme_/); // …/rpm-visemes.glb
  */
-export async function bareHead(file = RPM) {
-  if (made) return made;
+export async function bareHead(file = RPM, keep = null) {
+  const key = `${file}|${keep ?? ''}`;
+  if (made.has(key)) return made.get(key);
   const io = new NodeIO().registerExtensions(ALL_EXTENSIONS);
   const doc = await io.read(file);
   for (const mesh of doc.getRoot().listMeshes()) {
-    for (const prim of mesh.listPrimitives()) for (const t of prim.listTargets()) { prim.removeTarget(t); t.dispose(); }
-    mesh.setWeights([]);
-    const { targetNames, ...rest } = mesh.getExtras();
-    mesh.setExtras(rest);
+    const { targetNames = [], ...rest } = mesh.getExtras();
+    const kept = targetNames.map((n) => !!keep && keep.test(n));
+    for (const prim of mesh.listPrimitives()) prim.listTargets().forEach((t, i) => { if (!kept[i]) { prim.removeTarget(t); t.dispose(); } });
+    const names = targetNames.filter((_, i) => kept[i]);
+    mesh.setWeights(names.map(() => 0));
+    mesh.setExtras(names.length ? { ...rest, targetNames: names } : rest);
   }
   for (const a of doc.getRoot().listAnimations()) a.dispose();
-  const out = join(mkdtempSync(join(tmpdir(), 'blendface-bare-')), 'rpm-bare.glb');
+  const out = join(mkdtempSync(join(tmpdir(), 'blendface-bare-')), keep ? 'rpm-visemes.glb' : 'rpm-bare.glb');
   writeFileSync(out, await io.writeBinary(doc));
-  made = out;
+  made.set(key, out);
   return out;
 }

@@ -2,6 +2,7 @@
  * Puts an auto-rig's shapes on the file's own meshes as three.js morph targets (relative deltas in
  * each mesh's bind space, morph normals on the head, `morphTargetDictionary` by shape name with
  * in-betweens as `name@knot`), so the scene loads as an ordinary rig and *Save rig* writes them.
+ * The meshes' own targets under other names (a scan's expressions, visemes) are kept after them.
  *
  * @example
  * applyShapes(rig);                     // the transferred targets
@@ -13,16 +14,36 @@ import type { AutoRig } from './auto-rig';
 import { normalDelta, positionsOf, triangles } from '../edit/write-targets';
 import { vertexNormals } from '../rig/default-face/mesh-tools';
 
+/** The mesh's own morph targets as relative deltas by name (the file's, before the auto-rig wrote any). */
+function ownTargets(mesh: THREE.Mesh): Map<string, Float32Array> {
+  const out = new Map<string, Float32Array>(), g = mesh.geometry, base = g.attributes.position;
+  for (const [name, i] of Object.entries(mesh.morphTargetDictionary ?? {})) {
+    const a = g.morphAttributes.position?.[i];
+    if (!a) continue;
+    const d = new Float32Array(a.count * 3);
+    for (let k = 0; k < a.count; k++) for (let c = 0; c < 3; c++) d[k * 3 + c] = a.getComponent(k, c) - (g.morphTargetsRelative ? 0 : base.getComponent(k, c));
+    out.set(name, d);
+  }
+  return out;
+}
+
+/** The meshes' own shapes, read once before the first `applyShapes` replaces them. */
+const kept = new WeakMap<THREE.Mesh, Map<string, Float32Array>>();
+
+/** The new shapes, then the mesh's own ones under other names (kept as they were). */
 function setTargets(mesh: THREE.Mesh, names: string[], deltas: Float32Array[], withNormals: boolean) {
   const g = mesh.geometry;
-  g.morphAttributes.position = deltas.map((d, i) => { const a = new THREE.BufferAttribute(d, 3); a.name = names[i]; return a; });
+  if (!kept.has(mesh)) kept.set(mesh, ownTargets(mesh));
+  const own = [...kept.get(mesh)!].filter(([n]) => !names.includes(n));
+  const allNames = [...names, ...own.map(([n]) => n)], all = [...deltas, ...own.map(([, d]) => d)];
+  g.morphAttributes.position = all.map((d, i) => { const a = new THREE.BufferAttribute(d, 3); a.name = allNames[i]; return a; });
   if (withNormals) {
     const base = positionsOf(g), tris = triangles(g), n0 = vertexNormals(base, tris);
-    g.morphAttributes.normal = deltas.map((d, i) => { const a = new THREE.BufferAttribute(normalDelta(base, d, tris, n0), 3); a.name = names[i]; return a; });
+    g.morphAttributes.normal = all.map((d, i) => { const a = new THREE.BufferAttribute(normalDelta(base, d, tris, n0), 3); a.name = allNames[i]; return a; });
   } else delete g.morphAttributes.normal;
   g.morphTargetsRelative = true;
   mesh.updateMorphTargets();
-  mesh.morphTargetInfluences = new Array(names.length).fill(0);
+  mesh.morphTargetInfluences = new Array(allNames.length).fill(0);
 }
 
 /** Writes the shapes (default: the rig's transferred ones) onto the head and its eyes and teeth. */

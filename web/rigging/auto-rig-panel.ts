@@ -2,7 +2,8 @@
  * *Auto-rig…*: a dialog over the view that takes a head without targets to a rig. Pick a file
  * (GLB/glTF, OBJ, PLY) and the mesh that is the head; the landmarks are found on a render and
  * shown on it (drag any dot to move that landmark); press Go to register and transfer with a
- * progress bar and Cancel; the rigged file then opens as the studio's rig. When the network finds
+ * progress bar and Cancel; the rigged file then opens as the studio's rig. A head that has shapes
+ * of its own (expressions, visemes) personalises the transferred targets from them. When the network finds
  * no face on the render it says so, with the manual route: click the named points on the render.
  *
  * @example
@@ -11,7 +12,9 @@
  */
 import { el } from '../ui/el';
 import { loadHeadFiles, type LoadedHead } from '../io/load-head';
-import { headChoices, headMesh, innerMeshes, type HeadChoice, type HeadMesh } from './head-mesh';
+import { headChoices, headMesh, innerMeshes, sceneDeltas, type HeadChoice, type HeadMesh } from './head-mesh';
+import { personaliseRig, type Example } from './personalise-rig';
+import { ARKIT_NAMES } from '../rig/arkit';
 import { findLandmarks, type FoundLandmarks } from './find-landmarks';
 import { autoRig, type AutoRig } from './auto-rig';
 import { applyShapes, riggedMeshes } from './apply-shapes';
@@ -31,6 +34,8 @@ export const MANUAL_POINTS: [number, string][] = [
   [1, 'nose tip'], [61, 'right mouth corner'], [291, 'left mouth corner'], [152, 'chin'],
 ];
 
+const ARKIT = new Set<string>(ARKIT_NAMES);
+
 export class AutoRigPanel {
   readonly root = el('div', { className: 'autorig', id: 'autorig', hidden: true });
   private fileInput = el('input', { type: 'file', multiple: true, accept: '.glb,.gltf,.bin,.png,.jpg,.jpeg,.webp,.obj,.ply', hidden: true, id: 'autorig-file' });
@@ -39,6 +44,10 @@ export class AutoRigPanel {
   private canvas = el('canvas', { className: 'autorig-view', id: 'autorig-view', width: 384, height: 384 });
   private progress = el('progress', { id: 'autorig-progress', max: 1, value: 0, hidden: true });
   private go = el('button', { id: 'autorig-go', textContent: 'Go', disabled: true });
+  private personalise = el('input', { type: 'checkbox', id: 'autorig-personalise', checked: true });
+  private personaliseRow = el('label', { className: 'autorig-row autorig-muted', htmlFor: 'autorig-personalise', hidden: true });
+  /** The head's own shapes (scene space), read when the mesh is picked: the personalisation's examples. */
+  private examples: Example[] = [];
   private cancel = el('button', { id: 'autorig-cancel', textContent: 'Cancel' });
   private loaded: LoadedHead | null = null;
   private head: HeadMesh | null = null;
@@ -57,7 +66,7 @@ export class AutoRigPanel {
       el('h3', { textContent: 'Auto-rig a head' }),
       el('p', { className: 'autorig-muted', textContent: 'A head without targets (GLB, glTF, OBJ or PLY) gets the 52 ARKit targets.' }),
       el('div', { className: 'autorig-row' }, pick, this.fileInput, el('label', { htmlFor: 'autorig-mesh', textContent: 'Head mesh ' }), this.meshSel),
-      this.canvas, this.status, this.progress,
+      this.canvas, this.personaliseRow, this.status, this.progress,
       el('div', { className: 'autorig-row' }, this.go, this.cancel));
     container.append(this.root);
     pick.addEventListener('click', () => this.fileInput.click());
@@ -100,6 +109,11 @@ export class AutoRigPanel {
     const c = this.choices[i];
     if (!c || !this.loaded) return;
     this.head = headMesh(this.loaded.scene, c.meshes);
+    this.examples = [...sceneDeltas(this.head)].map(([name, delta]) => ({ name, delta }));
+    this.personaliseRow.replaceChildren(this.personalise, ` Personalise the targets from the head's own ${this.examples.length} shape${this.examples.length === 1 ? '' : 's'} (Li et al. 2010; they are kept too)`);
+    this.personaliseRow.hidden = !this.examples.length;
+    // shapes named like the targets say their weights; others (visemes, expressions) have theirs estimated, which measured no better than the transfer (docs/autorig.md)
+    this.personalise.checked = this.examples.some((e) => ARKIT.has(e.name));
     this.found = null;
     this.manual = null;
     this.go.disabled = true;
@@ -205,13 +219,18 @@ export class AutoRigPanel {
         signal: this.abort.signal,
         onProgress: (fr, what) => { this.progress.value = fr; this.say(`${what}… ${Math.round(fr * 100)}%`); },
       });
-      applyShapes(rig);
+      const examples = this.personalise.checked ? this.examples : [];
+      if (examples.length) {
+        this.say(`personalising the targets from ${examples.length} shapes…`);
+        rig.personalised = personaliseRig(rig, examples);
+      }
+      applyShapes(rig, rig.personalised?.deltas ?? rig.deltas);
       const bytes = await riggedGlb(this.loaded.source, this.loaded.scene, riggedMeshes(rig), this.loaded.primitiveOf);
       const name = `${this.loaded.label.replace(/\.(glb|gltf|obj|ply)$/i, '')}-rigged.glb`;
       this.last = rig;
       this.lastFile = bytes;
       await this.d.open(new File([bytes as BlobPart], name, { type: 'model/gltf-binary' }));
-      this.say(`Rigged in ${((performance.now() - t0) / 1000).toFixed(1)} s: ${template.targets.length} targets. Fit ${(100 * rig.report.fitRms / rig.report.size).toFixed(2)}% of the face's size.`);
+      this.say(`Rigged in ${((performance.now() - t0) / 1000).toFixed(1)} s: ${template.targets.length} targets${examples.length ? `, personalised from ${examples.length} shapes` : ''}. Fit ${(100 * rig.report.fitRms / rig.report.size).toFixed(2)}% of the face's size.`);
       this.hide();
       return rig;
     } catch (e) {

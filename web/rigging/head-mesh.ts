@@ -129,3 +129,34 @@ export function innerMeshes(root: THREE.Object3D, head: HeadMesh): { eyes: THREE
   });
   return out;
 }
+
+/**
+ * The head's own morph targets (the file's, as loaded) as scene-space displacements per head
+ * vertex, by name: a primitive without a target of that name contributes zeros.
+ *
+ * @example
+ * const shapes = sceneDeltas(head); shapes.get('viseme_aa');
+ */
+export function sceneDeltas(head: HeadMesh): Map<string, Float32Array> {
+  const out = new Map<string, Float32Array>();
+  const L = new THREE.Matrix3(), v = new THREE.Vector3();
+  for (const p of head.primitives) {
+    const dict = p.mesh.morphTargetDictionary ?? {}, attrs = p.mesh.geometry.morphAttributes.position ?? [];
+    const relative = p.mesh.geometry.morphTargetsRelative;
+    const base = p.mesh.geometry.attributes.position;
+    for (const [name, i] of Object.entries(dict)) {
+      const a = attrs[i];
+      if (!a) continue;
+      if (!out.has(name)) out.set(name, new Float32Array(head.positions.length));
+      const d = out.get(name)!;
+      for (let k = 0; k < p.count; k++) {
+        L.fromArray(head.toBind, (p.offset + k) * 9).invert();
+        v.fromBufferAttribute(a, k);
+        if (!relative) v.x -= base.getX(k), v.y -= base.getY(k), v.z -= base.getZ(k);
+        v.applyMatrix3(L);
+        d.set([v.x, v.y, v.z], (p.offset + k) * 3);
+      }
+    }
+  }
+  return out;
+}
