@@ -122,12 +122,12 @@ function runWorker(input: RigInput, o: AutoRigOptions): Promise<RigOutput> {
 }
 
 /** The rigid motion of the template part `part` in one shape (template frame), as a similarity. */
-function partMotion(template: Template, part: number, delta: Float32Array): SimilarityMap | null {
+function partMotion(template: Template, part: number, delta: Float32Array, positions = template.parts.positions): SimilarityMap | null {
   const idx: number[] = [];
   template.parts.part.forEach((p, i) => { if (p === part) idx.push(i); });
   if (!idx.some((i) => delta[i * 3] || delta[i * 3 + 1] || delta[i * 3 + 2])) return null;
   const a = new Float32Array(idx.length * 3), b = new Float32Array(idx.length * 3);
-  idx.forEach((v, k) => { for (let c = 0; c < 3; c++) { a[k * 3 + c] = template.parts.positions[v * 3 + c]; b[k * 3 + c] = a[k * 3 + c] + delta[v * 3 + c]; } });
+  idx.forEach((v, k) => { for (let c = 0; c < 3; c++) { a[k * 3 + c] = positions[v * 3 + c]; b[k * 3 + c] = a[k * 3 + c] + delta[v * 3 + c]; } });
   return similarityFit(a, b);
 }
 
@@ -136,6 +136,37 @@ function drawnVertices(m: THREE.Mesh): Float32Array {
   const p = m.geometry.attributes.position, out = new Float32Array(p.count * 3), v = new THREE.Vector3();
   for (let i = 0; i < p.count; i++) { m.getVertexPosition(i, v).applyMatrix4(m.matrixWorld); out.set([v.x, v.y, v.z], i * 3); }
   return out;
+}
+
+/**
+ * The template's inner parts carried along by the registration: each part vertex moves as its 6
+ * nearest skin vertices did (inverse-distance weights). Template frame.
+ */
+function carryParts(template: Template, registered: Float32Array, size: number): Float32Array {
+  const tp = template.surface.positions, pp = template.parts.positions, nSkin = tp.length / 3;
+  const out = new Float32Array(pp.length);
+  for (let v = 0; v < pp.length / 3; v++) {
+    const near: [number, number][] = [];
+    for (let i = 0; i < nSkin; i++) {
+      const d = (tp[i * 3] - pp[v * 3]) ** 2 + (tp[i * 3 + 1] - pp[v * 3 + 1]) ** 2 + (tp[i * 3 + 2] - pp[v * 3 + 2]) ** 2;
+      if (near.length < 6 || d < near[near.length - 1][1]) { near.push([i, d]); near.sort((a, b) => a[1] - b[1]); if (near.length > 6) near.pop(); }
+    }
+    let wsum = 0;
+    const acc = [0, 0, 0];
+    for (const [i, d] of near) { const w = 1 / (Math.sqrt(d) + 1e-3 * size); wsum += w; for (let c = 0; c < 3; c++) acc[c] += w * (registered[i * 3 + c] - tp[i * 3 + c]); }
+    for (let c = 0; c < 3; c++) out[v * 3 + c] = pp[v * 3 + c] + acc[c] / wsum;
+  }
+  return out;
+}
+
+/** A mesh's connected components (by its triangles), as a component id per vertex. */
+function components(g: THREE.BufferGeometry): Int32Array {
+  const n = g.attributes.position.count, parent = Int32Array.from({ length: n }, (_, i) => i);
+  const find = (x: number): number => { while (parent[x] !== x) x = parent[x] = parent[parent[x]]; return x; };
+  const idx = g.index?.array;
+  if (idx) for (let t = 0; t + 2 < idx.length; t += 3) { parent[find(idx[t])] = find(idx[t + 1]); parent[find(idx[t + 1])] = find(idx[t + 2]); }
+  else for (let t = 0; t + 2 < n; t += 3) { parent[find(t)] = find(t + 1); parent[find(t + 1)] = find(t + 2); }
+  return parent.map((_, i) => find(i));
 }
 
 export async function autoRig(template: Template, head: HeadMesh, inner: { eyes: THREE.Mesh[]; teeth: THREE.Mesh[]; tongue: THREE.Mesh[] }, points: Float32Array, o: AutoRigOptions = {}): Promise<AutoRig> {
@@ -157,6 +188,7 @@ export async function autoRig(template: Template, head: HeadMesh, inner: { eyes:
     far: (o.far ?? 0.09) * size,
     naive: o.naive,
   }, o);
+  const carried = carryParts(template, out.registered, size);
   const registered = new Float32Array(out.registered.length);
   for (let i = 0; i < registered.length; i += 3) registered.set(apply(sim, out.registered, i), i);
   const deltas = out.deltas.map((d) => rotateScale(sim, d));
@@ -164,7 +196,6 @@ export async function autoRig(template: Template, head: HeadMesh, inner: { eyes:
 
   // the file's own eyes and teeth, driven rigidly by the template's eye and jaw motion
   const parts: RigidPart[] = [];
-  const lipLine = (out.registered[13 * 3 + 1] + out.registered[14 * 3 + 1]) / 2;
   const eyeSpheres: { center: [number, number, number]; radius: number }[] = [];
   for (const eye of inner.eyes) {
     const v = drawnVertices(eye);
@@ -191,19 +222,41 @@ export async function autoRig(template: Template, head: HeadMesh, inner: { eyes:
       return d;
     }) });
   }
+  // teeth and tongue meshes: each connected piece follows the template part it lies nearest (upper
+  // teeth, lower teeth, tongue) rigidly, about that part's carried place; names saying upper,
+  // lower or tongue decide for the whole mesh
+  const mouthParts = [PART.UpperTeeth, PART.LowerTeeth, PART.Tongue] as number[];
+  const partOfPiece = (c: [number, number, number]) => {
+    let best = Infinity, at: number = PART.LowerTeeth;
+    template.parts.part.forEach((p, v) => {
+      if (!mouthParts.includes(p)) return;
+      const d = (carried[v * 3] - c[0]) ** 2 + (carried[v * 3 + 1] - c[1]) ** 2 + (carried[v * 3 + 2] - c[2]) ** 2;
+      if (d < best) { best = d; at = p; }
+    });
+    return at;
+  };
   for (const mesh of [...inner.teeth, ...inner.tongue]) {
-    const v = drawnVertices(mesh);
-    // a teeth mesh not named upper or lower is split at the line between the lips (template frame)
-    const lower = new Uint8Array(v.length / 3);
-    for (let i = 0; i < lower.length; i++) lower[i] = /upper/i.test(mesh.name) ? 0 : /lower|tongue/i.test(mesh.name) ? 1 : invert(sim, v, i * 3)[1] < lipLine ? 1 : 0;
+    const v = drawnVertices(mesh), n = v.length / 3;
+    const named = /upper/i.test(mesh.name) ? PART.UpperTeeth : /lower/i.test(mesh.name) ? PART.LowerTeeth : /tongue/i.test(mesh.name) ? PART.Tongue : -1;
+    const comp = components(mesh.geometry), partOf = new Int32Array(n);
+    const sums = new Map<number, [number, number, number, number]>();
+    for (let i = 0; i < n; i++) {
+      const q = invert(sim, v, i * 3), acc = sums.get(comp[i]) ?? [0, 0, 0, 0];
+      acc[0] += q[0]; acc[1] += q[1]; acc[2] += q[2]; acc[3]++;
+      sums.set(comp[i], acc);
+    }
+    const pieces = new Map([...sums].map(([k, a]) => [k, named >= 0 ? named : partOfPiece([a[0] / a[3], a[1] / a[3], a[2] / a[3]])]));
+    for (let i = 0; i < n; i++) partOf[i] = pieces.get(comp[i])!;
     parts.push({ mesh, deltas: template.shapes.map((s) => {
-      const m = partMotion(template, PART.LowerTeeth, s.parts);
       const d = new Float32Array(v.length);
-      if (!m) return d;
-      for (let i = 0; i < lower.length; i++) {
-        if (!lower[i]) continue;
-        const q = apply(sim, apply(m, invert(sim, v, i * 3)));
-        d[i * 3] = q[0] - v[i * 3]; d[i * 3 + 1] = q[1] - v[i * 3 + 1]; d[i * 3 + 2] = q[2] - v[i * 3 + 2];
+      for (const part of new Set(partOf)) {
+        const m = partMotion(template, part, s.parts, carried);
+        if (!m) continue;
+        for (let i = 0; i < n; i++) {
+          if (partOf[i] !== part) continue;
+          const q = apply(sim, apply(m, invert(sim, v, i * 3)));
+          d[i * 3] = q[0] - v[i * 3]; d[i * 3 + 1] = q[1] - v[i * 3 + 1]; d[i * 3 + 2] = q[2] - v[i * 3 + 2];
+        }
       }
       return d;
     }) });
