@@ -167,3 +167,31 @@ test('against the artist\'s own targets the transfer beats the naive copy and th
     await page.close();
   }
 });
+
+test('a head with shapes of its own keeps them, and can personalise its targets from them', async () => {
+  await s.page.click('#auto-rig');
+  await s.page.setInputFiles('#autorig-file', await bareHead(RPM, /^viseme_/));
+  await s.page.waitForFunction(() => !document.getElementById('autorig-go').disabled, null, { timeout: 120_000 });
+  const row = await api(() => ({ hidden: document.querySelector('label[for="autorig-personalise"]').hidden, text: document.querySelector('label[for="autorig-personalise"]').textContent, checked: document.getElementById('autorig-personalise').checked }));
+  assert.equal(row.hidden, false);
+  assert.match(row.text, /15 shapes/);
+  // visemes are not target names: their weights would be guessed, so it is offered, not on by default
+  assert.equal(row.checked, false);
+  await s.page.check('#autorig-personalise');
+  await s.page.click('#autorig-go');
+  await s.page.waitForFunction(() => window.blendface.rig()?.label === 'rpm-visemes-rigged.glb' && document.querySelector('[data-target="viseme_aa"] input'), null, { timeout: 120_000 });
+  const r = await api(() => {
+    const rig = window.blendface.autoRig.last, names = window.blendface.names();
+    const differs = rig.personalised.deltas.some((d, k) => d.some((v, i) => Math.abs(v - rig.deltas[k][i]) > 1e-4 * rig.report.size));
+    return { names, differs, weights: Object.fromEntries(rig.personalised.weights.map((w, i) => [rig.personalised.examples[i], Object.keys(w).length])), status: document.getElementById('autorig-status').textContent };
+  });
+  assert.equal(r.names.filter((n) => n.startsWith('viseme_')).length, 15, 'the file\'s visemes are kept');
+  assert.equal(r.names.length, 52 + 15);
+  assert.ok(r.differs, 'personalisation changed the targets');
+  // viseme_sil is the rest face (no weights); every other viseme is explained by some targets
+  assert.equal(r.weights.viseme_sil, 0);
+  assert.ok(Object.entries(r.weights).every(([n, k]) => n === 'viseme_sil' || k >= 1), `targets explaining each viseme: ${JSON.stringify(r.weights)}`);
+  const saved = await bytesOf('saved');
+  const v = await validate(saved, 'saved.glb');
+  assert.equal(v.errors, 0, v.messages.join('\n'));
+});

@@ -23,7 +23,7 @@ export interface Example {
 
 export interface PersonaliseRigOptions extends PersonaliseOptions {}
 
-export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): { deltas: Float32Array[]; weights: Record<string, number>[] } {
+export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): { deltas: Float32Array[]; examples: string[]; weights: Record<string, number>[] } {
   const shapes = rig.template.shapes;
   const main = rig.template.targets.map((t) => shapes.findIndex((s) => s.target === t.name && s.knot === 1));
   const names = rig.template.targets.map((t) => t.name);
@@ -45,5 +45,5 @@ export function personaliseRig(rig: AutoRig, examples: Example[], o: Personalise
     for (let i = 0; i < d.length; i++) out[i] = d[i] + s.knot * (mine[t][i] - prior[t][i]);
     return out;
   });
-  return { deltas, weights: given.map((w) => Object.fromEntries(names.map((n, i) => [n, w[i]]).filter(([, x]) => (x as number) > 0))) };
+  return { deltas, examples: examples.map((e) => e.name), weights: given.map((w) => Object.fromEntries(names.map((n, i) => [n, w[i]]).filter(([, x]) => (x as number) > 0))) };
 }
