@@ -119,13 +119,21 @@ test('the avatar stripped of its targets is auto-rigged through the dialog: 52 t
       return m / rig.report.size;
     };
     const teeth = rig.parts.filter((p) => /teeth/i.test(p.mesh.name)).map((p) => motion(p, 'jawOpen'));
+    // the upper teeth stay when the jaw opens, the lower ones go with it: the share of teeth vertices that move
+    const teethMoving = rig.parts.filter((p) => /teeth/i.test(p.mesh.name)).map((p) => {
+      const d = p.deltas[rig.template.shapes.findIndex((t) => t.target === 'jawOpen' && t.knot === 1)];
+      let k = 0;
+      for (let i = 0; i < d.length; i += 3) if (Math.hypot(d[i], d[i + 1], d[i + 2]) > 1e-3 * rig.report.size) k++;
+      return k / (d.length / 3);
+    });
     const eyes = rig.parts.filter((p) => /eye/i.test(p.mesh.name)).map((p) => [motion(p, 'eyeLookUpLeft'), motion(p, 'eyeLookUpRight')]);
     const b = window.blendface;
     b.set('jawOpen', 2);
-    return { moves, teeth, eyes, jaw: b.weights().jawOpen, fit: rig.report.fitRms / rig.report.size };
+    return { moves, teeth, teethMoving, eyes, jaw: b.weights().jawOpen, fit: rig.report.fitRms / rig.report.size };
   });
   for (const [n, m] of Object.entries(r.moves)) if (n !== 'tongueOut' && !n.startsWith('eyeLook')) assert.ok(m > 0.004, `${n} moves the head only ${m} of its size`);
   assert.ok(r.teeth.length >= 1 && r.teeth.every((m) => m > 0.01), `the teeth do not follow jawOpen: ${r.teeth}`);
+  assert.ok(r.teethMoving.every((f) => f > 0.2 && f < 0.8), `share of teeth vertices moving with jawOpen: ${r.teethMoving}`);
   // each eye turns with its own eyeLookUp and not with the other's
   assert.equal(r.eyes.length, 2);
   assert.ok(r.eyes.every(([l, rr]) => Math.max(l, rr) > 0.002 && Math.min(l, rr) === 0), `the eyes' motion at eyeLookUpLeft/Right: ${JSON.stringify(r.eyes)}`);

@@ -222,30 +222,34 @@ export async function autoRig(template: Template, head: HeadMesh, inner: { eyes:
       return d;
     }) });
   }
-  // teeth and tongue meshes: each connected piece follows the template part it lies nearest (upper
-  // teeth, lower teeth, tongue) rigidly, about that part's carried place; names saying upper,
-  // lower or tongue decide for the whole mesh
-  const mouthParts = [PART.UpperTeeth, PART.LowerTeeth, PART.Tongue] as number[];
-  const partOfPiece = (c: [number, number, number]) => {
+  // teeth meshes: each connected piece follows rigidly the template's upper or lower teeth, whichever
+  // it lies nearer, about that part's carried place (a tongue inside a teeth mesh goes with the
+  // jaw); a tongue mesh follows the template's tongue; names saying upper or lower decide for the
+  // whole mesh
+  const mouthParts = [PART.UpperTeeth, PART.LowerTeeth] as number[];
+  // (by the mean distance of the piece's vertices to each part: an arch's centroid lies in the tongue)
+  const partVerts = mouthParts.map((p) => { const v: number[] = []; template.parts.part.forEach((q, i) => { if (q === p) v.push(i); }); return v; });
+  const partOfPiece = (pts: number[][]) => {
     let best = Infinity, at: number = PART.LowerTeeth;
-    template.parts.part.forEach((p, v) => {
-      if (!mouthParts.includes(p)) return;
-      const d = (carried[v * 3] - c[0]) ** 2 + (carried[v * 3 + 1] - c[1]) ** 2 + (carried[v * 3 + 2] - c[2]) ** 2;
-      if (d < best) { best = d; at = p; }
+    partVerts.forEach((vs, k) => {
+      if (!vs.length) return;
+      let sum = 0;
+      for (const c of pts) {
+        let m = Infinity;
+        for (const v of vs) m = Math.min(m, (carried[v * 3] - c[0]) ** 2 + (carried[v * 3 + 1] - c[1]) ** 2 + (carried[v * 3 + 2] - c[2]) ** 2);
+        sum += Math.sqrt(m);
+      }
+      if (sum / pts.length < best) { best = sum / pts.length; at = mouthParts[k]; }
     });
     return at;
   };
   for (const mesh of [...inner.teeth, ...inner.tongue]) {
     const v = drawnVertices(mesh), n = v.length / 3;
-    const named = /upper/i.test(mesh.name) ? PART.UpperTeeth : /lower/i.test(mesh.name) ? PART.LowerTeeth : /tongue/i.test(mesh.name) ? PART.Tongue : -1;
+    const named = inner.tongue.includes(mesh) ? PART.Tongue : /upper/i.test(mesh.name) ? PART.UpperTeeth : /lower/i.test(mesh.name) ? PART.LowerTeeth : -1;
     const comp = components(mesh.geometry), partOf = new Int32Array(n);
-    const sums = new Map<number, [number, number, number, number]>();
-    for (let i = 0; i < n; i++) {
-      const q = invert(sim, v, i * 3), acc = sums.get(comp[i]) ?? [0, 0, 0, 0];
-      acc[0] += q[0]; acc[1] += q[1]; acc[2] += q[2]; acc[3]++;
-      sums.set(comp[i], acc);
-    }
-    const pieces = new Map([...sums].map(([k, a]) => [k, named >= 0 ? named : partOfPiece([a[0] / a[3], a[1] / a[3], a[2] / a[3]])]));
+    const pts = new Map<number, number[][]>();
+    for (let i = 0; i < n; i++) (pts.get(comp[i]) ?? pts.set(comp[i], []).get(comp[i])!).push(invert(sim, v, i * 3));
+    const pieces = new Map([...pts].map(([k, p]) => [k, named >= 0 ? named : partOfPiece(p)]));
     for (let i = 0; i < n; i++) partOf[i] = pieces.get(comp[i])!;
     parts.push({ mesh, deltas: template.shapes.map((s) => {
       const d = new Float32Array(v.length);
