@@ -203,3 +203,27 @@ test('a head with shapes of its own keeps them, and can personalise its targets 
   const v = await validate(saved, 'saved.glb');
   assert.equal(v.errors, 0, v.messages.join('\n'));
 });
+
+test('a head that is Z-up and in centimetres is found and rigged the same way', async () => {
+  await s.page.click('#auto-rig');
+  await s.page.setInputFiles('#autorig-file', await bareHead(RPM, null, { zUp: true, scale: 100 }));
+  await s.page.waitForFunction(() => !document.getElementById('autorig-go').disabled || document.getElementById('autorig-status').dataset.kind === 'error', null, { timeout: 120_000 });
+  const found = await status();
+  assert.notEqual(found.kind, 'error', found.text);
+  assert.ok(Number(/(\d+) of 468 landmarks/.exec(found.text)?.[1]) >= 420, found.text);
+  await s.page.click('#autorig-go');
+  await s.page.waitForFunction(() => window.blendface.rig()?.label === 'rpm-turned-rigged.glb' && document.querySelector('[data-target="jawOpen"] input'), null, { timeout: 120_000 });
+  const r = await api(() => {
+    const rig = window.blendface.autoRig.last;
+    const k = rig.template.shapes.findIndex((t) => t.target === 'jawOpen' && t.knot === 1), d = rig.deltas[k];
+    // the chin goes down the file's up axis (+Z here) and not sideways
+    let down = 0, most = 0;
+    for (let i = 0; i < d.length; i += 3) { const m = Math.hypot(d[i], d[i + 1], d[i + 2]); if (m > most) { most = m; down = -d[i + 2] / m; } }
+    return { size: rig.report.size, fit: rig.report.fitRms / rig.report.size, jaw: most / rig.report.size, down };
+  });
+  // the avatar's face is about 0.25 m across; here in centimetres
+  assert.ok(r.size > 15 && r.size < 40, `face size ${r.size}`);
+  assert.ok(r.fit < 0.005, `fit ${r.fit}`);
+  assert.ok(r.jaw > 0.05, `jawOpen moves the chin ${r.jaw} of the size`);
+  assert.ok(r.down > 0.5, `the chin's motion points ${r.down} down the file's up axis`);
+});

@@ -19,9 +19,13 @@ const made = new Map();
  * @example
  * const path = await bareHead(); // …/rpm-bare.glb
  * const withVisemes = await bareHead(RPM, /^viseme_/); // …/rpm-visemes.glb
+ * const zUpCm = await bareHead(RPM, null, { zUp: true, scale: 100 }); // Z up, in centimetres
+ *
+ * `pose.zUp` turns the whole scene so +Z is up (as Blender and many scans have it), `pose.scale`
+ * scales it, both on a new root node.
  */
-export async function bareHead(file = RPM, keep = null) {
-  const key = `${file}|${keep ?? ''}`;
+export async function bareHead(file = RPM, keep = null, pose = {}) {
+  const key = `${file}|${keep ?? ''}|${JSON.stringify(pose)}`;
   if (made.has(key)) return made.get(key);
   const io = new NodeIO().registerExtensions(ALL_EXTENSIONS);
   const doc = await io.read(file);
@@ -34,7 +38,17 @@ export async function bareHead(file = RPM, keep = null) {
     mesh.setExtras(names.length ? { ...rest, targetNames: names } : rest);
   }
   for (const a of doc.getRoot().listAnimations()) a.dispose();
-  const out = join(mkdtempSync(join(tmpdir(), 'blendface-bare-')), keep ? 'rpm-visemes.glb' : 'rpm-bare.glb');
+  if (pose.zUp || pose.scale) {
+    const root = doc.createNode('turned');
+    if (pose.zUp) root.setRotation([Math.SQRT1_2, 0, 0, Math.SQRT1_2]); // +90° about X: +Y becomes +Z
+    if (pose.scale) root.setScale([pose.scale, pose.scale, pose.scale]);
+    for (const scene of doc.getRoot().listScenes()) {
+      for (const child of scene.listChildren()) { scene.removeChild(child); root.addChild(child); }
+      scene.addChild(root);
+    }
+  }
+  const name = keep ? 'rpm-visemes' : pose.zUp || pose.scale ? 'rpm-turned' : 'rpm-bare';
+  const out = join(mkdtempSync(join(tmpdir(), 'blendface-bare-')), `${name}.glb`);
   writeFileSync(out, await io.writeBinary(doc));
   made.set(key, out);
   return out;
