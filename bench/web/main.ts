@@ -5,7 +5,7 @@ import { solveBench } from './solve-bench';
 import { exportBench } from './export-bench';
 import { editBench } from './edit-bench';
 import { median, type Line } from './timing';
-import { bytesToBase64 } from '../../web/io/base64';
+import { base64ToBytes, bytesToBase64 } from '../../web/io/base64';
 
 /**
  * Closed-loop seeds held out: no learning (bench/web/learn/, which uses seeds 1–4 on other
@@ -191,7 +191,6 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
 // the auto-rig on the avatar stripped of its targets, judged against the artist's (bytes passed in by the runner)
 (window as unknown as { runAutoRig: unknown }).runAutoRig = async (bare: string, artist: string, timing = true, visemes?: string) => {
   const { autoRigBench } = await import('./autorig-bench');
-  const { base64ToBytes } = await import('../../web/io/base64');
   await initCore();
   const file = (b64: string, name: string) => new File([base64ToBytes(b64) as BlobPart], name, { type: 'model/gltf-binary' });
   const r = await autoRigBench(file(bare, 'rpm-bare.glb'), file(artist, 'rpm.glb'), { timing, visemes: visemes ? file(visemes, 'rpm-visemes.glb') : undefined });
