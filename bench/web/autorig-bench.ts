@@ -76,11 +76,12 @@ function denseCopy(head: HeadMesh, vertices: number): { scene: THREE.Object3D; h
 export interface AutoRigBench { lines: Line[]; judge: AutoRigJudge; personalise: PersonaliseJudge; rig: AutoRig; visemes?: { judge: AutoRigJudge; personalised: AutoRigJudge; shapes: number; used: string[]; usedTransfer: number; usedPersonalised: number } }
 
 /**
- * `timing: false` skips the 10k-vertex timing runs (the e2e test judges quality only); `visemes`,
+ * `timing: false` skips the 10k-vertex timing runs (the e2e test judges quality only; `vertices`
+ * sets their size); `visemes`,
  * the avatar with only its viseme shapes left, is rigged and personalised from those as the
  * dialog does (weights unknown) and judged the same way.
  */
-export async function autoRigBench(bare: File, artist: File, o: { timing?: boolean; visemes?: File } = {}): Promise<AutoRigBench> {
+export async function autoRigBench(bare: File, artist: File, o: { timing?: boolean; visemes?: File; vertices?: number } = {}): Promise<AutoRigBench> {
   const detect = await detector();
   const loaded = await loadHeadFiles([bare]);
   const choice = headChoices(loaded.scene)[0];
@@ -105,7 +106,7 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
     visemes = { judge: j0, personalised: j1, shapes: examples.length, used: [...used], usedTransfer: over(j0), usedPersonalised: over(j1) };
   }
   // timing on a 10k-vertex head: the same surface tessellated (the landmarks found on it again)
-  const dense = o.timing === false ? { scene: loaded.scene, head } : denseCopy(head, 10_000);
+  const dense = o.timing === false ? { scene: loaded.scene, head } : denseCopy(head, o.vertices ?? 10_000);
   const runs: Awaited<ReturnType<typeof rigFile>>[] = [];
   for (let i = 0; i < (o.timing === false ? 0 : 3); i++) runs.push(await rigFile(dense.scene, dense.head, detect, false));
   if (!runs.length) runs.push(done);
