@@ -1,6 +1,7 @@
 // Shared Playwright setup for the specs: Debian's Chromium, headless, one persistent context per
 // spec file, a log of every request so specs can assert nothing leaves our origin.
 import { chromium } from 'playwright-core';
+import validator from 'gltf-validator';
 import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -8,6 +9,16 @@ import { join } from 'node:path';
 export { ROOT, DATA } from '../tests/support/fixtures.mjs';
 export { correlation } from '../tests/support/stats.mjs';
 export const URL_ = process.env.BLENDFACE_URL ?? 'http://127.0.0.1:5173/';
+
+/**
+ * The Khronos glTF-Validator on a GLB or .gltf (bytes or JSON text): error and warning counts and
+ * the errors' and warnings' messages.
+ */
+export async function validateGltf(data, uri) {
+  const bytes = typeof data === 'string' ? new TextEncoder().encode(data) : new Uint8Array(data);
+  const r = await validator.validateBytes(bytes, { uri, maxIssues: 20 });
+  return { errors: r.issues.numErrors, warnings: r.issues.numWarnings, messages: r.issues.messages.filter((m) => m.severity <= 1).map((m) => `${m.code} ${m.pointer}: ${m.message}`) };
+}
 
 export async function openStudio({ args = [], viewport = { width: 1280, height: 800 }, query = '', page: which = 'studio' } = {}) {
   const context = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'blendface-e2e-')), {

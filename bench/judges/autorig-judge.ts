@@ -13,10 +13,11 @@
  */
 import * as THREE from 'three';
 import { personaliseTargets, Registration, type PersonaliseOptions } from '../../web/core';
-import { alignTemplate, type AutoRig } from '../../web/rigging/auto-rig';
+import { registrationInput, toTemplateFrame, type AutoRig } from '../../web/rigging/auto-rig';
 import type { HeadMesh } from '../../web/rigging/head-mesh';
 import { headMesh, sceneDeltas } from '../../web/rigging/head-mesh';
 import { seededRandom } from '../../tests/support/random.mjs';
+import { median } from '../../tests/support/stats.mjs';
 
 /** MediaPipe vertices of the lip midlines (outer: a closed mouth's inner lips may share vertices) and the mouth corners. */
 const LIPS = [0, 17] as const;
@@ -48,6 +49,8 @@ export interface AutoRigJudge {
   naiveScaledMedian: number;
   /** Face vertices (those some artist target moves by 0.5% of the face's size). */
   faceVertices: number;
+  /** Those vertices (head vertex indices): the personalisation is scored on the same. */
+  face: number[];
   /** RMS distance of the registered template to the head, fraction of the face's size (recomputed, not the solver's figure). */
   fitRmsFrac: number;
   /** Lid gap at eyeBlink = 1 over the open gap (worse eye), and the artist's. */
@@ -75,7 +78,6 @@ const scaledErr = (a: Float32Array, b: Float32Array, face: number[]) => {
 };
 const norm2 = (d: Float32Array, face: number[]) => { let t = 0; for (const i of face) t += d[i * 3] ** 2 + d[i * 3 + 1] ** 2 + d[i * 3 + 2] ** 2; return t; };
 const diff2 = (a: Float32Array, b: Float32Array, face: number[]) => { let t = 0; for (const i of face) for (let c = 0; c < 3; c++) t += (a[i * 3 + c] - b[i * 3 + c]) ** 2; return t; };
-const median = (xs: number[]) => { const s = [...xs].sort((a, b) => a - b); return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2; };
 
 /** The head vertex nearest a scene-space point. */
 function nearestVertex(head: HeadMesh, p: ArrayLike<number>, o = 0): number {
@@ -172,11 +174,8 @@ export function judgeAutoRig(rig: AutoRig, artist: Map<string, Float32Array>): A
   const lift = (d: Float32Array | null | undefined, v: number) => (d ? new THREE.Vector3(d[v * 3], d[v * 3 + 1], d[v * 3 + 2]).dot(up) / size : NaN);
   const corners = Object.entries(CORNERS).map(([name, m]) => ({ name, v: vertexOf(m) }));
   // the back of the head: behind the midpoint of the template's rearmost vertex and the head's (template frame, +z forward)
-  const tp = rig.template.surface.positions, s = rig.sim;
-  const depth = (i: number) => {
-    const x = head.positions[i * 3] - s.t[0], y = head.positions[i * 3 + 1] - s.t[1], z = head.positions[i * 3 + 2] - s.t[2];
-    return (s.r[2] * x + s.r[5] * y + s.r[8] * z) / s.s;
-  };
+  const tp = rig.template.surface.positions;
+  const depth = (i: number) => toTemplateFrame(rig.sim, head.positions, i * 3)[2];
   let tBack = Infinity, hBack = Infinity;
   for (let i = 2; i < tp.length; i += 3) tBack = Math.min(tBack, tp[i]);
   for (let i = 0; i < n; i++) hBack = Math.min(hBack, depth(i));
@@ -191,7 +190,7 @@ export function judgeAutoRig(rig: AutoRig, artist: Map<string, Float32Array>): A
     naiveMedian: median(targets.map((t) => t.naive)),
     transferScaledMedian: median(targets.map((t) => t.transferScaled)),
     naiveScaledMedian: median(targets.map((t) => t.naiveScaled)),
-    faceVertices: face.length,
+    faceVertices: face.length, face,
     fitRmsFrac,
     blinkGapFrac, artistBlinkGapFrac, lidInsideEye,
     jawRatio, templateJawFrac, artistJawFrac,
@@ -207,24 +206,17 @@ export function judgeAutoRig(rig: AutoRig, artist: Map<string, Float32Array>): A
  * put them (RMS, fraction of the face's size).
  */
 export function heldOutLandmarkError(rig: AutoRig, points: Float32Array): number {
-  const { sim, kept } = alignTemplate(rig.template, points);
-  const inv = (p: ArrayLike<number>, o: number) => {
-    const r = sim.r, x = p[o] - sim.t[0], y = p[o + 1] - sim.t[1], z = p[o + 2] - sim.t[2], k = 1 / sim.s;
-    return [k * (r[0] * x + r[3] * y + r[6] * z), k * (r[1] * x + r[4] * y + r[7] * z), k * (r[2] * x + r[5] * y + r[8] * z)];
-  };
-  const headT = new Float32Array(rig.head.positions.length);
-  for (let i = 0; i < headT.length; i += 3) headT.set(inv(rig.head.positions, i), i);
-  const use: number[] = [], held: number[] = [];
+  // every fifth landmark the alignment keeps (they are offered in order) is left out of the registration
   let c = 0;
-  kept.forEach((k, i) => { if (k) (c++ % 5 === 2 ? held : use).push(i); });
-  const reg = new Registration(rig.template.surface, { positions: headT, triangles: rig.head.triangles }, {
-    vertex: Uint32Array.from(use), point: Float32Array.from(use.flatMap((i) => inv(points, i * 3))), weight: new Float32Array(use.length).fill(1),
-  });
+  const { sim, kept, head, landmarks } = registrationInput(rig.template, rig.head, points, () => c++ % 5 !== 2);
+  const used = new Set(landmarks.vertex), held: number[] = [];
+  kept.forEach((k, i) => { if (k && !used.has(i)) held.push(i); });
+  const reg = new Registration(rig.template.surface, head, landmarks);
   try {
     while (!reg.done) reg.step();
     const x = reg.positions();
     let t = 0;
-    for (const i of held) { const p = inv(points, i * 3); t += (x[i * 3] - p[0]) ** 2 + (x[i * 3 + 1] - p[1]) ** 2 + (x[i * 3 + 2] - p[2]) ** 2; }
+    for (const i of held) { const p = toTemplateFrame(sim, points, i * 3); t += (x[i * 3] - p[0]) ** 2 + (x[i * 3 + 1] - p[1]) ** 2 + (x[i * 3 + 2] - p[2]) ** 2; }
     const templateSize = rig.report.size / sim.s;
     return Math.sqrt(t / held.length) / templateSize;
   } finally { reg.free(); }
@@ -263,9 +255,7 @@ export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>
   // as the studio runs it for examples whose weights are given (personalise-rig.ts): one round
   const mine = personaliseTargets(prior, examples, given, { rounds: 1, ...o.options });
   const ms = performance.now() - t0;
-  const face: number[] = [];
-  // the same face as the judge: vertices some artist target moves by 0.5% of the size
-  for (let i = 0; i < len / 3; i++) if (truth.some((d) => Math.hypot(d[i * 3], d[i * 3 + 1], d[i * 3 + 2]) > 0.005 * rig.report.size)) face.push(i);
+  const face = judged.face;
   const targets = judged.targets.map((t, j) => ({ ...t, personalised: Math.sqrt(diff2(mine[j], truth[j], face) / norm2(truth[j], face)) }));
   // held-out poses: three to five targets each at other weights
   let eT = 0, eP = 0, ref = 0;

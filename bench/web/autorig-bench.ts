@@ -21,9 +21,8 @@ import { applyShapes } from '../../web/rigging/apply-shapes';
 import { templateFrom, type Template } from '../../web/rigging/template';
 import { artistDeltas, heldOutLandmarkError, judgeAutoRig, judgePersonalise, type AutoRigJudge, type PersonaliseJudge } from '../judges/autorig-judge';
 import { benchTracker } from './bench-tracker';
-import type { Line } from './timing';
+import { median, type Line } from './timing';
 
-const median = (xs: number[]) => { const s = [...xs].sort((a, b) => a - b); return s.length ? (s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2) : NaN; };
 let template: Promise<Template> | null = null;
 const loadTemplate = () => (template ??= loadGltfUrl(`${import.meta.env.BASE_URL}generated/canonical-face.glb`).then(({ gltf }) => templateFrom(gltf.scene)));
 

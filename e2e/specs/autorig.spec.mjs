@@ -7,8 +7,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import validator from 'gltf-validator';
-import { openStudio } from '../harness.mjs';
+import { openStudio, validateGltf } from '../harness.mjs';
 import { bareHead, RPM } from '../../tests/support/bare-head.mjs';
 
 let s;
@@ -29,10 +28,6 @@ async function bytesOf(which) {
   return Buffer.from(b64, 'base64');
 }
 
-async function validate(bytes, uri) {
-  const r = await validator.validateBytes(new Uint8Array(bytes), { uri, maxIssues: 20 });
-  return { errors: r.issues.numErrors, messages: r.issues.messages.filter((m) => m.severity === 0).map((m) => `${m.code} ${m.pointer}: ${m.message}`) };
-}
 
 /** A UV sphere as OBJ text: a head-sized ball with no face on it. */
 function ballObj(n = 24) {
@@ -142,10 +137,10 @@ test('the avatar stripped of its targets is auto-rigged through the dialog: 52 t
   assert.ok(r.fit < 0.005, `registration fit ${r.fit}`);
   // the rigged file and Save rig are validator-clean and open as the same rig
   const file = await bytesOf('rigged');
-  const v = await validate(file, 'rpm-bare-rigged.glb');
+  const v = await validateGltf(file, 'rpm-bare-rigged.glb');
   assert.equal(v.errors, 0, v.messages.join('\n'));
   const saved = await bytesOf('saved');
-  const w = await validate(saved, 'saved.glb');
+  const w = await validateGltf(saved, 'saved.glb');
   assert.equal(w.errors, 0, w.messages.join('\n'));
   assert.deepEqual(s.offOrigin(), []);
   assert.deepEqual(s.errors, []);
@@ -200,7 +195,7 @@ test('a head with shapes of its own keeps them, and can personalise its targets 
   assert.equal(r.weights.viseme_sil, 0);
   assert.ok(Object.entries(r.weights).every(([n, k]) => n === 'viseme_sil' || k >= 1), `targets explaining each viseme: ${JSON.stringify(r.weights)}`);
   const saved = await bytesOf('saved');
-  const v = await validate(saved, 'saved.glb');
+  const v = await validateGltf(saved, 'saved.glb');
   assert.equal(v.errors, 0, v.messages.join('\n'));
 });
 

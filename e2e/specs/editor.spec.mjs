@@ -6,8 +6,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
-import validator from 'gltf-validator';
-import { openStudio, DATA, ROOT } from '../harness.mjs';
+import { openStudio, DATA, ROOT, validateGltf } from '../harness.mjs';
 
 const MOUTH_CORNER_LEFT = 291; // subject's left (viewer's right)
 const CHEEK_LEFT = 425;
@@ -28,11 +27,6 @@ async function openEditor() {
 const select = (...n) => s.page.selectOption('#edit-list', n);
 const setWeights = (w) => api((w) => { const b = window.blendface; b.setAll(b.names().map((n) => w[n] ?? 0)); }, w);
 
-async function validate(data, uri) {
-  const bytes = typeof data === 'string' ? new TextEncoder().encode(data) : new Uint8Array(data);
-  const r = await validator.validateBytes(bytes, { uri, maxIssues: 20 });
-  return { errors: r.issues.numErrors, warnings: r.issues.numWarnings, messages: r.issues.messages.filter((m) => m.severity <= 1).map((m) => `${m.code} ${m.pointer}: ${m.message}`) };
-}
 
 /** A mouse stroke from a vertex's screen position, `steps` moves to (dx, dy) pixels away. */
 async function stroke(vertex, dx, dy, steps = 10) {
@@ -262,11 +256,11 @@ test('Save rig on the edited built-in face: validator-clean GLB and .gltf, and t
   const before = await api(() => window.blendface.evaluated());
   const [d] = await Promise.all([s.page.waitForEvent('download'), s.page.click('#save-glb')]);
   const bytes = readFileSync(await d.path());
-  const v = await validate(bytes, 'edited.glb');
+  const v = await validateGltf(bytes, 'edited.glb');
   assert.equal(v.errors, 0, v.messages.join('\n'));
   assert.equal(v.warnings, 0, v.messages.join('\n'));
   const gltf = await api(() => window.blendface.edit.save('gltf'));
-  const vg = await validate(gltf, 'edited.gltf');
+  const vg = await validateGltf(gltf, 'edited.gltf');
   assert.equal(vg.errors + vg.warnings, 0, vg.messages.join('\n'));
   assert.equal(await api(() => document.title.startsWith('●')), false, 'saved: nothing unsaved');
   await s.page.setInputFiles('#rig-file', { name: 'edited.glb', mimeType: 'model/gltf-binary', buffer: bytes });
@@ -332,11 +326,11 @@ test('the Ready Player Me avatar: a grab stroke on the head, then Save rig is va
   for (let i = 0; i < after.length / 3; i++) if (moved(after, before, i) > 0) n++;
   assert.ok(n > 0, 'the stroke moved vertices of the avatar');
   const bytes = await api(async () => Array.from(await window.blendface.edit.save('glb')));
-  const val = await validate(Uint8Array.from(bytes), 'avatar-edited.glb');
+  const val = await validateGltf(Uint8Array.from(bytes), 'avatar-edited.glb');
   assert.equal(val.errors, 0, val.messages.join('\n'));
   // the avatar's own file has 11 warnings (no tangents for a normal-mapped material, skinned meshes
   // under a parent node); the saved file keeps the file's structure and adds none
-  const own = await validate(readFileSync(RPM), 'avatar.glb');
+  const own = await validateGltf(readFileSync(RPM), 'avatar.glb');
   assert.equal(val.warnings, own.warnings, val.messages.join('\n'));
   assert.deepEqual(new Set(val.messages.map((m) => m.split(' ')[0])), new Set(own.messages.map((m) => m.split(' ')[0])));
   const json = JSON.parse(new TextDecoder().decode(Uint8Array.from(bytes).subarray(20, 20 + new DataView(Uint8Array.from(bytes).buffer).getUint32(12, true))));
@@ -432,7 +426,7 @@ for (const sample of readdirSync(KHRONOS).sort()) {
     await setWeights(Object.fromEntries(n.map((x, i) => [x, 0.2 + 0.1 * (i % 5)])));
     const before = await api(() => window.blendface.evaluated());
     const bytes = await api(async () => Array.from(await window.blendface.edit.save('glb')));
-    const val = await validate(Uint8Array.from(bytes), `${sample}.glb`);
+    const val = await validateGltf(Uint8Array.from(bytes), `${sample}.glb`);
     assert.equal(val.errors, 0, val.messages.join('\n'));
     assert.equal(val.warnings, 0, val.messages.join('\n'));
     await s.page.setInputFiles('#rig-file', { name: `${sample}-edited.glb`, mimeType: 'model/gltf-binary', buffer: Buffer.from(bytes) });

@@ -5,8 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import validator from 'gltf-validator';
-import { openStudio, DATA } from '../harness.mjs';
+import { openStudio, DATA, validateGltf } from '../harness.mjs';
 
 let s;
 before(async () => { s = await openStudio(); });
@@ -16,11 +15,6 @@ const api = (fn, arg) => s.page.evaluate(fn, arg);
 const takes = () => api(() => window.blendface.takes());
 const MOCAP = join(DATA, 'mocap');
 
-async function validate(data, uri) {
-  const bytes = typeof data === 'string' ? new TextEncoder().encode(data) : new Uint8Array(data);
-  const r = await validator.validateBytes(bytes, { uri, maxIssues: 20 });
-  return { errors: r.issues.numErrors, warnings: r.issues.numWarnings, messages: r.issues.messages.filter((m) => m.severity <= 1).map((m) => `${m.code} ${m.pointer}: ${m.message}`) };
-}
 
 async function download(selector) {
   const [d] = await Promise.all([s.page.waitForEvent('download'), s.page.click(selector)]);
@@ -102,7 +96,7 @@ test('CSV export writes the Live Link Face format', async () => {
 test('GLB export (LINEAR) is validator-clean and three.js reproduces the recorded weights', async () => {
   const { name, bytes } = await download('#export-glb');
   assert.match(name, /\.glb$/);
-  const v = await validate(bytes, name);
+  const v = await validateGltf(bytes, name);
   assert.deepEqual([v.errors, v.warnings], [0, 0], v.messages.join('\n'));
   const id = await api(() => window.blendface.selectedTake());
   const r = await api(([b, id]) => window.blendface.reimportCheck(b, id), [Array.from(bytes), id]);
@@ -125,12 +119,12 @@ test('Reduce keys, edit keys on the timeline, export CUBICSPLINE GLB and .gltf: 
   assert.equal((await takes()).find((t) => t.id === id).keys, keys);
   await s.page.selectOption('#interpolation', 'CUBICSPLINE');
   const glb = await download('#export-glb');
-  assert.deepEqual(await validate(glb.bytes, glb.name).then((v) => [v.errors, v.warnings]), [0, 0]);
+  assert.deepEqual(await validateGltf(glb.bytes, glb.name).then((v) => [v.errors, v.warnings]), [0, 0]);
   const cubic = await api(([b, id]) => window.blendface.reimportCheck(b, id), [Array.from(glb.bytes), id]);
   assert.ok(cubic.worst <= 0.02, JSON.stringify(cubic));
   const gltf = await download('#export-gltf');
   assert.match(gltf.name, /\.gltf$/);
-  assert.deepEqual(await validate(gltf.bytes.toString('utf8'), gltf.name).then((v) => [v.errors, v.warnings]), [0, 0]);
+  assert.deepEqual(await validateGltf(gltf.bytes.toString('utf8'), gltf.name).then((v) => [v.errors, v.warnings]), [0, 0]);
   await s.page.selectOption('#interpolation', 'LINEAR');
 });
 
@@ -146,7 +140,7 @@ test('a take exports onto a loaded character rig by its own names, keeping its a
   await s.page.locator('#canvas').click({ position: { x: 5, y: 5 } });
   await s.page.keyboard.press('r');
   const { name, bytes } = await download('#export-glb');
-  const v = await validate(bytes, name);
+  const v = await validateGltf(bytes, name);
   assert.deepEqual([v.errors, v.warnings], [0, 0], v.messages.join('\n'));
   const id = await api(() => window.blendface.selectedTake());
   const r = await api(([b, id]) => window.blendface.reimportCheck(b, id), [Array.from(bytes), id]);

@@ -84,15 +84,15 @@ export function fitCrossMap(sources: ArrayLike<number>[], weights: ArrayLike<num
     // Eq 4.5's minimiser for every weight at once: (PᵀP + λI) W = Pᵀ Y; the hat matrix H = P (PᵀP + λI)⁻¹ Pᵀ
     const PtP = new Float64Array(n * n);
     for (let a = 0; a < n; a++) for (let b = 0; b < n; b++) { let t = 0; for (let r = 0; r < n; r++) t += P[r * n + a] * P[r * n + b]; PtP[a * n + b] = t; }
+    // [W | M] = (PᵀP + λI)⁻¹ [PᵀY | Pᵀ]: the weights and, for the hat matrix, (PᵀP + λI)⁻¹ Pᵀ
+    const rhs = new Float64Array(n * (j + n));
+    for (let a = 0; a < n; a++) {
+      for (let c = 0; c < j; c++) { let t = 0; for (let r = 0; r < n; r++) t += P[r * n + a] * Y[r * j + c]; rhs[a * (j + n) + c] = t; }
+      for (let c = 0; c < n; c++) rhs[a * (j + n) + j + c] = P[c * n + a];
+    }
     for (const lambda of lambdas) {
-      const A = PtP.slice();
+      const A = PtP.slice(), B = rhs.slice();
       for (let a = 0; a < n; a++) A[a * n + a] += lambda;
-      // [W | M] = (PᵀP + λI)⁻¹ [PᵀY | Pᵀ]: the weights and, for the hat matrix, (PᵀP + λI)⁻¹ Pᵀ
-      const B = new Float64Array(n * (j + n));
-      for (let a = 0; a < n; a++) {
-        for (let c = 0; c < j; c++) { let t = 0; for (let r = 0; r < n; r++) t += P[r * n + a] * Y[r * j + c]; B[a * (j + n) + c] = t; }
-        for (let c = 0; c < n; c++) B[a * (j + n) + j + c] = P[c * n + a];
-      }
       if (!solveDense(A, B, n, j + n)) continue;
       // leave-one-out residuals of a linear smoother: (y − ŷ) / (1 − H_ii)
       let err = 0;

@@ -9,32 +9,15 @@
  * applyShapes(rig, personalised);       // or other head displacements, one per template shape
  */
 import * as THREE from 'three';
-import { bindDeltas, headMesh, type HeadMesh } from './head-mesh';
+import { bindDeltas, headMesh, ownTargets, type HeadMesh } from './head-mesh';
 import type { AutoRig } from './auto-rig';
 import { normalDelta, positionsOf, triangles } from '../edit/write-targets';
 import { vertexNormals } from '../rig/default-face/mesh-tools';
 
-/** The mesh's own morph targets as relative deltas by name (the file's, before the auto-rig wrote any). */
-function ownTargets(mesh: THREE.Mesh): Map<string, Float32Array> {
-  const out = new Map<string, Float32Array>(), g = mesh.geometry, base = g.attributes.position;
-  for (const [name, i] of Object.entries(mesh.morphTargetDictionary ?? {})) {
-    const a = g.morphAttributes.position?.[i];
-    if (!a) continue;
-    const d = new Float32Array(a.count * 3);
-    for (let k = 0; k < a.count; k++) for (let c = 0; c < 3; c++) d[k * 3 + c] = a.getComponent(k, c) - (g.morphTargetsRelative ? 0 : base.getComponent(k, c));
-    out.set(name, d);
-  }
-  return out;
-}
-
-/** The meshes' own shapes, read once before the first `applyShapes` replaces them. */
-const kept = new WeakMap<THREE.Mesh, Map<string, Float32Array>>();
-
 /** The new shapes, then the mesh's own ones under other names (kept as they were). */
 function setTargets(mesh: THREE.Mesh, names: string[], deltas: Float32Array[], withNormals: boolean) {
   const g = mesh.geometry;
-  if (!kept.has(mesh)) kept.set(mesh, ownTargets(mesh));
-  const own = [...kept.get(mesh)!].filter(([n]) => !names.includes(n));
+  const own = [...ownTargets(mesh)].filter(([n]) => !names.includes(n));
   const allNames = [...names, ...own.map(([n]) => n)], all = [...deltas, ...own.map(([, d]) => d)];
   g.morphAttributes.position = all.map((d, i) => { const a = new THREE.BufferAttribute(d, 3); a.name = allNames[i]; return a; });
   if (withNormals) {

@@ -14,7 +14,7 @@ import { el } from '../ui/el';
 import { loadHeadFiles, type LoadedHead } from '../io/load-head';
 import { headChoices, headMesh, innerMeshes, sceneDeltas, type HeadChoice, type HeadMesh } from './head-mesh';
 import { personaliseRig, type Example } from './personalise-rig';
-import { ARKIT_NAMES } from '../rig/arkit';
+import { matchArkitName } from '../rig/arkit';
 import { findLandmarks, type FoundLandmarks } from './find-landmarks';
 import { autoRig, type AutoRig } from './auto-rig';
 import { applyShapes, riggedMeshes } from './apply-shapes';
@@ -33,8 +33,6 @@ export const MANUAL_POINTS: [number, string][] = [
   [33, 'right eye, outer corner'], [133, 'right eye, inner corner'], [362, 'left eye, inner corner'], [263, 'left eye, outer corner'],
   [1, 'nose tip'], [61, 'right mouth corner'], [291, 'left mouth corner'], [152, 'chin'],
 ];
-
-const ARKIT = new Set<string>(ARKIT_NAMES);
 
 export class AutoRigPanel {
   readonly root = el('div', { className: 'autorig', id: 'autorig', hidden: true });
@@ -113,7 +111,7 @@ export class AutoRigPanel {
     this.personaliseRow.replaceChildren(this.personalise, ` Personalise the targets from the head's own ${this.examples.length} shape${this.examples.length === 1 ? '' : 's'} (Li et al. 2010; they are kept too)`);
     this.personaliseRow.hidden = !this.examples.length;
     // shapes named like the targets say their weights; others (visemes, expressions) have theirs estimated, which measured no better than the transfer (docs/autorig.md)
-    this.personalise.checked = this.examples.some((e) => ARKIT.has(e.name));
+    this.personalise.checked = this.examples.some((e) => matchArkitName(e.name) === e.name);
     this.found = null;
     this.manual = null;
     this.go.disabled = true;

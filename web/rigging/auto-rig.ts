@@ -12,7 +12,7 @@
  * applyShapes(rig);   // morph targets on the file's meshes
  */
 import * as THREE from 'three';
-import { similarityFit, type SimilarityMap } from '../core';
+import { similarityFit, type SimilarityMap, type Surface, type SurfaceLandmarks } from '../core';
 import type { HeadMesh } from './head-mesh';
 import { PART, type Template } from './template';
 import type { RigInput, RigOutput } from './register-transfer';
@@ -58,7 +58,8 @@ const apply = (m: SimilarityMap, p: ArrayLike<number>, o = 0): [number, number, 
   const r = m.r, x = p[o], y = p[o + 1], z = p[o + 2];
   return [m.s * (r[0] * x + r[1] * y + r[2] * z) + m.t[0], m.s * (r[3] * x + r[4] * y + r[5] * z) + m.t[1], m.s * (r[6] * x + r[7] * y + r[8] * z) + m.t[2]];
 };
-const invert = (m: SimilarityMap, p: ArrayLike<number>, o = 0): [number, number, number] => {
+/** A scene-space point (at offset `o`) in the template's frame: the inverse of `sim`. */
+export const toTemplateFrame = (m: SimilarityMap, p: ArrayLike<number>, o = 0): [number, number, number] => {
   const r = m.r, x = p[o] - m.t[0], y = p[o + 1] - m.t[1], z = p[o + 2] - m.t[2], k = 1 / m.s;
   return [k * (r[0] * x + r[3] * y + r[6] * z), k * (r[1] * x + r[4] * y + r[7] * z), k * (r[2] * x + r[5] * y + r[8] * z)];
 };
@@ -139,13 +140,15 @@ function drawnVertices(m: THREE.Mesh): Float32Array {
 }
 
 /**
- * The template's inner parts carried along by the registration: each part vertex moves as its 6
- * nearest skin vertices did (inverse-distance weights). Template frame.
+ * The template's inner parts `which` carried along by the registration: each of their vertices
+ * moves as its 6 nearest skin vertices did (inverse-distance weights); the other parts' vertices
+ * stay where the template has them. Template frame.
  */
-function carryParts(template: Template, registered: Float32Array, size: number): Float32Array {
+function carryParts(template: Template, registered: Float32Array, size: number, which: number[]): Float32Array {
   const tp = template.surface.positions, pp = template.parts.positions, nSkin = tp.length / 3;
-  const out = new Float32Array(pp.length);
+  const out = pp.slice();
   for (let v = 0; v < pp.length / 3; v++) {
+    if (!which.includes(template.parts.part[v])) continue;
     const near: [number, number][] = [];
     for (let i = 0; i < nSkin; i++) {
       const d = (tp[i * 3] - pp[v * 3]) ** 2 + (tp[i * 3 + 1] - pp[v * 3 + 1]) ** 2 + (tp[i * 3 + 2] - pp[v * 3 + 2]) ** 2;
@@ -169,26 +172,36 @@ function components(g: THREE.BufferGeometry): Int32Array {
   return parent.map((_, i) => find(i));
 }
 
-export async function autoRig(template: Template, head: HeadMesh, inner: { eyes: THREE.Mesh[]; teeth: THREE.Mesh[]; tongue: THREE.Mesh[] }, points: Float32Array, o: AutoRigOptions = {}): Promise<AutoRig> {
+/**
+ * The registration's input in the template's frame: the head moved there by the landmarks'
+ * similarity (`alignTemplate`), and the kept landmarks (those `use` accepts) as its targets.
+ */
+export function registrationInput(template: Template, head: HeadMesh, points: Float32Array, use: (landmark: number) => boolean = () => true): { sim: SimilarityMap; kept: Uint8Array; head: Surface; landmarks: SurfaceLandmarks } {
   const { sim, kept } = alignTemplate(template, points);
+  const headT = new Float32Array(head.positions.length);
+  for (let i = 0; i < headT.length; i += 3) headT.set(toTemplateFrame(sim, head.positions, i), i);
+  const vertex: number[] = [], point: number[] = [];
+  kept.forEach((k, i) => { if (k && use(i)) { vertex.push(i); point.push(...toTemplateFrame(sim, points, i * 3)); } });
+  return { sim, kept, head: { positions: headT, triangles: head.triangles }, landmarks: { vertex: Uint32Array.from(vertex), point: Float32Array.from(point), weight: new Float32Array(vertex.length).fill(1) } };
+}
+
+export async function autoRig(template: Template, head: HeadMesh, inner: { eyes: THREE.Mesh[]; teeth: THREE.Mesh[]; tongue: THREE.Mesh[] }, points: Float32Array, o: AutoRigOptions = {}): Promise<AutoRig> {
+  const { sim, kept, head: headT, landmarks } = registrationInput(template, head, points);
   const size = (() => {
     const b = new THREE.Box3().setFromBufferAttribute(new THREE.BufferAttribute(template.surface.positions, 3));
     return b.getSize(new THREE.Vector3()).length();
   })();
-  const headT = new Float32Array(head.positions.length);
-  for (let i = 0; i < headT.length; i += 3) headT.set(invert(sim, head.positions, i), i);
-  const lmVertex: number[] = [], lmPoint: number[] = [], lmWeight: number[] = [];
-  kept.forEach((k, i) => { if (k) { lmVertex.push(i); lmPoint.push(...invert(sim, points, i * 3)); lmWeight.push(1); } });
   const out = await runWorker({
     template: template.surface,
     shapes: template.shapes.map((s) => s.face),
-    head: { positions: headT, triangles: head.triangles },
-    landmarks: { vertex: Uint32Array.from(lmVertex), point: Float32Array.from(lmPoint), weight: Float32Array.from(lmWeight) },
+    head: headT,
+    landmarks,
     near: (o.near ?? 0.02) * size,
     far: (o.far ?? 0.09) * size,
     naive: o.naive,
   }, o);
-  const carried = carryParts(template, out.registered, size);
+  // the mouth's parts where the registration puts them (the teeth pieces and tongues follow them)
+  const carried = carryParts(template, out.registered, size, [PART.UpperTeeth, PART.LowerTeeth, PART.Tongue]);
   const registered = new Float32Array(out.registered.length);
   for (let i = 0; i < registered.length; i += 3) registered.set(apply(sim, out.registered, i), i);
   const deltas = out.deltas.map((d) => rotateScale(sim, d));
@@ -200,7 +213,7 @@ export async function autoRig(template: Template, head: HeadMesh, inner: { eyes:
   for (const eye of inner.eyes) {
     const v = drawnVertices(eye);
     const c = new THREE.Box3().setFromBufferAttribute(new THREE.BufferAttribute(v, 3)).getCenter(new THREE.Vector3());
-    const ct = invert(sim, c.toArray());
+    const ct = toTemplateFrame(sim, c.toArray());
     const part = ct[0] > 0 ? PART.EyeLeft : PART.EyeRight;
     const radii: number[] = [];
     for (let i = 0; i < v.length; i += 3) radii.push(Math.hypot(v[i] - c.x, v[i + 1] - c.y, v[i + 2] - c.z));
@@ -248,7 +261,7 @@ export async function autoRig(template: Template, head: HeadMesh, inner: { eyes:
     const named = inner.tongue.includes(mesh) ? PART.Tongue : /upper/i.test(mesh.name) ? PART.UpperTeeth : /lower/i.test(mesh.name) ? PART.LowerTeeth : -1;
     const comp = components(mesh.geometry), partOf = new Int32Array(n);
     const pts = new Map<number, number[][]>();
-    for (let i = 0; i < n; i++) (pts.get(comp[i]) ?? pts.set(comp[i], []).get(comp[i])!).push(invert(sim, v, i * 3));
+    for (let i = 0; i < n; i++) (pts.get(comp[i]) ?? pts.set(comp[i], []).get(comp[i])!).push(toTemplateFrame(sim, v, i * 3));
     const pieces = new Map([...pts].map(([k, p]) => [k, named >= 0 ? named : partOfPiece(p)]));
     for (let i = 0; i < n; i++) partOf[i] = pieces.get(comp[i])!;
     parts.push({ mesh, deltas: template.shapes.map((s) => {
@@ -258,7 +271,7 @@ export async function autoRig(template: Template, head: HeadMesh, inner: { eyes:
         if (!m) continue;
         for (let i = 0; i < n; i++) {
           if (partOf[i] !== part) continue;
-          const q = apply(sim, apply(m, invert(sim, v, i * 3)));
+          const q = apply(sim, apply(m, toTemplateFrame(sim, v, i * 3)));
           d[i * 3] = q[0] - v[i * 3]; d[i * 3 + 1] = q[1] - v[i * 3 + 1]; d[i * 3 + 2] = q[2] - v[i * 3 + 2];
         }
       }

@@ -130,8 +130,34 @@ export function innerMeshes(root: THREE.Object3D, head: HeadMesh): { eyes: THREE
   return out;
 }
 
+/** Each mesh's own targets, read the first time they are asked for (before the auto-rig replaces them). */
+const own = new WeakMap<THREE.Mesh, Map<string, Float32Array>>();
+
 /**
- * The head's own morph targets (the file's, as loaded) as scene-space displacements per head
+ * A mesh's own morph targets as the file has them: relative deltas in the mesh's bind space, by
+ * name. Read once per mesh, so they are the file's even after `applyShapes` wrote new targets.
+ *
+ * @example
+ * ownTargets(mesh).get('viseme_aa'); // x y z per vertex
+ */
+export function ownTargets(mesh: THREE.Mesh): Map<string, Float32Array> {
+  let out = own.get(mesh);
+  if (out) return out;
+  out = new Map();
+  const g = mesh.geometry, base = g.attributes.position;
+  for (const [name, i] of Object.entries(mesh.morphTargetDictionary ?? {})) {
+    const a = g.morphAttributes.position?.[i];
+    if (!a) continue;
+    const d = new Float32Array(a.count * 3);
+    for (let k = 0; k < a.count; k++) for (let c = 0; c < 3; c++) d[k * 3 + c] = a.getComponent(k, c) - (g.morphTargetsRelative ? 0 : base.getComponent(k, c));
+    out.set(name, d);
+  }
+  own.set(mesh, out);
+  return out;
+}
+
+/**
+ * The head's own morph targets (`ownTargets` of its meshes) as scene-space displacements per head
  * vertex, by name: a primitive without a target of that name contributes zeros.
  *
  * @example
@@ -141,19 +167,12 @@ export function sceneDeltas(head: HeadMesh): Map<string, Float32Array> {
   const out = new Map<string, Float32Array>();
   const L = new THREE.Matrix3(), v = new THREE.Vector3();
   for (const p of head.primitives) {
-    const dict = p.mesh.morphTargetDictionary ?? {}, attrs = p.mesh.geometry.morphAttributes.position ?? [];
-    const relative = p.mesh.geometry.morphTargetsRelative;
-    const base = p.mesh.geometry.attributes.position;
-    for (const [name, i] of Object.entries(dict)) {
-      const a = attrs[i];
-      if (!a) continue;
+    for (const [name, a] of ownTargets(p.mesh)) {
       if (!out.has(name)) out.set(name, new Float32Array(head.positions.length));
       const d = out.get(name)!;
       for (let k = 0; k < p.count; k++) {
         L.fromArray(head.toBind, (p.offset + k) * 9).invert();
-        v.fromBufferAttribute(a, k);
-        if (!relative) v.x -= base.getX(k), v.y -= base.getY(k), v.z -= base.getZ(k);
-        v.applyMatrix3(L);
+        v.fromArray(a, k * 3).applyMatrix3(L);
         d.set([v.x, v.y, v.z], (p.offset + k) * 3);
       }
     }

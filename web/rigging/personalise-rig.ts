@@ -21,9 +21,7 @@ export interface Example {
   weights?: Record<string, number>;
 }
 
-export interface PersonaliseRigOptions extends PersonaliseOptions {}
-
-export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): { deltas: Float32Array[]; examples: string[]; weights: Record<string, number>[] } {
+export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseOptions = {}): { deltas: Float32Array[]; examples: string[]; weights: Record<string, number>[] } {
   const shapes = rig.template.shapes;
   const main = rig.template.targets.map((t) => shapes.findIndex((s) => s.target === t.name && s.knot === 1));
   const names = rig.template.targets.map((t) => t.name);

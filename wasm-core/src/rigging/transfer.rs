@@ -23,6 +23,8 @@ pub struct Transfer {
     /// Σ area gᵢ·gⱼ, the system without holds.
     poisson: Triplets,
     mean_diag: f64,
+    /// The source's size (its bounding box's diagonal): the scale of the contacts' thresholds.
+    source_size: f64,
 }
 
 fn frame(a: DVec3, b: DVec3, c: DVec3) -> Option<DMat3> {
@@ -75,7 +77,7 @@ impl Transfer {
             grad.push((g, area));
         }
         let mean_diag = diag.iter().sum::<f64>() / n.max(1) as f64;
-        Ok(Transfer { tri: source.tri.clone(), src_inv, grad, target_rest: target_rest.to_vec(), poisson, mean_diag })
+        Ok(Transfer { tri: source.tri.clone(), src_inv, grad, target_rest: target_rest.to_vec(), poisson, mean_diag, source_size: source.size() })
     }
 
     /// The source's contacts in a shape and where they put each vertex on the target: for every
@@ -84,12 +86,7 @@ impl Transfer {
     /// meet at X_a + t (X_b − X_a) on the target, t the fraction of the way a moved towards b.
     pub fn contacts(&self, source_rest: &[DVec3], source_delta: &[DVec3]) -> Vec<(usize, DVec3)> {
         let n = source_rest.len().min(self.target_rest.len());
-        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-        for p in source_rest {
-            lo = lo.min(*p);
-            hi = hi.max(*p);
-        }
-        let min_rest = 0.005 * (hi - lo).length();
+        let min_rest = 0.005 * self.source_size;
         let moved: Vec<usize> = (0..n).filter(|&i| source_delta[i].length() > 0.1 * min_rest).collect();
         let mut out = Vec::new();
         for &a in &moved {
