@@ -60,6 +60,10 @@ export interface AutoRigJudge {
   lidInsideEye: number;
   /** Lip opening (upper to lower lip midline) at jawOpen = 1 over the artist's. */
   jawRatio: number;
+  /** At jawOpen = mouthClose = 1, the share of jawOpen's lip opening left (0: the lips meet), and the artist's. */
+  lipsLeftOpen: number;
+  artistLipsLeftOpen: number;
+  templateLipsLeftOpen: number;
   /** Lip opening at jawOpen = 1 over the face's size: the template's own, and the artist's on the head. */
   templateJawFrac: number;
   artistJawFrac: number;
@@ -165,11 +169,18 @@ export function judgeAutoRig(rig: AutoRig, artist: Map<string, Float32Array>): A
   const vertexOf = (m: number) => nearestVertex(head, rig.registered, m * 3);
   const opening = (d: Float32Array | null) => at(head, d, vertexOf(LIPS[0])).distanceTo(at(head, d, vertexOf(LIPS[1])));
   const jawRatio = (opening(shapeOf(rig, 'jawOpen')) - opening(null)) / (opening(artist.get('jawOpen') ?? null) - opening(null));
+  // jawOpen + mouthClose: how much of jawOpen's opening is left (0: the lips are back together)
+  const sum = (a: Float32Array | null | undefined, b: Float32Array | null | undefined) => (a && b ? a.map((v, i) => v + b[i]) : null);
+  const leftOpen = (jaw: Float32Array | null | undefined, close: Float32Array | null | undefined) => (opening(sum(jaw, close)) - opening(null)) / (opening(jaw ?? null) - opening(null));
+  const lipsLeftOpen = leftOpen(shapeOf(rig, 'jawOpen'), shapeOf(rig, 'mouthClose'));
+  const artistLipsLeftOpen = leftOpen(artist.get('jawOpen'), artist.get('mouthClose'));
   // the template's own jaw opening, as a fraction of its size, beside the artist's (of the head's)
   const tj = rig.template.shapes.find((x) => x.target === 'jawOpen' && x.knot === 1);
   const tpos = rig.template.surface.positions;
   const tOpen = (d: Float32Array | null) => Math.hypot(...[0, 1, 2].map((c) => tpos[LIPS[0] * 3 + c] + (d ? d[LIPS[0] * 3 + c] : 0) - tpos[LIPS[1] * 3 + c] - (d ? d[LIPS[1] * 3 + c] : 0)));
   const templateJawFrac = tj ? (tOpen(tj.face) - tOpen(null)) / (size / rig.sim.s) : NaN;
+  const tc = rig.template.shapes.find((x) => x.target === 'mouthClose' && x.knot === 1);
+  const templateLipsLeftOpen = tj && tc ? (tOpen(tj.face.map((v, i) => v + tc.face[i])) - tOpen(null)) / (tOpen(tj.face) - tOpen(null)) : NaN;
   const artistJawFrac = (opening(artist.get('jawOpen') ?? null) - opening(null)) / size;
   const lift = (d: Float32Array | null | undefined, v: number) => (d ? new THREE.Vector3(d[v * 3], d[v * 3 + 1], d[v * 3 + 2]).dot(up) / size : NaN);
   const corners = Object.entries(CORNERS).map(([name, m]) => ({ name, v: vertexOf(m) }));
@@ -193,7 +204,7 @@ export function judgeAutoRig(rig: AutoRig, artist: Map<string, Float32Array>): A
     faceVertices: face.length, face,
     fitRmsFrac,
     blinkGapFrac, artistBlinkGapFrac, lidInsideEye,
-    jawRatio, templateJawFrac, artistJawFrac,
+    jawRatio, templateJawFrac, artistJawFrac, lipsLeftOpen, artistLipsLeftOpen, templateLipsLeftOpen,
     smileLift: corners.map((c) => lift(shapeOf(rig, c.name), c.v)),
     artistSmileLift: corners.map((c) => lift(artist.get(c.name), c.v)),
     backMoveFrac: backMove / size,

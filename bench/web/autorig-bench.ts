@@ -147,6 +147,7 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
       ['autorig.artist_blink_gap_frac', judge.artistBlinkGapFrac, 'the same for the artist\'s targets'],
       ['autorig.lid_inside_eye', judge.lidInsideEye, 'head vertices a blink carries into an eyeball'],
       ['autorig.jaw_open_ratio', judge.jawRatio, 'lip opening (midlines) at jawOpen = 1 over the artist\'s'],
+      ['autorig.lips_left_open_frac', judge.lipsLeftOpen, `of jawOpen's lip opening left at jawOpen = mouthClose = 1 (0: the lips meet; artist ${judge.artistLipsLeftOpen.toFixed(3)}, the template itself ${judge.templateLipsLeftOpen.toFixed(3)})`],
       ['autorig.template_jaw_open_frac', judge.templateJawFrac, 'of the template\'s size (the built-in face\'s own lip opening at jawOpen = 1)'],
       ['autorig.artist_jaw_open_frac', judge.artistJawFrac, 'of the head\'s size (the artist\'s lip opening at jawOpen = 1)'],
       ['autorig.smile_lift_frac', Math.min(...judge.smileLift), `of the face's size (corner rise at its smile, lower corner; artist ${Math.min(...judge.artistSmileLift).toFixed(4)})`],
