@@ -6,6 +6,7 @@ use blendface_core::rigging::mesh::TriMesh;
 use blendface_core::rigging::nicp::{Landmark, Nicp, NicpOptions};
 use blendface_core::rigging::onto_mesh::{bind, keep_outside};
 use blendface_core::rigging::personalise::{personalise, PersonaliseOptions};
+use blendface_core::rigging::sparse::{factor, factor_cg, Triplets};
 use blendface_core::rigging::transfer::Transfer;
 use glam::{DMat3, DVec3};
 
@@ -204,4 +205,86 @@ fn personalisation_recovers_targets_from_examples() {
     let b = personalise(&prior, &examples, &mut w, &PersonaliseOptions::default()).unwrap();
     let err = |x: &[Vec<f32>]| -> f64 { x.iter().zip(&truth).map(|(a, t)| a.iter().zip(t).map(|(p, q)| ((p - q) as f64).powi(2)).sum::<f64>()).sum::<f64>().sqrt() };
     assert!(err(&b) < 0.5 * err(&prior), "personalised {} vs prior {}", err(&b), err(&prior));
+}
+
+/// The graph Laplacian of a mesh (unit edge weights) plus `shift` on the diagonal.
+fn laplacian(m: &TriMesh, shift: f64) -> Triplets {
+    let mut t = Triplets::new(m.pos.len());
+    for tri in &m.tri {
+        for k in 0..3 {
+            let (a, b) = (tri[k] as usize, tri[(k + 1) % 3] as usize);
+            t.add(a, b, -1.0);
+            t.add(b, a, -1.0);
+            t.add(a, a, 1.0);
+            t.add(b, b, 1.0);
+        }
+    }
+    t.add_identity(shift);
+    t
+}
+
+fn residual(t: &Triplets, x: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+    let mut r: Vec<[f64; 3]> = b.to_vec();
+    for k in 0..t.vals.len() {
+        for c in 0..3 {
+            r[t.rows[k]][c] -= t.vals[k] * x[t.cols[k]][c];
+        }
+    }
+    let norm = |v: &[[f64; 3]]| v.iter().flatten().map(|x| x * x).sum::<f64>().sqrt();
+    norm(&r) / norm(b)
+}
+
+#[test]
+fn conjugate_gradients_agree_with_cholesky() {
+    let m = cap(20, 0.8, 5.0);
+    let t = laplacian(&m, 1e-3);
+    let b: Vec<[f64; 3]> = m.pos.iter().map(|p| [p.x, p.y * p.x, (p.z - 4.0).sin()]).collect();
+    let chol = factor(&t).unwrap();
+    assert!(chol.is_factored());
+    let cg = factor_cg(&t).unwrap();
+    assert!(!cg.is_factored());
+    let (x1, x2) = (chol.solve3(&b), cg.solve3(&b));
+    let scale = x1.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+    let diff = x1.iter().flatten().zip(x2.iter().flatten()).fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+    assert!(diff < 1e-6 * scale, "CG differs from Cholesky by {diff} (scale {scale})");
+    assert!(residual(&t, &x2, &b) < 1e-8);
+}
+
+#[test]
+fn a_matrix_that_will_not_factor_is_solved_by_conjugate_gradients() {
+    // a symmetric matrix with a negative eigenvalue but a positive diagonal: Cholesky refuses it,
+    // and CG still reduces the residual on a right-hand side in its positive eigenspace
+    let mut t = Triplets::new(2);
+    t.add(0, 0, 1.0);
+    t.add(1, 1, 1.0);
+    t.add(0, 1, 2.0);
+    t.add(1, 0, 2.0);
+    let s = factor(&t).unwrap();
+    assert!(!s.is_factored(), "an indefinite matrix should not factor");
+    // [1 1] is an eigenvector with eigenvalue 3
+    let x = s.solve3(&[[3.0, 0.0, 0.0], [3.0, 0.0, 0.0]]);
+    assert!((x[0][0] - 1.0).abs() < 1e-9 && (x[1][0] - 1.0).abs() < 1e-9, "{x:?}");
+    // a zero diagonal cannot be preconditioned: a clear error
+    let mut z = Triplets::new(2);
+    z.add(0, 1, 1.0);
+    z.add(1, 0, 1.0);
+    assert!(factor(&z).is_err());
+}
+
+#[test]
+fn the_sides_of_a_narrow_opening_move_apart_as_the_sources_do() {
+    // a slit (two bands 0.2 apart, no triangle across): the lower band drops by 1 while the upper
+    // stays; on a target twice the size the lower band is not joined to anything the gradients
+    // place, so only the ties across the slit carry the drop over
+    let n = 8;
+    let src = lids(n, 0.2);
+    let target: Vec<DVec3> = src.pos.iter().map(|p| *p * 2.0).collect();
+    let t = Transfer::new(&src, &target).unwrap();
+    assert_eq!(t.pairs().len(), n, "one tie per margin column: {:?}", t.pairs());
+    let delta: Vec<DVec3> = (0..src.pos.len()).map(|i| if i >= 4 * n { DVec3::new(0.0, -1.0, 0.0) } else { DVec3::ZERO }).collect();
+    let hold: Vec<bool> = delta.iter().map(|d| d.length() < 1e-9).collect();
+    let d = t.shape(&src.pos, &delta, &hold, &t.contacts(&src.pos, &delta)).unwrap();
+    for i in 4 * n..8 * n {
+        assert!((d[i] - DVec3::new(0.0, -1.0, 0.0)).length() < 0.02, "vertex {i} moved {:?}", d[i]);
+    }
 }

@@ -14,7 +14,7 @@
 import * as THREE from 'three';
 import { similarityFit, type SimilarityMap, type Surface, type SurfaceLandmarks } from '../core';
 import type { HeadMesh } from './head-mesh';
-import { PART, type Template } from './template';
+import { correctiveBases, PART, type Template } from './template';
 import type { RigInput, RigOutput } from './register-transfer';
 import { keepOutsideSphere } from '../core';
 
@@ -194,6 +194,7 @@ export async function autoRig(template: Template, head: HeadMesh, inner: { eyes:
   const out = await runWorker({
     template: template.surface,
     shapes: template.shapes.map((s) => s.face),
+    bases: correctiveBases(template),
     head: headT,
     landmarks,
     near: (o.near ?? 0.02) * size,

@@ -13,6 +13,12 @@ export interface RigInput {
   template: Surface;
   /** Each template shape's skin delta. */
   shapes: Float32Array[];
+  /**
+   * Per shape, the shape it corrects (an index into `shapes`) or −1: a corrective is transferred
+   * on top of its base, as (base + corrective) − base, since it is only ever seen with it
+   * (ARKit's mouthClose closes the lips of a jaw that jawOpen opened). Default: none.
+   */
+  bases?: number[];
   /** The head in the template's frame. */
   head: Surface;
   landmarks: SurfaceLandmarks;
@@ -55,9 +61,19 @@ export function registerAndTransfer(input: RigInput, progress: (fraction: number
   const transfer = new TemplateTransfer(input.template, registered, input.head.positions, { near: input.near, far: input.far });
   const deltas: Float32Array[] = [], naive: Float32Array[] = [];
   try {
+    const onRegistered: Float32Array[] = [];
+    const shapeOnRegistered = (k: number): Float32Array => {
+      if (onRegistered[k]) return onRegistered[k];
+      const b = input.bases?.[k] ?? -1;
+      const s = input.shapes[k];
+      if (b < 0 || b === k) return (onRegistered[k] = transfer.templateShape(s));
+      const base = shapeOnRegistered(b);
+      const both = transfer.templateShape(s.map((v, i) => v + input.shapes[b][i]));
+      return (onRegistered[k] = both.map((v, i) => v - base[i]));
+    };
     input.shapes.forEach((s, k) => {
       if (cancelled()) throw new Cancelled('cancelled');
-      deltas.push(transfer.carry(transfer.templateShape(s)));
+      deltas.push(transfer.carry(shapeOnRegistered(k)));
       if (input.naive) naive.push(transfer.carry(s, true));
       progress(0.5 + (0.5 * (k + 1)) / input.shapes.length, 'transferring the targets');
     });

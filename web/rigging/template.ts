@@ -83,3 +83,22 @@ export function templateFrom(scene: THREE.Object3D): Template {
     eyes: extras.eyes,
   };
 }
+
+/** ARKit targets defined only on top of another: mouthClose closes the lips of an opened jaw. */
+export const CORRECTIVE_OF: Readonly<Record<string, string>> = { mouthClose: 'jawOpen' };
+
+/**
+ * Per template shape, the index of the shape it corrects (same knot, else the base's full shape) or −1.
+ *
+ * ```ts
+ * correctiveBases(template)[template.shapes.findIndex((s) => s.name === 'mouthClose')]; // jawOpen's index
+ * ```
+ */
+export function correctiveBases(template: Template): number[] {
+  return template.shapes.map((s) => {
+    const base = CORRECTIVE_OF[s.target];
+    if (!base) return -1;
+    const same = template.shapes.findIndex((b) => b.target === base && b.knot === s.knot);
+    return same >= 0 ? same : template.shapes.findIndex((b) => b.target === base && b.knot === 1);
+  });
+}

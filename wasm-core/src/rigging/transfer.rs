@@ -5,7 +5,10 @@
 //! gradient operator [x₁−x₀, x₂−x₀] E⁺). Vertices the source leaves in place are held in place,
 //! and contacts the source makes are kept: two vertices apart at rest that the source shape brings
 //! together (closed lids, pressed lips) meet on the target too, at the same fraction of the way
-//! between them, however far apart they are on the target.
+//! between them, however far apart they are on the target. Across the source's openings (the lip
+//! slit, the lid gaps: boundary vertices near each other but several edges apart) each vertex is
+//! tied to the one facing it, so that a shape opens or closes the target's opening as much as the
+//! source's (in the shared frame): a jaw closed again by a corrective brings the lips back together.
 //! Gradients are applied as they are, so the two meshes must face the same way (register first).
 
 use super::mesh::TriMesh;
@@ -25,6 +28,62 @@ pub struct Transfer {
     mean_diag: f64,
     /// The source's size (its bounding box's diagonal): the scale of the contacts' thresholds.
     source_size: f64,
+    /// Vertex pairs facing each other across an opening of the source.
+    pairs: Vec<(usize, usize)>,
+}
+
+/// Openings narrower than this fraction of the source's size have their sides tied …
+pub const PAIR_GAP: f64 = 0.03;
+/// … when the two sides are more than this many edges apart on the mesh.
+pub const PAIR_MIN_EDGES: usize = 3;
+/// The ties' weight against the gradients (relative to the mean diagonal of the Poisson system).
+pub const PAIR_WEIGHT: f64 = 100.0;
+
+/// Boundary vertex pairs facing each other across an opening: for each boundary vertex, the
+/// nearest boundary vertex within `PAIR_GAP` of the size that is more than `PAIR_MIN_EDGES` edges
+/// away, each pair once.
+pub fn facing_pairs(m: &TriMesh) -> Vec<(usize, usize)> {
+    let on = m.boundary();
+    let nb = m.neighbours();
+    let gap = PAIR_GAP * m.size();
+    let ends: Vec<usize> = (0..m.pos.len()).filter(|&i| on[i]).collect();
+    let mut out = Vec::new();
+    let mut ring = vec![usize::MAX; m.pos.len()];
+    for &a in &ends {
+        // the vertices within PAIR_MIN_EDGES edges of a
+        let mut near = vec![a];
+        ring[a] = a;
+        let mut front = vec![a];
+        for _ in 0..PAIR_MIN_EDGES {
+            let mut next = Vec::new();
+            for &v in &front {
+                for &w in &nb[v] {
+                    if ring[w as usize] != a {
+                        ring[w as usize] = a;
+                        next.push(w as usize);
+                        near.push(w as usize);
+                    }
+                }
+            }
+            front = next;
+        }
+        let mut best: Option<(usize, f64)> = None;
+        for &b in &ends {
+            if ring[b] == a {
+                continue;
+            }
+            let d = (m.pos[b] - m.pos[a]).length();
+            if d < gap && best.is_none_or(|(_, e)| d < e) {
+                best = Some((b, d));
+            }
+        }
+        if let Some((b, _)) = best {
+            out.push((a.min(b), a.max(b)));
+        }
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
 }
 
 fn frame(a: DVec3, b: DVec3, c: DVec3) -> Option<DMat3> {
@@ -77,7 +136,12 @@ impl Transfer {
             grad.push((g, area));
         }
         let mean_diag = diag.iter().sum::<f64>() / n.max(1) as f64;
-        Ok(Transfer { tri: source.tri.clone(), src_inv, grad, target_rest: target_rest.to_vec(), poisson, mean_diag, source_size: source.size() })
+        Ok(Transfer { tri: source.tri.clone(), src_inv, grad, target_rest: target_rest.to_vec(), poisson, mean_diag, source_size: source.size(), pairs: facing_pairs(source) })
+    }
+
+    /// The vertex pairs tied across the source's openings.
+    pub fn pairs(&self) -> &[(usize, usize)] {
+        &self.pairs
     }
 
     /// The source's contacts in a shape and where they put each vertex on the target: for every
@@ -132,6 +196,20 @@ impl Transfer {
                 any = true;
             }
         }
+        // the sides of each opening move apart or together as the source's do (a pinned side is
+        // left to its contact; a held side stays and its tie pulls the other)
+        let wp = PAIR_WEIGHT * self.mean_diag.max(1e-12);
+        let mut ties = Vec::new();
+        for &(a, b) in &self.pairs {
+            if a >= n || b >= n || (hold[a] && hold[b]) || pinned[a].is_some() || pinned[b].is_some() {
+                continue;
+            }
+            sys.add(a, a, wp);
+            sys.add(b, b, wp);
+            sys.add(a, b, -wp);
+            sys.add(b, a, -wp);
+            ties.push((a, b, source_delta[a] - source_delta[b]));
+        }
         // with nothing held, a faint pull to rest fixes the free translation
         sys.add_identity(if any { 1e-9 * self.mean_diag } else { 1e-6 * self.mean_diag });
         let mut rhs = vec![[0.0; 3]; n];
@@ -152,6 +230,12 @@ impl Transfer {
                 rhs[i][0] += v.x;
                 rhs[i][1] += v.y;
                 rhs[i][2] += v.z;
+            }
+        }
+        for &(a, b, c) in &ties {
+            for k in 0..3 {
+                rhs[a][k] += wp * c[k];
+                rhs[b][k] -= wp * c[k];
             }
         }
         for (i, p) in pinned.iter().enumerate() {
