@@ -92,6 +92,9 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
   const landmarkErr = heldOutLandmarkError(rig, done.points);
   const personalise = judgePersonalise(rig, truth, judge);
   const more = judgePersonalise(rig, truth, judge, { examples: 40 });
+  // the ablation: step 1 in deformation-gradient space (Li et al.) and per vertex, same poses
+  const inGradients = judgePersonalise(rig, truth, judge, { options: { mesh: rig.head } });
+  const perVertex = judgePersonalise(rig, truth, judge, { options: { mesh: undefined } });
   let visemes: AutoRigBench['visemes'];
   if (o.visemes) {
     const vl = await loadHeadFiles([o.visemes]);
@@ -140,6 +143,8 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
       ['autorig.personalised_err_median', personalise.personalisedMedian, `the same after personalisation from ${personalise.examples} artist poses (weights ±0.1), median`],
       ['autorig.personalised_vs_transfer', personalise.personalisedMedian / personalise.transferMedian, 'ratio (lower is better)'],
       ['autorig.personalised_vs_transfer_40', more.personalisedMedian / more.transferMedian, 'ratio with 40 artist poses instead of 20 (how the figure moves with the examples)'],
+      ['autorig.personalised_gradients_vs_transfer', inGradients.personalisedMedian / inGradients.transferMedian, `ratio, step 1 in deformation-gradient space (held-out poses ${inGradients.heldOutPersonalised.toFixed(3)})`],
+      ['autorig.personalised_vertices_vs_transfer', perVertex.personalisedMedian / perVertex.transferMedian, `ratio, step 1 per vertex (held-out poses ${perVertex.heldOutPersonalised.toFixed(3)})`],
       ['autorig.heldout_pose_err_transfer', personalise.heldOutTransfer, '‖Bw − e‖/‖e‖ on 10 held-out artist poses, transferred targets'],
       ['autorig.heldout_pose_err_personalised', personalise.heldOutPersonalised, 'the same, personalised targets'],
       ['autorig.personalise_ms', personalise.ms, `ms (${personalise.examples} examples × ${personalise.targets.length} targets)`],

@@ -5,7 +5,7 @@ use blendface_core::rigging::closest::{closest_on_triangle, ClosestPoints};
 use blendface_core::rigging::mesh::TriMesh;
 use blendface_core::rigging::nicp::{Landmark, Nicp, NicpOptions};
 use blendface_core::rigging::onto_mesh::{bind, keep_outside};
-use blendface_core::rigging::personalise::{personalise, PersonaliseOptions};
+use blendface_core::rigging::personalise::{personalise, personalise_gradients, PersonaliseOptions};
 use blendface_core::rigging::sparse::{factor, factor_cg, Triplets};
 use blendface_core::rigging::transfer::Transfer;
 use glam::{DMat3, DVec3};
@@ -287,4 +287,24 @@ fn the_sides_of_a_narrow_opening_move_apart_as_the_sources_do() {
     for i in 4 * n..8 * n {
         assert!((d[i] - DVec3::new(0.0, -1.0, 0.0)).length() < 0.02, "vertex {i} moved {:?}", d[i]);
     }
+}
+
+#[test]
+fn gradient_space_personalisation_recovers_targets_from_examples() {
+    let m = cap(14, 0.7, 5.0);
+    let mut rng = Lcg(5);
+    // compact bumps (zero near the rim, so the rim is held), each target one or two of them
+    let bump = |c: DVec3, r: f64, dir: DVec3| -> Vec<f32> {
+        m.pos.iter().flat_map(|p| { let s = (1.0 - (*p - c).length_squared() / (r * r)).max(0.0).powi(2); let v = dir * s; [v.x as f32, v.y as f32, v.z as f32] }).collect()
+    };
+    let mut spot = |rng: &mut Lcg| DVec3::new(3.0 * (rng.next() - 0.5), 3.0 * (rng.next() - 0.5), 5.0);
+    let k = 5;
+    let truth: Vec<Vec<f32>> = (0..k).map(|_| bump(spot(&mut rng), 1.2, DVec3::new(rng.next() - 0.5, rng.next() - 0.5, 1.0))).collect();
+    let prior: Vec<Vec<f32>> = truth.iter().map(|t| { let e = bump(spot(&mut rng), 1.0, DVec3::new(0.0, 0.3, 0.3)); t.iter().zip(&e).map(|(a, b)| a + b).collect() }).collect();
+    let true_w: Vec<Vec<f64>> = (0..10).map(|_| (0..k).map(|_| if rng.next() < 0.6 { rng.next() } else { 0.0 }).collect()).collect();
+    let examples: Vec<Vec<f32>> = true_w.iter().map(|w| (0..m.pos.len() * 3).map(|e| (0..k).map(|a| w[a] * truth[a][e] as f64).sum::<f64>() as f32).collect()).collect();
+    let mut w: Vec<Vec<f64>> = true_w.iter().map(|w| w.iter().map(|v| (v * (0.8 + 0.4 * rng.next())).min(1.0)).collect()).collect();
+    let b = personalise_gradients(&m.tri, &m.pos, &prior, &examples, &mut w, &PersonaliseOptions::default()).unwrap();
+    let err = |x: &[Vec<f32>]| -> f64 { x.iter().zip(&truth).map(|(a, t)| a.iter().zip(t).map(|(p, q)| ((p - q) as f64).powi(2)).sum::<f64>()).sum::<f64>().sqrt() };
+    assert!(err(&b) < 0.5 * err(&prior), "personalised {} vs prior {}", err(&b), err(&prior));
 }

@@ -36,10 +36,23 @@ describe('personalShapes', () => {
     for (const g of gains) expect(Math.abs(g)).toBeLessThan(0.05);
   });
 
-  it('a target the capture does not show keeps a zero shape where its rig motion is', () => {
+  it('a target the capture does not show keeps (nearly) a zero shape where its rig motion is', () => {
     const { shapes, gains } = personalShapes([frame(1)], basis, rows, [2]);
-    expect(gains[0]).toBeCloseTo(0, 5);
-    expect(shapes[0].every((v) => Math.abs(v) < 1e-6)).toBe(true);
+    expect(Math.abs(gains[0])).toBeLessThan(0.02);
+    // at its own landmark: the capture's 0 with a hundredth of its own shape; elsewhere its own 0,
+    // not the other landmarks' captured motion
+    expect(Math.abs(shapes[0][15])).toBeLessThan(0.02);
+    expect(shapes[0].every((v, r) => r === 15 || Math.abs(v) < 1e-6)).toBe(true);
+  });
+
+  it('where the targets barely move a landmark, each keeps its own tracking shape there, not the capture', () => {
+    // target 2 also moves landmark 0 a little (as a learnt tracking shape does far from its region)
+    const b = basis.slice();
+    b[2 * rows + 1] = 0.005;
+    const { shapes } = personalShapes([frame(1)], b, rows, [2]);
+    // the capture moves landmark 0 by −1 in y; the shape keeps its own 0.005 there, give or take
+    // the capture's share, 0.005² / (0.005² + 0.01) of −1
+    expect(Math.abs(shapes[0][1] - 0.005)).toBeLessThan(0.003);
   });
 });
 

@@ -914,9 +914,11 @@ pub fn keep_outside_sphere(rest: &[f32], delta: &mut [f32], center: &[f32], radi
 
 /// Personalised targets from examples (see `rigging::personalise`): `prior` is `k` targets of
 /// `len` values one after another, `examples` `m` deltas of `len`, `weights` m × k (refined in
-/// place). Returns the k targets one after another.
+/// place). With the mesh (`rest`: x y z per vertex, `triangles`), step 1 runs in
+/// deformation-gradient space; with both empty, per vertex. Returns the k targets one after another.
 #[wasm_bindgen]
-pub fn personalise_targets(prior: &[f32], k: usize, examples: &[f32], m: usize, weights: &mut [f64], prior_weight: f64, keep_weights: f64, rounds: usize, kappa: f64, theta: f64) -> Result<Vec<f32>, JsError> {
+#[allow(clippy::too_many_arguments)]
+pub fn personalise_targets(prior: &[f32], k: usize, examples: &[f32], m: usize, weights: &mut [f64], prior_weight: f64, keep_weights: f64, rounds: usize, kappa: f64, theta: f64, rest: &[f32], triangles: &[u32]) -> Result<Vec<f32>, JsError> {
     if k == 0 || m == 0 || prior.len() % k != 0 || examples.len() != m * (prior.len() / k) || weights.len() != m * k {
         return Err(JsError::new("personalise_targets: array sizes do not match"));
     }
@@ -925,7 +927,14 @@ pub fn personalise_targets(prior: &[f32], k: usize, examples: &[f32], m: usize, 
     let e: Vec<Vec<f32>> = examples.chunks_exact(len).map(|c| c.to_vec()).collect();
     let mut w: Vec<Vec<f64>> = weights.chunks_exact(k).map(|c| c.to_vec()).collect();
     let o = crate::rigging::personalise::PersonaliseOptions { prior: prior_weight, keep_weights, rounds, kappa, theta };
-    let b = crate::rigging::personalise::personalise(&p, &e, &mut w, &o).map_err(|e| JsError::new(&e))?;
+    let b = if triangles.is_empty() {
+        crate::rigging::personalise::personalise(&p, &e, &mut w, &o)
+    } else {
+        expect_len("personalise_targets rest", rest.len(), len)?;
+        let mesh = TriMesh::from_flat(rest, triangles).map_err(|e| JsError::new(&e))?;
+        crate::rigging::personalise::personalise_gradients(&mesh.tri, &mesh.pos, &p, &e, &mut w, &o)
+    }
+    .map_err(|e| JsError::new(&e))?;
     for (j, row) in w.iter().enumerate() {
         weights[j * k..(j + 1) * k].copy_from_slice(row);
     }

@@ -3,7 +3,8 @@
  * the face holds an expression. Keeps the third of the frames that moved most along the rig's own
  * shapes for the expression's targets (so the timing of the face need not be exact), averages
  * them, and shares each landmark's motion among the targets in proportion to how much each moves
- * that landmark in the rig (a symmetric blink gives the left eye to eyeBlinkLeft). Each shape's
+ * that landmark in the rig (a symmetric blink gives the left eye to eyeBlinkLeft); where they
+ * barely move it, each target keeps its own tracking shape. Each shape's
  * gain is its projection on the rig's own: 1 = as much motion as the rig's target at weight 1.
  *
  * @example
@@ -25,8 +26,11 @@ export function personalShapes(deltas: Float32Array[], basis: Float32Array, rows
   const shapes = targets.map((k) => {
     const s = new Float32Array(rows);
     for (let i = 0; i < n; i++) {
-      const share = energy(k, i) / (total[i] + floor || 1);
-      for (let a = 0; a < 3; a++) s[i * 3 + a] = mean[i * 3 + a] * share;
+      // the capture where the targets move this landmark, the target's own tracking shape where
+      // they barely do (its learnt motion there is steadier than a few captured frames)
+      const den = total[i] + floor || 1, share = energy(k, i) / den, own = floor / den;
+      const b = col(k);
+      for (let a = 0; a < 3; a++) s[i * 3 + a] = mean[i * 3 + a] * share + b[i * 3 + a] * own;
     }
     return s;
   });

@@ -4,9 +4,11 @@
 //! and refined from example poses (`personalise`, Li et al. 2010, survey §3.2).
 //!
 //! `mesh` holds the triangle mesh type and its normals and neighbours, `closest` the closest-point
-//! queries on a mesh, `sparse` the sparse Cholesky the registration and transfer solve with.
+//! queries on a mesh, `sparse` the sparse Cholesky the registration and transfer solve with, `gradients` the
+//! per-triangle gradient operators and Poisson integration the transfer and personalisation share.
 
 pub mod closest;
+pub mod gradients;
 pub mod mesh;
 pub mod nicp;
 pub mod onto_mesh;

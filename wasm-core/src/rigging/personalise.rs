@@ -7,12 +7,17 @@
 //!
 //! Li et al. state step 1 in deformation-gradient space, with the prior's pull on each triangle
 //! weighted by how little the prior target deforms it, ω = ((1 + m) / (κ + m))^θ (m: the prior's
-//! deformation there), so an example's residual is given to the targets that move that part of the
-//! face and not spread over every target active in the example. Here the same is done per vertex
-//! (m: the prior's displacement there over its largest), which makes step 1 one small K×K solve per
-//! vertex, shared by its three coordinates.
+//! deformation there over its largest), so an example's residual is given to the targets that
+//! move that part of the face and not spread over every target active in the example.
+//! `personalise_gradients` does that: one small K×K solve per triangle for the nine entries of
+//! every target's gradient there, then each target integrated back into vertex displacements by
+//! one factored Poisson system (vertices no target and no example moves held at rest).
+//! `personalise` does the same per vertex on the displacements themselves (m: the prior's
+//! displacement over its largest), for meshes without triangles.
 
+use super::gradients::Gradients;
 use crate::solve::Solver;
+use glam::{DMat3, DVec3};
 use nalgebra::DMatrix;
 
 /// How the personalisation runs.
@@ -102,6 +107,88 @@ pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec
                     b[a][v * 3 + c] = x[(a, c)] as f32;
                 }
             }
+        }
+    }
+    Ok(b)
+}
+
+/// The personalisation in deformation-gradient space (see the module's comment): `tri` are the
+/// mesh's triangles, `rest` its neutral; the rest as for `personalise`.
+pub fn personalise_gradients(tri: &[[u32; 3]], rest: &[DVec3], prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec<f64>], o: &PersonaliseOptions) -> Result<Vec<Vec<f32>>, String> {
+    let k = prior.len();
+    if k == 0 || examples.is_empty() || weights.len() != examples.len() || weights.iter().any(|w| w.len() != k) {
+        return Err("need targets, examples and one weight per target for each example".into());
+    }
+    let len = rest.len() * 3;
+    if prior.iter().chain(examples.iter()).any(|d| d.len() != len) {
+        return Err("every target and example must have the mesh's vertices".into());
+    }
+    let vecs = |d: &Vec<f32>| -> Vec<DVec3> { d.chunks_exact(3).map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64)).collect() };
+    let ops = Gradients::new(tri, rest);
+    let dp: Vec<Vec<DMat3>> = prior.iter().map(|d| ops.of(&vecs(d))).collect();
+    let de: Vec<Vec<DMat3>> = examples.iter().map(|d| ops.of(&vecs(d))).collect();
+    let fro = |m: &DMat3| (m.x_axis.length_squared() + m.y_axis.length_squared() + m.z_axis.length_squared()).sqrt();
+    let peak: Vec<f64> = dp.iter().map(|d| d.iter().map(fro).fold(0.0, f64::max)).collect();
+    // vertices nothing moves stay at rest; everything else is integrated
+    let moves = |d: &Vec<f32>, v: usize| d[v * 3] != 0.0 || d[v * 3 + 1] != 0.0 || d[v * 3 + 2] != 0.0;
+    let hold: Vec<bool> = (0..rest.len()).map(|v| !prior.iter().chain(examples.iter()).any(|d| moves(d, v))).collect();
+    let integrator = ops.integrator(&hold)?;
+    let touched: Vec<bool> = (0..tri.len()).map(|t| de.iter().any(|d| d[t] != DMat3::ZERO)).collect();
+    let w0: Vec<Vec<f64>> = weights.to_vec();
+    let mut b: Vec<Vec<f32>> = prior.to_vec();
+    for round in 0..o.rounds.max(1) {
+        if round > 0 {
+            refine_weights(&b, examples, weights, &w0, o.keep_weights);
+        }
+        let mut g = DMatrix::<f64>::zeros(k, k);
+        for w in weights.iter() {
+            for a in 0..k {
+                if w[a] != 0.0 {
+                    for c in 0..k {
+                        g[(a, c)] += w[a] * w[c];
+                    }
+                }
+            }
+        }
+        let mut dk: Vec<Vec<DMat3>> = dp.clone();
+        for t in 0..tri.len() {
+            if !touched[t] {
+                continue;
+            }
+            // (WᵀW + β diag ω_t) D_t = Wᵀ E_t + β diag ω_t D*_t, nine columns
+            let mut sys = g.clone();
+            let mut rhs = DMatrix::<f64>::zeros(k, 9);
+            for a in 0..k {
+                let m = if peak[a] > 0.0 { fro(&dp[a][t]) / peak[a] } else { 0.0 };
+                let wa = o.prior * ((1.0 + m) / (o.kappa + m)).powf(o.theta);
+                sys[(a, a)] += wa;
+                let p = dp[a][t].to_cols_array();
+                for c in 0..9 {
+                    rhs[(a, c)] = wa * p[c];
+                }
+            }
+            for (j, w) in weights.iter().enumerate() {
+                let e = de[j][t].to_cols_array();
+                for a in 0..k {
+                    if w[a] != 0.0 {
+                        for c in 0..9 {
+                            rhs[(a, c)] += w[a] * e[c];
+                        }
+                    }
+                }
+            }
+            let Some(chol) = sys.cholesky() else { return Err("the example weights give a singular system".into()) };
+            let x = chol.solve(&rhs);
+            for (a, d) in dk.iter_mut().enumerate() {
+                let mut cols = [0.0; 9];
+                for (c, v) in cols.iter_mut().enumerate() {
+                    *v = x[(a, c)];
+                }
+                d[t] = DMat3::from_cols_array(&cols);
+            }
+        }
+        for (a, d) in dk.iter().enumerate() {
+            b[a] = integrator.integrate(d).iter().flat_map(|v| [v.x as f32, v.y as f32, v.z as f32]).collect();
         }
     }
     Ok(b)

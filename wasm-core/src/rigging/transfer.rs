@@ -12,20 +12,17 @@
 //! Gradients are applied as they are, so the two meshes must face the same way (register first).
 
 use super::mesh::TriMesh;
-use super::sparse::{factor, Triplets};
+use super::gradients::Gradients;
+use super::sparse::factor;
 use glam::{DMat3, DVec3};
 
 /// The target's gradient operators and the source's rest frames, reused for every shape.
 pub struct Transfer {
-    tri: Vec<[u32; 3]>,
     /// Per triangle, the inverse of the source rest frame [e₁ e₂ n].
     src_inv: Vec<Option<DMat3>>,
-    /// Per triangle, the gradient rows of its three vertices and its area.
-    grad: Vec<([DVec3; 3], f64)>,
+    /// The target's gradient operators and Poisson system.
+    ops: Gradients,
     target_rest: Vec<DVec3>,
-    /// Σ area gᵢ·gⱼ, the system without holds.
-    poisson: Triplets,
-    mean_diag: f64,
     /// The source's size (its bounding box's diagonal): the scale of the contacts' thresholds.
     source_size: f64,
     /// Vertex pairs facing each other across an opening of the source.
@@ -103,40 +100,16 @@ impl Transfer {
         if source.pos.len() != target_rest.len() {
             return Err("source and target must have the same vertices".into());
         }
-        let n = target_rest.len();
-        let mut poisson = Triplets::new(n);
-        let mut diag = vec![0.0; n];
-        let mut src_inv = Vec::with_capacity(source.tri.len());
-        let mut grad = Vec::with_capacity(source.tri.len());
-        for t in &source.tri {
-            let [a, b, c] = t.map(|i| source.pos[i as usize]);
-            src_inv.push(frame(a, b, c).and_then(|m| if m.determinant().abs() > 1e-30 { Some(m.inverse()) } else { None }));
-            let [p, q, r] = t.map(|i| target_rest[i as usize]);
-            let (e1, e2) = (q - p, r - p);
-            let area = 0.5 * e1.cross(e2).length();
-            // E⁺ = (EᵀE)⁻¹ Eᵀ for E = [e1 e2]
-            let (g11, g12, g22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
-            let det = g11 * g22 - g12 * g12;
-            if !(area > 1e-20) || !(det.abs() > 1e-30) {
-                grad.push(([DVec3::ZERO; 3], 0.0));
-                continue;
-            }
-            let r1 = (e1 * g22 - e2 * g12) / det;
-            let r2 = (e2 * g11 - e1 * g12) / det;
-            let g = [-(r1 + r2), r1, r2];
-            for i in 0..3 {
-                for j in 0..3 {
-                    let v = area * g[i].dot(g[j]);
-                    poisson.add(t[i] as usize, t[j] as usize, v);
-                    if i == j {
-                        diag[t[i] as usize] += v;
-                    }
-                }
-            }
-            grad.push((g, area));
-        }
-        let mean_diag = diag.iter().sum::<f64>() / n.max(1) as f64;
-        Ok(Transfer { tri: source.tri.clone(), src_inv, grad, target_rest: target_rest.to_vec(), poisson, mean_diag, source_size: source.size(), pairs: facing_pairs(source) })
+        let src_inv = source
+            .tri
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| source.pos[i as usize]);
+                frame(a, b, c).and_then(|m| if m.determinant().abs() > 1e-30 { Some(m.inverse()) } else { None })
+            })
+            .collect();
+        let ops = Gradients::new(&source.tri, target_rest);
+        Ok(Transfer { src_inv, ops, target_rest: target_rest.to_vec(), source_size: source.size(), pairs: facing_pairs(source) })
     }
 
     /// The vertex pairs tied across the source's openings.
@@ -179,8 +152,8 @@ impl Transfer {
     /// Vertices with `hold[i]` keep their rest position; `fixed` vertices get the displacement given.
     pub fn shape(&self, source_rest: &[DVec3], source_delta: &[DVec3], hold: &[bool], fixed: &[(usize, DVec3)]) -> Result<Vec<DVec3>, String> {
         let n = self.target_rest.len();
-        let mut sys = self.poisson.clone();
-        let mu = 1e4 * self.mean_diag.max(1e-12);
+        let mut sys = self.ops.poisson.clone();
+        let mu = 1e4 * self.ops.mean_diag.max(1e-12);
         let mut any = false;
         for (i, &h) in hold.iter().enumerate().take(n) {
             if h {
@@ -198,7 +171,7 @@ impl Transfer {
         }
         // the sides of each opening move apart or together as the source's do (a pinned side is
         // left to its contact; a held side stays and its tie pulls the other)
-        let wp = PAIR_WEIGHT * self.mean_diag.max(1e-12);
+        let wp = PAIR_WEIGHT * self.ops.mean_diag.max(1e-12);
         let mut ties = Vec::new();
         for &(a, b) in &self.pairs {
             if a >= n || b >= n || (hold[a] && hold[b]) || pinned[a].is_some() || pinned[b].is_some() {
@@ -211,27 +184,22 @@ impl Transfer {
             ties.push((a, b, source_delta[a] - source_delta[b]));
         }
         // with nothing held, a faint pull to rest fixes the free translation
-        sys.add_identity(if any { 1e-9 * self.mean_diag } else { 1e-6 * self.mean_diag });
-        let mut rhs = vec![[0.0; 3]; n];
-        for (t, tri) in self.tri.iter().enumerate() {
-            let (g, area) = self.grad[t];
-            let Some(inv) = self.src_inv[t] else { continue };
-            if area == 0.0 {
-                continue;
-            }
-            let [a, b, c] = tri.map(|i| source_rest[i as usize] + source_delta[i as usize]);
-            let Some(def) = frame(a, b, c) else { continue };
-            // S − I: the gradient of the displacement the source triangle asks for
-            let s = def * inv - DMat3::IDENTITY;
-            for k in 0..3 {
-                // coordinate c of the right-hand side is area · (S−I)[c,:]·gₖ
-                let v = s * g[k] * area;
-                let i = tri[k] as usize;
-                rhs[i][0] += v.x;
-                rhs[i][1] += v.y;
-                rhs[i][2] += v.z;
-            }
-        }
+        sys.add_identity(if any { 1e-9 * self.ops.mean_diag } else { 1e-6 * self.ops.mean_diag });
+        // S − I per triangle: the gradient of the displacement the source triangle asks for
+        let wanted: Vec<DMat3> = self
+            .ops
+            .tri
+            .iter()
+            .zip(&self.src_inv)
+            .map(|(tri, inv)| {
+                let [a, b, c] = tri.map(|i| source_rest[i as usize] + source_delta[i as usize]);
+                match (inv, frame(a, b, c)) {
+                    (Some(inv), Some(def)) => def * *inv - DMat3::IDENTITY,
+                    _ => DMat3::ZERO,
+                }
+            })
+            .collect();
+        let mut rhs = self.ops.rhs(&wanted);
         for &(a, b, c) in &ties {
             for k in 0..3 {
                 rhs[a][k] += wp * c[k];

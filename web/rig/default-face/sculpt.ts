@@ -30,7 +30,7 @@ export interface DefaultFace {
 }
 
 /** Maximum jaw rotation at jawOpen = 1 (radians). */
-export const JAW_ANGLE = (16 * Math.PI) / 180;
+export const JAW_ANGLE = (24 * Math.PI) / 180;
 export const JAW_KNOTS = [0.25, 0.5, 0.75, 1];
 export const BLINK_KNOTS = [0.25, 0.5, 0.75, 1];
 

@@ -1,0 +1,10 @@
+import { NodeIO } from '@gltf-transform/core';
+const doc = await new NodeIO().read('public/generated/canonical-face.glb');
+const m = doc.getRoot().listMeshes()[0];
+const names = m.getExtras().targetNames;
+const p = m.listPrimitives()[0];
+const t = p.listTargets()[names.indexOf('jawOpen')].getAttribute('POSITION');
+const len = (i) => Math.hypot(...t.getElement(i, []));
+let mx = 0; for (let i = 0; i < 468; i++) mx = Math.max(mx, len(i));
+console.log('max', mx.toFixed(3));
+for (const [n, i] of Object.entries({ lowerLidL: 374, lowerLidR: 145, upperLid: 159, cheekL: 280, cheekR: 50, noseTip: 1, under_eye: 230, malar: 116, zyg: 234 })) console.log(n, (len(i) / mx).toFixed(4));
