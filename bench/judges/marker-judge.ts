@@ -10,7 +10,8 @@ import { correspondMarkers } from '../../web/mocap/correspond';
 import { type CanonicalRig } from '../../web/mocap/marker-rig';
 export { canonicalRig } from '../../web/mocap/marker-rig';
 import { markerTake, type MarkerTake } from '../../web/mocap/marker-take';
-import { retargetMarkers } from '../../web/mocap/retarget-markers';
+import { markerBasis, retargetMarkers } from '../../web/mocap/retarget-markers';
+import { fitCrossMap } from '../../web/mocap/cross-map';
 import { stabiliseMarkers } from '../../web/core';
 import { mapColumns, type Take } from '../../web/record/take';
 import { seededRandom } from '../../tests/support/random.mjs';
@@ -49,7 +50,29 @@ export interface JudgeOptions {
   seed?: number;
 }
 
-export function sameFaceJudge(rig: CanonicalRig, animface: MarkerTake, curves: Take, o: JudgeOptions = {}): JudgeResult {
+/**
+ * A face other than the rig's (issue 20 §4b): the rig warped smoothly — the mouth wider, the chin
+ * longer — with some targets moving more or less than the rig's (a larger jaw motion, brows that
+ * rise unevenly), so the actor's marker motion for a weight is not the character's.
+ */
+export interface ActorFace {
+  /** The mouth region widened by this share at its centre (default 0.25). */
+  mouthWiden: number;
+  /** Everything below the mouth stretched down by this share (default 0.2). */
+  jawLonger: number;
+  /** Amplitude of the jaw and mouthClose targets (default 1.3). */
+  jawMotion: number;
+  /** Amplitudes of the left and right brow targets (default 1.25 and 0.8). */
+  browLeft: number;
+  browRight: number;
+}
+
+export const OTHER_ACTOR: ActorFace = { mouthWiden: 0.25, jawLonger: 0.2, jawMotion: 1.3, browLeft: 1.25, browRight: 0.8 };
+
+interface Synthesised { take: MarkerTake; truth: Float32Array; F: number; n: number; M: number; mm: number }
+
+/** The judged take: the rig (or the actor's face) at the curves' weights, at the markers, moved rigidly, with noise; frame 0 the neutral. */
+function synthesise(rig: CanonicalRig, animface: MarkerTake, curves: Take, o: JudgeOptions, actor: ActorFace | null): Synthesised {
   const frames = o.frames ?? 600, seed = o.seed ?? 20;
   const HEAD = o.headMotion === false ? 0 : 1, NOISE = (o.noiseMm ?? 0.5) / 0.5;
   const M = animface.labels.length;
@@ -62,20 +85,45 @@ export function sameFaceJudge(rig: CanonicalRig, animface: MarkerTake, curves: T
   const cols = mapColumns(curves.names, rig.names);
   const truth = new Float32Array(F * n);
   for (let f = 1; f < F; f++) for (let k = 0; k < n; k++) truth[f * n + k] = cols[k] >= 0 ? curves.weights[(f - 1) * curves.names.length + cols[k]] : 0;
-  // the rig at the truth, sampled at the marker places, moved rigidly, with noise
   const rnd = seededRandom(seed);
   const gauss = () => Math.sqrt(-2 * Math.log(Math.max(1e-12, rnd()))) * Math.cos(2 * Math.PI * rnd());
   const mm = corr.toRig.s; // rig units per marker millimetre
   const xyz = new Float32Array(F * M * 3);
   const core = rig.core;
+  const point = (P: ArrayLike<number>, m: number) => { const { vertices: v, bary: b } = corr.points[m]; return [0, 1, 2].map((k) => b[0] * P[v[0] * 3 + k] + b[1] * P[v[1] * 3 + k] + b[2] * P[v[2] * 3 + k]); };
+  // the actor: each target's marker motion (linear) at its own amplitude, then the warp
+  let actorAt: ((w: Float32Array) => number[][]) | null = null;
+  if (actor) {
+    const vertices = Uint32Array.from(corr.points.flatMap((p) => p.vertices));
+    const bary = Float32Array.from(corr.points.flatMap((p) => p.bary));
+    const model = markerBasis(core, vertices, bary);
+    const amp = rig.names.map((name) => (/^jaw|^mouthClose/.test(name) ? actor.jawMotion : /^brow.*Left$/.test(name) ? actor.browLeft : /^brow.*Right$/.test(name) ? actor.browRight : 1));
+    const N = rig.neutral, at = (i: number) => [N[i * 3], N[i * 3 + 1], N[i * 3 + 2]];
+    const mouth = [0, 1, 2].map((k) => (at(13)[k] + at(14)[k]) / 2);
+    const halfWidth = Math.hypot(...[0, 1, 2].map((k) => at(61)[k] - at(291)[k])) / 2;
+    const warp = (p: number[]) => {
+      const dx = p[0] - mouth[0], dy = p[1] - mouth[1];
+      const g = Math.exp(-(dx * dx + dy * dy) / (2 * (1.5 * halfWidth) ** 2));
+      return [mouth[0] + dx * (1 + actor.mouthWiden * g), dy < 0 ? mouth[1] + dy * (1 + actor.jawLonger) : p[1], p[2]];
+    };
+    actorAt = (w) => Array.from({ length: M }, (_, m) => {
+      const p = Array.from(model.rest.subarray(m * 3, m * 3 + 3));
+      for (let k = 0; k < n; k++) if (w[k]) for (let a = 0; a < 3; a++) p[a] += amp[k] * w[k] * model.basis[k * M * 3 + m * 3 + a];
+      return warp(p);
+    });
+  }
   for (let f = 0; f < F; f++) {
-    core.weights.set(truth.subarray(f * n, (f + 1) * n));
-    core.evaluate();
-    const P = core.positions;
+    const wf = truth.subarray(f * n, (f + 1) * n);
+    let pts: number[][];
+    if (actorAt) pts = actorAt(wf);
+    else {
+      core.weights.set(wf);
+      core.evaluate();
+      pts = Array.from({ length: M }, (_, m) => point(core.positions, m));
+    }
     const yaw = HEAD * 0.15 * Math.sin(f / 50), pitch = HEAD * 0.08 * Math.sin(f / 37 + 1), tx = HEAD * 2 * mm * Math.sin(f / 61);
     const cy = Math.cos(yaw), sy = Math.sin(yaw), cp = Math.cos(pitch), sp = Math.sin(pitch);
-    corr.points.forEach(({ vertices: v, bary: b }, m) => {
-      const p = [0, 1, 2].map((k) => b[0] * P[v[0] * 3 + k] + b[1] * P[v[1] * 3 + k] + b[2] * P[v[2] * 3 + k]);
+    pts.forEach((p, m) => {
       // yaw about y, then pitch about x, then a sideways drift
       const x1 = cy * p[0] + sy * p[2], z1 = -sy * p[0] + cy * p[2];
       const y2 = cp * p[1] - sp * z1, z2 = sp * p[1] + cp * z1;
@@ -83,7 +131,12 @@ export function sameFaceJudge(rig: CanonicalRig, animface: MarkerTake, curves: T
       for (let k = 0; k < 3; k++) xyz[(f * M + m) * 3 + k] = q[k] + NOISE * 0.5 * mm * gauss();
     });
   }
-  const take = markerTake('judge', animface.labels, 60, 'rig', xyz);
+  return { take: markerTake('judge', animface.labels, 60, 'rig', xyz), truth, F, n, M, mm };
+}
+
+export function sameFaceJudge(rig: CanonicalRig, animface: MarkerTake, curves: Take, o: JudgeOptions = {}): JudgeResult {
+  const { take, truth, F, n, M, mm } = synthesise(rig, animface, curves, o, null);
+  const core = rig.core;
   core.weights.fill(0);
   core.updateCoefficients();
   const t0 = performance.now();
@@ -114,4 +167,81 @@ export function sameFaceJudge(rig: CanonicalRig, animface: MarkerTake, curves: T
     if (r.seen[k]) { sumSeen += e / (F - 1); zeroSeen += z / (F - 1); nSeen++; }
   });
   return { mae, maeMean: sum / n, zeroMean: zero / n, maeSeen: sumSeen / nSeen, zeroSeen: zeroSeen / nSeen, seen: nSeen, frames: F - 1, solveMs, frameMs: r.ms.solve / F, headMarkers: r.headMarkers, markerResidual: r.correspondence.residual / mm, fitMm, truthFitMm };
+}
+
+export interface ActorJudgeResult {
+  /** Mean MAE over every target on the scored frames: the direct solve, Deng's cross-map, doing nothing. */
+  direct: number;
+  deng: number;
+  /** Deng's map on the raw marker motion (no PCA), the ablation. */
+  dengRaw: number;
+  zero: number;
+  /** The cross-map's leave-one-out RMS weight error over the pairs (what the user is shown), and its λ. */
+  looError: number;
+  lambda: number;
+  pairs: number;
+  /** Frames scored: every frame but the pairs' (and three either side) when the pairs are from this take. */
+  scored: number;
+  perTarget: Record<string, { direct: number; deng: number }>;
+}
+
+/**
+ * The other-actor judge (issue 20 §4b): the take is the actor's face (`actor`, not the rig's) at the
+ * curves' weights; the direct solve fits the character's own targets to it, and Deng et al.'s
+ * cross-map learns from `pairs` reference frames (picked spread over the take's marker motion by
+ * farthest-point sampling, as a user picks the extremes from the timeline, each paired with its
+ * true weights, as if posed by hand) and maps every other frame. With `pairsFrom` the pairs come
+ * from another take of the same actor instead, and every frame of this one is scored.
+ */
+export function otherActorJudge(rig: CanonicalRig, animface: MarkerTake, curves: Take, o: JudgeOptions & { actor?: ActorFace; pairs?: number; pairsFrom?: Take } = {}): ActorJudgeResult {
+  const actor = o.actor ?? OTHER_ACTOR;
+  const { take, truth, F, n, M } = synthesise(rig, animface, curves, o, actor);
+  const core = rig.core;
+  const solve = (t: MarkerTake) => { core.weights.fill(0); core.updateCoefficients(); return retargetMarkers(t, core, rig.surface, { method: o.method ?? 'joint' }); };
+  const r = solve(take);
+  // the source frames: each frame's stabilised marker motion from the neutral, in the rig's frame
+  const motionOf = (targets: Float32Array) => (f: number) => Float64Array.from({ length: M * 3 }, (_, i) => targets[f * M * 3 + i] - targets[i]);
+  const motion = motionOf(r.targets);
+  // the pairs: from this take (its other frames scored) or from another take of the same actor
+  const other = o.pairsFrom ? synthesise(rig, animface, o.pairsFrom, o, actor) : null;
+  const pairMotion = other ? motionOf(solve(other.take).targets) : motion;
+  const pairTruth = other ? other.truth : truth, PF = other ? other.F : F;
+  const P = Math.min(o.pairs ?? 20, PF - 1);
+  const picked: number[] = [];
+  const far = new Float64Array(PF).fill(Infinity);
+  let next = 1;
+  for (let p = 0; p < P; p++) {
+    picked.push(next);
+    const a = pairMotion(next);
+    let best = -1;
+    for (let f = 1; f < PF; f++) {
+      const b = pairMotion(f);
+      let d = 0;
+      for (let i = 0; i < a.length; i++) d += (a[i] - b[i]) ** 2;
+      far[f] = Math.min(far[f], d);
+      if (best < 0 || far[f] > far[best]) best = f;
+    }
+    next = best;
+  }
+  const rows = (f: number) => pairTruth.subarray(f * n, (f + 1) * n);
+  const map = fitCrossMap(picked.map(pairMotion), picked.map(rows), { components: 4 });
+  const raw = fitCrossMap(picked.map(pairMotion), picked.map(rows), { components: 0 });
+  const skip = new Set(other ? [] : picked.flatMap((f) => [-3, -2, -1, 0, 1, 2, 3].map((d) => f + d)));
+  const perTarget: ActorJudgeResult['perTarget'] = {};
+  rig.names.forEach((name) => { perTarget[name] = { direct: 0, deng: 0 }; });
+  let direct = 0, deng = 0, dengRaw = 0, zero = 0, scored = 0;
+  for (let f = 1; f < F; f++) {
+    if (skip.has(f)) continue;
+    scored++;
+    const m = motion(f), wd = map.apply(m), wr = raw.apply(m);
+    rig.names.forEach((name, k) => {
+      const t = truth[f * n + k];
+      const ed = Math.abs(r.weights[f * n + k] - t), eg = Math.abs(wd[k] - t);
+      direct += ed; deng += eg; dengRaw += Math.abs(wr[k] - t); zero += Math.abs(t);
+      perTarget[name].direct += ed; perTarget[name].deng += eg;
+    });
+  }
+  for (const v of Object.values(perTarget)) { v.direct /= scored; v.deng /= scored; }
+  const per = scored * n;
+  return { direct: direct / per, deng: deng / per, dengRaw: dengRaw / per, zero: zero / per, looError: map.looError, lambda: map.lambda, pairs: P, scored, perTarget };
 }

@@ -9,7 +9,7 @@ import { initCore } from '../../web/core';
 import { readC3d } from '../../web/io/read-c3d';
 import { parseLiveLinkCsv } from '../../web/io/llf-csv';
 import { retargetMarkers } from '../../web/mocap/retarget-markers';
-import { canonicalRig, sameFaceJudge } from '../judges/marker-judge';
+import { canonicalRig, otherActorJudge, sameFaceJudge } from '../judges/marker-judge';
 import { median } from '../../tests/support/stats.mjs';
 
 const ROOT = join(import.meta.dirname, '../..');
@@ -43,3 +43,18 @@ line('retarget.mae_same_seen', joint.maeSeen, `MAE (the ${joint.seen} targets th
 line('retarget.mae_same_seen_zero', joint.zeroSeen, 'MAE (do-nothing baseline on the same targets)');
 line('retarget.mae_same_direct', direct.maeMean, 'MAE (the same frames, stabilised first then solved: the alternative method)');
 line('retarget.mae_same_vs_zero', joint.maeMean / joint.zeroMean, 'x (same-face MAE ÷ the do-nothing baseline)');
+
+// the other actor (§4b): the rig warped (mouth wider, chin longer, jaw motion 1.3×, brows uneven)
+// performs the same held-out curves; the character's own targets solve it directly, and Deng et
+// al.'s cross-map learns from 20 of its frames paired with their weights
+const actor = otherActorJudge(rig, jaw, heldOut, { frames: 600 });
+line('retarget.mae_direct_actor', actor.direct, `MAE (other actor, held-out alex_rom_3, ${actor.scored} frames scored, all 52 targets, direct solve; all-zero scores ${actor.zero.toFixed(4)})`);
+line('retarget.mae_deng_actor', actor.deng, `MAE (the same frames, Deng et al.'s RBF cross-map from ${actor.pairs} pairs, PCA 4, λ ${actor.lambda})`);
+line('retarget.mae_deng_actor_raw', actor.dengRaw, 'MAE (the same map on the raw marker motion, no PCA: the ablation)');
+line('retarget.mae_actor_zero', actor.zero, 'MAE (the do-nothing baseline on the same frames)');
+line('retarget.rbf_loo_err', actor.looError, `RMS weight error, leave-one-out over the ${actor.pairs} pairs (what the user is shown)`);
+const worst = Object.entries(actor.perTarget).sort((a, b) => b[1].direct - a[1].direct).slice(0, 6);
+console.log(`  other actor, direct's worst targets: ${worst.map(([k, v]) => `${k} ${v.direct.toFixed(3)} (Deng ${v.deng.toFixed(3)})`).join(', ')}`);
+const slate = parseLiveLinkCsv(readFileSync(join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv'), 'utf8'), 'MySlate_3_Jason_Millers_iPhone.csv').take;
+const across = otherActorJudge(rig, jaw, heldOut, { frames: 600, pairsFrom: slate });
+line('retarget.mae_deng_actor_other_take', across.deng, `MAE (pairs from another take of the same actor, MySlate, all ${across.scored} frames of alex_rom_3 scored; direct ${across.direct.toFixed(4)}, zero ${across.zero.toFixed(4)}, LOO ${across.looError.toFixed(4)})`);

@@ -160,9 +160,10 @@ test('against the artist\'s own targets the transfer beats the naive copy and th
     assert.ok(j.transferMedian <= j.naiveMedian, `transfer ${j.transferMedian} vs naive ${j.naiveMedian}`);
     assert.ok(j.blinkGapFrac <= 0.1, `lid gap at eyeBlink = 1: ${j.blinkGapFrac} of open`);
     assert.equal(j.lidInsideEye, 0);
-    assert.ok(j.jawRatio > 0.35 && j.jawRatio < 1.6, `jaw opening ${j.jawRatio}× the artist's`);
-    // jawOpen + mouthClose: the lips meet again (seen −0.04 of the opening: a slight press; −0.19
-    // with mouthClose transferred alone, −0.10 with it on the jaw but no ties across the slit)
+    // the issue's band (seen 0.89; 0.47 with the 16° jaw)
+    assert.ok(j.jawRatio >= 0.6 && j.jawRatio <= 1.6, `jaw opening ${j.jawRatio}× the artist's`);
+    // jawOpen + mouthClose: the lips meet again (seen −0.04 of the opening, a slight press; −0.19
+    // without the ties across the slit, −0.10 with them but mouthClose transferred alone)
     assert.ok(Math.abs(j.lipsLeftOpen) <= 0.1, `at jawOpen = mouthClose = 1, ${j.lipsLeftOpen} of the opening is left`);
     assert.ok(j.smileLift.every((x) => x > 0.01), `smile lifts ${j.smileLift}`);
     assert.ok(j.backMoveFrac < 1e-3, `the back of the head moves ${j.backMoveFrac} of the size`);

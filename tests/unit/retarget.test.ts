@@ -5,7 +5,7 @@ import { NodeIO } from '@gltf-transform/core';
 import { initCore } from '../../web/core';
 import { readC3d } from '../../web/io/read-c3d';
 import { parseLiveLinkCsv } from '../../web/io/llf-csv';
-import { canonicalRig, sameFaceJudge } from '../../bench/judges/marker-judge';
+import { canonicalRig, otherActorJudge, sameFaceJudge } from '../../bench/judges/marker-judge';
 
 const ROOT = join(import.meta.dirname, '../..');
 const DATA = process.env.BLENDFACE_DATA ?? join(ROOT, '../shared/data');
@@ -33,5 +33,23 @@ describe('marker retargeting, same face (synthetic with truth)', () => {
     expect(still.maeSeen).toBeLessThan(0.5 * still.zeroSeen);
     // the head fitted with the expression: rigid motion costs (almost) nothing
     expect(Math.abs(moving.maeSeen - still.maeSeen)).toBeLessThan(0.01);
+  });
+});
+
+describe('marker retargeting, another actor (synthetic with truth)', () => {
+  it("Deng et al.'s cross-map from 20 pairs beats the direct solve on a face that is not the character's", async () => {
+    const rig = canonicalRig(await new NodeIO().read(join(ROOT, 'public/generated/canonical-face.glb')));
+    const animface = readC3d(new Uint8Array(readFileSync(join(DATA, 'mocap/markers/animface_Jaw.c3d'))), 'animface_Jaw.c3d');
+    const { take } = parseLiveLinkCsv(readFileSync(join(DATA, 'mocap/alex_rom_3.csv'), 'utf8'), 'alex_rom_3.csv');
+    const r = otherActorJudge(rig, animface, take, { frames: 300 });
+    const same = otherActorJudge(rig, animface, take, { frames: 300, actor: { mouthWiden: 0, jawLonger: 0, jawMotion: 1, browLeft: 1, browRight: 1 } });
+    console.log(`other actor: direct ${r.direct.toFixed(4)}, Deng ${r.deng.toFixed(4)} (raw ${r.dengRaw.toFixed(4)}), zero ${r.zero.toFixed(4)}, LOO ${r.looError.toFixed(4)} λ ${r.lambda}; unwarped: direct ${same.direct.toFixed(4)}`);
+    // the warp is what hurts the direct solve (seen 0.082 on 600 frames vs 0.074 on the rig's own face)
+    expect(r.direct).toBeGreaterThan(same.direct);
+    expect(r.deng).toBeLessThan(0.7 * r.direct);
+    expect(r.deng).toBeLessThan(0.5 * r.zero);
+    expect(r.scored).toBeGreaterThan(150);
+    expect(r.looError).toBeGreaterThan(0);
+    expect(r.looError).toBeLessThan(0.3);
   });
 });
