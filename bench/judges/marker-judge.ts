@@ -12,6 +12,7 @@ export { canonicalRig } from '../../web/mocap/marker-rig';
 import { markerTake, type MarkerTake } from '../../web/mocap/marker-take';
 import { markerBasis, retargetMarkers } from '../../web/mocap/retarget-markers';
 import { fitCrossMap } from '../../web/mocap/cross-map';
+import type { ActorBlendshapeOptions } from '../../web/mocap/actor-blendshapes';
 import { stabiliseMarkers } from '../../web/core';
 import { mapColumns, type Take } from '../../web/record/take';
 import { seededRandom } from '../../tests/support/random.mjs';
@@ -170,8 +171,12 @@ export function sameFaceJudge(rig: CanonicalRig, animface: MarkerTake, curves: T
 }
 
 export interface ActorJudgeResult {
-  /** Mean MAE over every target on the scored frames: the direct solve, Deng's cross-map, doing nothing. */
+  /** Mean MAE over every target on the scored frames: the direct solve, Ribera's actor blendshapes (learnt from the take), Deng's cross-map, doing nothing. */
   direct: number;
+  ribera: number;
+  /** Seconds to learn the actor's blendshapes, and the take's marker rebuild RMS (mm) with the character's shapes and with the actor's. */
+  riberaFitS: number;
+  rebuildMm: { character: number; actor: number };
   deng: number;
   /** Deng's map on the raw marker motion (no PCA), the ablation. */
   dengRaw: number;
@@ -182,7 +187,7 @@ export interface ActorJudgeResult {
   pairs: number;
   /** Frames scored: every frame but the pairs' (and three either side) when the pairs are from this take. */
   scored: number;
-  perTarget: Record<string, { direct: number; deng: number }>;
+  perTarget: Record<string, { direct: number; ribera: number; deng: number }>;
 }
 
 /**
@@ -193,12 +198,15 @@ export interface ActorJudgeResult {
  * true weights, as if posed by hand) and maps every other frame. With `pairsFrom` the pairs come
  * from another take of the same actor instead, and every frame of this one is scored.
  */
-export function otherActorJudge(rig: CanonicalRig, animface: MarkerTake, curves: Take, o: JudgeOptions & { actor?: ActorFace; pairs?: number; pairsFrom?: Take } = {}): ActorJudgeResult {
+export function otherActorJudge(rig: CanonicalRig, animface: MarkerTake, curves: Take, o: JudgeOptions & { actor?: ActorFace; pairs?: number; pairsFrom?: Take; ribera?: ActorBlendshapeOptions } = {}): ActorJudgeResult {
   const actor = o.actor ?? OTHER_ACTOR;
-  const { take, truth, F, n, M } = synthesise(rig, animface, curves, o, actor);
+  const { take, truth, F, n, M, mm } = synthesise(rig, animface, curves, o, actor);
   const core = rig.core;
-  const solve = (t: MarkerTake) => { core.weights.fill(0); core.updateCoefficients(); return retargetMarkers(t, core, rig.surface, { method: o.method ?? 'joint' }); };
+  const solve = (t: MarkerTake, method: 'joint' | 'direct' | 'ribera' = o.method === 'direct' ? 'direct' : 'joint') => { core.weights.fill(0); core.updateCoefficients(); return retargetMarkers(t, core, rig.surface, { method, ribera: o.ribera }); };
   const r = solve(take);
+  const t0 = performance.now();
+  const rr = solve(take, 'ribera');
+  const riberaFitS = (rr.actor?.learnt?.ms ?? performance.now() - t0) / 1000;
   // the source frames: each frame's stabilised marker motion from the neutral, in the rig's frame
   const motionOf = (targets: Float32Array) => (f: number) => Float64Array.from({ length: M * 3 }, (_, i) => targets[f * M * 3 + i] - targets[i]);
   const motion = motionOf(r.targets);
@@ -228,20 +236,50 @@ export function otherActorJudge(rig: CanonicalRig, animface: MarkerTake, curves:
   const raw = fitCrossMap(picked.map(pairMotion), picked.map(rows), { components: 0 });
   const skip = new Set(other ? [] : picked.flatMap((f) => [-3, -2, -1, 0, 1, 2, 3].map((d) => f + d)));
   const perTarget: ActorJudgeResult['perTarget'] = {};
-  rig.names.forEach((name) => { perTarget[name] = { direct: 0, deng: 0 }; });
-  let direct = 0, deng = 0, dengRaw = 0, zero = 0, scored = 0;
+  rig.names.forEach((name) => { perTarget[name] = { direct: 0, ribera: 0, deng: 0 }; });
+  let direct = 0, ribera = 0, deng = 0, dengRaw = 0, zero = 0, scored = 0;
   for (let f = 1; f < F; f++) {
     if (skip.has(f)) continue;
     scored++;
     const m = motion(f), wd = map.apply(m), wr = raw.apply(m);
     rig.names.forEach((name, k) => {
       const t = truth[f * n + k];
-      const ed = Math.abs(r.weights[f * n + k] - t), eg = Math.abs(wd[k] - t);
-      direct += ed; deng += eg; dengRaw += Math.abs(wr[k] - t); zero += Math.abs(t);
-      perTarget[name].direct += ed; perTarget[name].deng += eg;
+      const ed = Math.abs(r.weights[f * n + k] - t), eg = Math.abs(wd[k] - t), er = Math.abs(rr.weights[f * n + k] - t);
+      direct += ed; ribera += er; deng += eg; dengRaw += Math.abs(wr[k] - t); zero += Math.abs(t);
+      perTarget[name].direct += ed; perTarget[name].ribera += er; perTarget[name].deng += eg;
     });
   }
-  for (const v of Object.values(perTarget)) { v.direct /= scored; v.deng /= scored; }
+  for (const v of Object.values(perTarget)) { v.direct /= scored; v.ribera /= scored; v.deng /= scored; }
   const per = scored * n;
-  return { direct: direct / per, deng: deng / per, dengRaw: dengRaw / per, zero: zero / per, looError: map.looError, lambda: map.lambda, pairs: P, scored, perTarget };
+  const learnt = rr.actor?.learnt;
+  const rebuildMm = { character: (learnt?.characterRms ?? NaN) / mm, actor: (learnt?.rms.at(-1) ?? NaN) / mm };
+  return { direct: direct / per, ribera: ribera / per, riberaFitS, rebuildMm, deng: deng / per, dengRaw: dengRaw / per, zero: zero / per, looError: map.looError, lambda: map.lambda, pairs: P, scored, perTarget };
+}
+
+/**
+ * How well a method's solved weights rebuild a real take's markers (issue 20 §4, real data): RMS
+ * over every tenth frame of the stabilised markers against the model at the solved weights (the
+ * rig's marker basis, or the actor's for 'ribera'), in the take's millimetres.
+ */
+export function markerRebuildMm(rig: CanonicalRig, take: MarkerTake, method: 'joint' | 'ribera'): number {
+  const core = rig.core;
+  core.weights.fill(0);
+  core.updateCoefficients();
+  const r = retargetMarkers(take, core, rig.surface, { method });
+  const M = take.labels.length, n = rig.names.length;
+  const vertices = Uint32Array.from(r.correspondence.points.flatMap((p) => p.vertices));
+  const bary = Float32Array.from(r.correspondence.points.flatMap((p) => p.bary));
+  const model = markerBasis(core, vertices, bary);
+  const basis = r.actor?.basis ?? model.basis;
+  let sq = 0, c = 0;
+  for (let f = 0; f < take.frames; f += 10) for (let m = 0; m < M; m++) {
+    if (!take.valid[f * M + m]) continue;
+    for (let a = 0; a < 3; a++) {
+      let p = model.rest[m * 3 + a];
+      for (let k = 0; k < n; k++) p += r.weights[f * n + k] * basis[k * M * 3 + m * 3 + a];
+      sq += (p - r.targets[(f * M + m) * 3 + a]) ** 2;
+    }
+    c++;
+  }
+  return Math.sqrt(sq / Math.max(1, c)) / r.correspondence.toRig.s;
 }

@@ -9,7 +9,7 @@ import { initCore } from '../../web/core';
 import { readC3d } from '../../web/io/read-c3d';
 import { parseLiveLinkCsv } from '../../web/io/llf-csv';
 import { retargetMarkers } from '../../web/mocap/retarget-markers';
-import { canonicalRig, otherActorJudge, sameFaceJudge } from '../judges/marker-judge';
+import { canonicalRig, markerRebuildMm, otherActorJudge, sameFaceJudge } from '../judges/marker-judge';
 import { median } from '../../tests/support/stats.mjs';
 
 const ROOT = join(import.meta.dirname, '../..');
@@ -49,6 +49,9 @@ line('retarget.mae_same_vs_zero', joint.maeMean / joint.zeroMean, 'x (same-face 
 // al.'s cross-map learns from 20 of its frames paired with their weights
 const actor = otherActorJudge(rig, jaw, heldOut, { frames: 600 });
 line('retarget.mae_direct_actor', actor.direct, `MAE (other actor, held-out alex_rom_3, ${actor.scored} frames scored, all 52 targets, direct solve; all-zero scores ${actor.zero.toFixed(4)})`);
+line('retarget.mae_ribera_actor', actor.ribera, `MAE (the same frames, the actor's blendshapes learnt from the take by Ribera et al.'s Eq 4.6/4.7, then the joint solve on them; the take's marker rebuild ${actor.rebuildMm.character.toFixed(2)} mm with the character's shapes, ${actor.rebuildMm.actor.toFixed(2)} mm with the actor's)`);
+line('retarget.ribera_vs_direct', actor.ribera / actor.direct, 'x (lower is better)');
+line('retarget.ribera_fit_s', actor.riberaFitS, 's (learning the actor\'s blendshapes from the 600-frame take)');
 line('retarget.mae_deng_actor', actor.deng, `MAE (the same frames, Deng et al.'s RBF cross-map from ${actor.pairs} pairs, PCA 4, λ ${actor.lambda})`);
 line('retarget.mae_deng_actor_raw', actor.dengRaw, 'MAE (the same map on the raw marker motion, no PCA: the ablation)');
 line('retarget.mae_actor_zero', actor.zero, 'MAE (the do-nothing baseline on the same frames)');
@@ -58,3 +61,9 @@ console.log(`  other actor, direct's worst targets: ${worst.map(([k, v]) => `${k
 const slate = parseLiveLinkCsv(readFileSync(join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv'), 'utf8'), 'MySlate_3_Jason_Millers_iPhone.csv').take;
 const across = otherActorJudge(rig, jaw, heldOut, { frames: 600, pairsFrom: slate });
 line('retarget.mae_deng_actor_other_take', across.deng, `MAE (pairs from another take of the same actor, MySlate, all ${across.scored} frames of alex_rom_3 scored; direct ${across.direct.toFixed(4)}, zero ${across.zero.toFixed(4)}, LOO ${across.looError.toFixed(4)})`);
+
+// the real AnimFace takes: how well each method's weights rebuild the actor's markers (mm)
+for (const method of ['joint', 'ribera'] as const) {
+  const per = ['Jaw', 'Cheeks', 'Eyebrows'].map((t) => markerRebuildMm(rig, readC3d(new Uint8Array(readFileSync(join(DATA, `mocap/markers/animface_${t}.c3d`))), `animface_${t}.c3d`), method));
+  line(`retarget.animface_rms_mm_${method === 'joint' ? 'direct' : 'ribera'}`, median(per), `mm (marker rebuild RMS, median of the Jaw, Cheeks, Eyebrows takes: ${per.map((x) => x.toFixed(2)).join(', ')}; ${method === 'joint' ? "the character's shapes" : "each take's own learnt actor blendshapes"})`);
+}

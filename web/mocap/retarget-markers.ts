@@ -13,6 +13,7 @@
 import * as THREE from 'three';
 import { stabiliseMarkers, FaceFit, type CoreRig } from '../core';
 import type { MarkerTake } from './marker-take';
+import { actorBlendshapes, type ActorBlendshapeOptions, type ActorBlendshapes } from './actor-blendshapes';
 import { applySim, correspondMarkers, type Correspondence, type MarkerSurface } from './correspond';
 
 /** Labels of markers on the skull: forehead, nose bridge, temples, ears, head bands. */
@@ -23,8 +24,17 @@ export interface RetargetOptions {
   headMarkers?: Uint8Array;
   /** The frame taken as the actor's neutral (default 0). */
   reference?: number;
-  /** 'joint' (default: head pose and weights fitted together on the raw markers) or 'direct' (the markers stabilised first, then the weights frame by frame, through in-betweens). */
-  method?: 'direct' | 'joint';
+  /**
+   * 'joint' (default: head pose and weights fitted together on the raw markers), 'direct' (the
+   * markers stabilised first, then the weights frame by frame, through in-betweens) or 'ribera'
+   * (joint, on the actor's own blendshapes: `actorBasis`, or learnt from this take as a range of
+   * motion, actor-blendshapes.ts).
+   */
+  method?: 'direct' | 'joint' | 'ribera';
+  /** The actor's blendshapes at the markers (K × 3M, from an earlier `RetargetResult.actor`), for 'ribera'. */
+  actorBasis?: Float32Array;
+  /** How the actor's blendshapes are learnt (method 'ribera' without `actorBasis`). */
+  ribera?: ActorBlendshapeOptions;
   /** Head markers (the least moving ones, default 6). */
   keepHead?: number;
   /** λₜ, λ₂, λ₁ of the solve (in the rig-size units of the drag; defaults 1e-3 each). */
@@ -49,6 +59,8 @@ export interface RetargetResult {
   targets: Float32Array;
   /** Markers used for the head fit. */
   headMarkers: string[];
+  /** Method 'ribera': the actor's blendshapes used (and how they were learnt, when from this take). */
+  actor?: { basis: Float32Array; learnt?: ActorBlendshapes };
   ms: { stabilise: number; correspond: number; solve: number };
 }
 
@@ -162,7 +174,20 @@ export function retargetMarkers(take: MarkerTake, core: CoreRig, surface: Marker
   const seen = model.response.map((x) => x >= (o.minResponse ?? 0.05) * most);
   core.setDragFree(seen);
   let weights: Float32Array;
-  if ((o.method ?? 'joint') === 'joint') weights = jointFit(take, model, seen, pick, o);
+  let actor: RetargetResult['actor'];
+  if (o.method === 'ribera') {
+    let learnt: ActorBlendshapes | undefined;
+    let basis = o.actorBasis;
+    if (!basis) {
+      const motion = new Float32Array(F * M * 3);
+      for (let f = 0; f < F; f++) for (let m = 0; m < M; m++) for (let k = 0; k < 3; k++) motion[(f * M + m) * 3 + k] = targets[(f * M + m) * 3 + k] - rest[m][k];
+      learnt = actorBlendshapes(motion, F, model.basis, seen, o.ribera);
+      basis = learnt.basis;
+    }
+    if (basis.length !== model.basis.length) throw new Error(`the actor's blendshapes are for ${basis.length / (M * 3)} targets at ${M} markers; this rig has ${model.basis.length / (M * 3)}`);
+    actor = { basis, learnt };
+    weights = jointFit(take, { rest: model.rest, basis }, seen, pick, o);
+  } else if ((o.method ?? 'joint') === 'joint') weights = jointFit(take, model, seen, pick, o);
   else weights = core.retargetMarkers(vertices, bary, targets, valid, F, { temporal: o.temporal ?? 1e-2, l2: o.l2 ?? 1e-2, l1: o.l1 ?? 1e-3 });
   const t3 = performance.now();
   // the head: each frame's rigid map from the reference, expressed in rig space (R' = Ra R Raᵀ)
@@ -181,5 +206,5 @@ export function retargetMarkers(take: MarkerTake, core: CoreRig, surface: Marker
   }
   const times = Float64Array.from({ length: F }, (_, f) => f / take.rate);
   const headMarkers = take.labels.filter((_, m) => st.weights[m] > 0);
-  return { times, weights, rotation, translation, correspondence: corr, seen, targets, headMarkers, ms: { stabilise: t1 - t0, correspond: t2 - t1, solve: t3 - t2 } };
+  return { times, weights, rotation, translation, correspondence: corr, seen, targets, headMarkers, actor, ms: { stabilise: t1 - t0, correspond: t2 - t1, solve: t3 - t2 } };
 }
