@@ -67,3 +67,26 @@ for (const method of ['joint', 'ribera'] as const) {
   const per = ['Jaw', 'Cheeks', 'Eyebrows'].map((t) => markerRebuildMm(rig, readC3d(new Uint8Array(readFileSync(join(DATA, `mocap/markers/animface_${t}.c3d`))), `animface_${t}.c3d`), method));
   line(`retarget.animface_rms_mm_${method === 'joint' ? 'direct' : 'ribera'}`, median(per), `mm (marker rebuild RMS, median of the Jaw, Cheeks, Eyebrows takes: ${per.map((x) => x.toFixed(2)).join(', ')}; ${method === 'joint' ? "the character's shapes" : "each take's own learnt actor blendshapes"})`);
 }
+
+// Clean with database (Chai et al. 2003): not yet on tracker output (the issue's judge); here a real
+// take with 0.08 of noise per weight, cleaned against the other take (never the judged one), and
+// against a database that holds the motion (the same take's other frames), for contrast
+{
+  const { cleanWithDatabase, motionDatabase } = await import('../../web/record/clean-with-database');
+  const { seededRandom } = await import('../../tests/support/random.mjs');
+  const rnd = seededRandom(8);
+  const gauss = () => Math.sqrt(-2 * Math.log(Math.max(1e-12, rnd()))) * Math.cos(2 * Math.PI * rnd());
+  const noisy = (t: typeof heldOut) => ({ ...t, weights: t.weights.map((v) => Math.min(1, Math.max(0, v + 0.08 * gauss()))) });
+  const mae = (w: Float32Array, truth: Float32Array) => w.reduce((s, v, i) => s + Math.abs(v - truth[i]), 0) / w.length;
+  const judged = noisy(heldOut);
+  const t0 = performance.now();
+  const other = cleanWithDatabase(judged, motionDatabase([slate], heldOut.names));
+  const s = (performance.now() - t0) / 1000;
+  const raw = mae(judged.weights, heldOut.weights), cleaned = mae(other.weights, heldOut.weights);
+  line('retarget.clean_noise_mae', cleaned, `MAE (alex_rom_3 with 0.08 noise per weight, ${heldOut.times.length} frames, cleaned against MySlate_3 as the database; raw ${raw.toFixed(4)}, all-zero ${mae(new Float32Array(judged.weights.length), heldOut.weights).toFixed(4)}; ${s.toFixed(1)} s)`);
+  line('retarget.clean_noise_vs_raw', cleaned / raw, 'x (lower is better; goal of the tracker-output judge ≤ 0.85)');
+  const n = heldOut.names.length, half = (odd: number) => { const idx = [...heldOut.times.keys()].filter((i) => i % 2 === odd); return { ...heldOut, times: Float64Array.from(idx, (i) => heldOut.times[i]), weights: Float32Array.from(idx.flatMap((i) => Array.from(heldOut.weights.subarray(i * n, (i + 1) * n)))) }; };
+  const truthOdd = half(1), judgedOdd = noisy(truthOdd);
+  const covered = cleanWithDatabase(judgedOdd, motionDatabase([half(0)], heldOut.names));
+  line('retarget.clean_noise_covered_vs_raw', mae(covered.weights, truthOdd.weights) / mae(judgedOdd.weights, truthOdd.weights), 'x (the same, the database holding the motion: the take\'s other frames)');
+}

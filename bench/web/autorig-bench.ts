@@ -60,8 +60,10 @@ function denseCopy(head: HeadMesh, vertices: number): { scene: THREE.Object3D; h
   for (let i = 0; i < p.count; i += 3) edge += new THREE.Vector3().fromBufferAttribute(p, i).distanceTo(new THREE.Vector3().fromBufferAttribute(p, i + 1));
   edge /= p.count / 3;
   let out = g;
-  for (let k = 1; k < 12; k++) {
-    out = mergeVertices(new TessellateModifier(edge / (1 + 0.25 * k), 8).modify(g.clone()).deleteAttribute('normal'), 1e-7);
+  // edges shorter by about √(the vertex ratio) first, then 15% shorter until there are enough
+  let f = Math.max(1.25, 0.8 * Math.sqrt(vertices / (head.positions.length / 3)));
+  for (let k = 0; k < 24; k++, f *= 1.15) {
+    out = mergeVertices(new TessellateModifier(edge / f, 12).modify(g.clone()).deleteAttribute('normal'), 1e-7);
     if (out.attributes.position.count >= vertices) break;
   }
   out.computeVertexNormals();
@@ -80,7 +82,7 @@ export interface AutoRigBench { lines: Line[]; judge: AutoRigJudge; personalise:
  * the avatar with only its viseme shapes left, is rigged and personalised from those as the
  * dialog does (weights unknown) and judged the same way.
  */
-export async function autoRigBench(bare: File, artist: File, o: { timing?: boolean; visemes?: File; vertices?: number } = {}): Promise<AutoRigBench> {
+export async function autoRigBench(bare: File, artist: File, o: { timing?: boolean; visemes?: File; vertices?: number; large?: number } = {}): Promise<AutoRigBench> {
   const detect = await detector();
   const loaded = await loadHeadFiles([bare]);
   const choice = headChoices(loaded.scene)[0];
@@ -115,6 +117,9 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
   runs.sort((a, b) => a.totalS - b.totalS);
   const mid = runs[Math.floor(runs.length / 2)];
   const n = dense.head.positions.length / 3;
+  // and once on a scan-sized head (the issue's upper end, 200k vertices)
+  const large = o.timing === false ? null : denseCopy(head, o.large ?? 200_000);
+  const largeRun = large ? await rigFile(large.scene, large.head, detect, false) : null;
   return {
     rig, judge, personalise, visemes,
     lines: [
@@ -127,6 +132,7 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
         ['autorig.viseme_used_personalised_vs_transfer', visemes.usedPersonalised / visemes.usedTransfer, 'ratio (lower is better)'] as Line,
       ] : []),
       ['autorig.total_s', mid.totalS, `s (the bare avatar head tessellated to ${n} vertices: landmarks on a render, registration, transfer of ${rig.template.shapes.length} shapes, written as morph targets; median of 3)`],
+      ...(largeRun && large ? [['autorig.total_s_large', largeRun.totalS, `s (the same head tessellated to ${large.head.positions.length / 3} vertices; one run: landmarks ${largeRun.landmarksS.toFixed(2)} s, NICP ${(largeRun.rig.timings.nicpMs / 1000).toFixed(2)} s, transfer ${(largeRun.rig.timings.transferMs / 1000).toFixed(2)} s)`] as Line] : []),
       ['autorig.nicp_s', mid.rig.timings.nicpMs / 1000, `s (non-rigid ICP of the 468-vertex template onto the ${n}-vertex head, in the worker; same run)`],
       ['autorig.transfer_s', mid.rig.timings.transferMs / 1000, `s (deformation transfer of ${rig.template.shapes.length} shapes and the binding onto the head; same run)`],
       ['autorig.landmarks_s', mid.landmarksS, 's (rendering the head and finding the 468 landmarks; same run)'],

@@ -226,3 +226,40 @@ test('a head that is Z-up and in centimetres is found and rigged the same way', 
   assert.ok(r.jaw > 0.05, `jawOpen moves the chin ${r.jaw} of the size`);
   assert.ok(r.down > 0.5, `the chin's motion points ${r.down} down the file's up axis`);
 });
+
+test('a head in two primitives, with a hole and a non-manifold edge, is rigged on both: the seam moves as one, the file stays valid', async () => {
+  await s.page.click('#auto-rig');
+  await s.page.setInputFiles('#autorig-file', await bareHead(RPM, null, { rough: true }));
+  await s.page.waitForFunction(() => !document.getElementById('autorig-go').disabled || document.getElementById('autorig-status').dataset.kind === 'error', null, { timeout: 120_000 });
+  const found = await status();
+  assert.notEqual(found.kind, 'error', found.text);
+  await s.page.click('#autorig-go');
+  await s.page.waitForFunction(() => window.blendface.rig()?.label === 'rpm-rough-rigged.glb' && document.querySelector('[data-target="jawOpen"] input'), null, { timeout: 120_000 });
+  const r = await api(() => {
+    const rig = window.blendface.autoRig.last, head = rig.head, P = head.positions;
+    const k = rig.template.shapes.findIndex((t) => t.target === 'jawOpen' && t.knot === 1), d = rig.deltas[k];
+    // each primitive's share of the jaw's motion, and the seam: vertices of one primitive that sit
+    // on a vertex of the other move alike
+    const counts = head.primitives.map((p) => p.mesh.geometry.attributes.position.count);
+    const moved = counts.map((c, j) => { const o = counts.slice(0, j).reduce((a, b) => a + b, 0); let m = 0; for (let i = o; i < o + c; i++) m = Math.max(m, Math.hypot(d[i * 3], d[i * 3 + 1], d[i * 3 + 2])); return m / rig.report.size; });
+    const key = (i) => [0, 1, 2].map((a) => Math.round(P[i * 3 + a] * 1e5)).join(',');
+    const first = new Map();
+    for (let i = 0; i < counts[0]; i++) first.set(key(i), i);
+    let twins = 0, worst = 0;
+    for (let i = counts[0]; i < counts[0] + counts[1]; i++) {
+      const j = first.get(key(i));
+      if (j === undefined) continue;
+      twins++;
+      worst = Math.max(worst, Math.hypot(d[i * 3] - d[j * 3], d[i * 3 + 1] - d[j * 3 + 1], d[i * 3 + 2] - d[j * 3 + 2]) / rig.report.size);
+    }
+    return { primitives: counts.length, moved, twins, worst, fit: rig.report.fitRms / rig.report.size };
+  });
+  assert.equal(r.primitives, 2);
+  assert.ok(r.moved.every((m) => m > 0.05), `jawOpen moves each primitive ${r.moved} of the size`);
+  assert.ok(r.twins > 10, `${r.twins} seam vertices`);
+  assert.ok(r.worst < 1e-4, `the seam opens by ${r.worst} of the size`);
+  assert.ok(r.fit < 0.005, `fit ${r.fit}`);
+  const v = await validateGltf(await bytesOf('rigged'), 'rpm-rough-rigged.glb');
+  assert.equal(v.errors, 0, v.messages.join('\n'));
+  assert.deepEqual(s.errors, []);
+});
