@@ -48,9 +48,11 @@ import { SplitPreview } from './edit/split-preview';
 import { saveRig } from './io/save-rig';
 import { RigEditStore, rigKey, sparseShape, denseShape } from './io/rig-edit-store';
 import { isMarkerCsv, isMarkerFile, readMarkerFile } from './io/import-markers';
-import { MarkerFileError } from './mocap/marker-take';
+import { MarkerFileError, type MarkerTake } from './mocap/marker-take';
 import { canonicalRig, type CanonicalRig } from './mocap/marker-rig';
 import { retargetMarkers } from './mocap/retarget-markers';
+import { fitCrossMap } from './mocap/cross-map';
+import { MocapPanel, type MocapMethod } from './ui/mocap-panel';
 import { CorrespondenceError } from './mocap/correspond';
 import { createTake } from './record/take';
 import { WebIO } from '@gltf-transform/core';
@@ -575,23 +577,35 @@ function togglePlay() {
 let markerRig: Promise<CanonicalRig> | null = null;
 let builtinBytes: Uint8Array | null = null;
 
+/** Marker takes as read, by the id of the take solved from them (for solving again and for pairs). */
+const markerSources = new Map<string, { raw: MarkerTake; file: string; targets: Float32Array }>();
+
+/** A marker take solved on the built-in face by `method`, as a take of the 52 ARKit weights. */
+async function solveMarkerTake(raw: MarkerTake, file: string, method: MocapMethod, name = raw.name) {
+  if (!builtinBytes) throw new Error('the built-in face did not load, so there is nothing to solve the markers on');
+  const bytes = builtinBytes;
+  markerRig ??= new WebIO().readBinary(bytes).then(canonicalRig);
+  const rig = await markerRig;
+  const t0 = performance.now();
+  const r = retargetMarkers(raw, rig.core, rig.surface, { method });
+  const F = raw.frames, n = rig.names.length;
+  const rows = Array.from({ length: F }, (_, i) => r.weights.subarray(i * n, (i + 1) * n));
+  const rotation = Array.from({ length: F }, (_, i) => r.rotation.subarray(i * 4, i * 4 + 4));
+  const t = createTake(name, rig.names, r.times, rows, { rotation }, `mocap: ${file}`);
+  t.markers = { labels: raw.labels, xyz: r.targets, valid: raw.valid };
+  markerSources.set(t.id, { raw, file, targets: r.targets });
+  return { take: t, r, ms: performance.now() - t0 };
+}
+
 /** Marker takes (C3D, TRC, marker CSV) → ARKit takes, solved on the built-in face; they play on any rig by name. */
 async function importMarkers(files: File[]) {
   for (const f of files) {
     try {
       messages.info(`Reading "${f.name}"…`);
       const take = await readMarkerFile(f);
-      if (!builtinBytes) throw new Error('the built-in face did not load, so there is nothing to solve the markers on');
-      const bytes = builtinBytes;
-      markerRig ??= new WebIO().readBinary(bytes).then(canonicalRig);
-      const rig = await markerRig;
       const t0 = performance.now();
-      const r = retargetMarkers(take, rig.core, rig.surface);
-      const F = take.frames, n = rig.names.length;
-      const rows = Array.from({ length: F }, (_, i) => r.weights.subarray(i * n, (i + 1) * n));
-      const rotation = Array.from({ length: F }, (_, i) => r.rotation.subarray(i * 4, i * 4 + 4));
-      const t = createTake(take.name, rig.names, r.times, rows, { rotation }, `mocap: ${f.name}`);
-      t.markers = { labels: take.labels, xyz: r.targets, valid: take.valid };
+      const { take: t, r } = await solveMarkerTake(take, f.name, 'joint');
+      const F = take.frames;
       library.add(t);
       let missing = 0;
       for (let i = 0; i < take.valid.length; i++) if (!take.valid[i]) missing++;
@@ -691,10 +705,66 @@ const showMarkers = (t: number) => {
 };
 player.onTime = (t) => {
   showMarkers(t); panel.setTime(t, player.take ? duration(player.take) : 0); timeline.setTime(t); if (!player.playing) panel.setState(recorder.recording, false); };
+/** Deng et al.'s reference pairs: a marker take's frame and the pose made for it (the rig's target order at the time). */
+const mocapPairs: { takeId: string; frame: number; names: string[]; weights: Float32Array }[] = [];
+const nearestFrame = (t: Take, time: number) => { let best = 0; for (let i = 0; i < t.times.length; i++) if (Math.abs(t.times[i] - time) < Math.abs(t.times[best] - time)) best = i; return best; };
+const markerMotion = (targets: Float32Array, M: number, f: number) => Float64Array.from({ length: M * 3 }, (_, i) => targets[f * M * 3 + i] - targets[i]);
+const mocapPanel = new MocapPanel($('panel'), {
+  resolve: async (method) => {
+    const sel = library.selected, src = sel && markerSources.get(sel.id);
+    if (!sel || !src) { mocapPanel.say('Select a marker take first.'); return; }
+    const label = { joint: 'joint', direct: 'direct', ribera: 'actor blendshapes' }[method];
+    mocapPanel.say(`Solving "${src.raw.name}" (${label})…`);
+    try {
+      const { take, r, ms } = await solveMarkerTake(src.raw, src.file, method, `${src.raw.name} (${label})`);
+      library.add(take);
+      const learnt = r.actor?.learnt, mm = r.correspondence.toRig.s;
+      mocapPanel.say(`Solved "${src.raw.name}" (${label}) in ${(ms / 1000).toFixed(1)} s as a new take${learnt ? `: the actor's blendshapes rebuild its markers to ${(learnt.rms.at(-1)! / mm).toFixed(2)} mm RMS (the character's own shapes: ${(learnt.characterRms / mm).toFixed(2)} mm)` : ''}.`);
+    } catch (e) {
+      mocapPanel.say(`Could not solve "${src.raw.name}": ${(e as Error).message}. Your takes are unchanged.`);
+    }
+  },
+  addPair: () => {
+    const sel = library.selected;
+    if (!sel || !markerSources.has(sel.id)) { mocapPanel.say('Select a marker take first.'); return; }
+    if (mocapPairs.length && mocapPairs[0].names.join() !== pose.names.join()) mocapPairs.length = 0;
+    const frame = nearestFrame(sel, player.time);
+    mocapPairs.push({ takeId: sel.id, frame, names: [...pose.names], weights: pose.weights.slice() });
+    mocapPanel.setPairs(mocapPairs.length);
+    mocapPanel.say(`Paired frame ${frame} of "${sel.name}" with the pose as it is now.`);
+  },
+  clearPairs: () => { mocapPairs.length = 0; mocapPanel.setPairs(0); mocapPanel.say('Pairs cleared.'); },
+  applyPairs: () => {
+    const sel = library.selected, src = sel && markerSources.get(sel.id);
+    if (!sel || !src) { mocapPanel.say('Select a marker take first.'); return; }
+    if (mocapPairs.length && mocapPairs[0].names.join() !== pose.names.join()) { mocapPairs.length = 0; mocapPanel.setPairs(0); mocapPanel.say('The pairs were posed on another rig and were cleared: pair frames with poses of this rig.'); return; }
+    if (mocapPairs.length < 3) { mocapPanel.say(`Map from pairs needs at least 3 pairs (there ${mocapPairs.length === 1 ? 'is 1' : `are ${mocapPairs.length}`}): pause on a frame, pose the rig to match it, press Pair.`); return; }
+    const M = src.raw.labels.length;
+    const sources: Float64Array[] = [];
+    for (const p of mocapPairs) {
+      const from = markerSources.get(p.takeId);
+      if (!from || from.raw.labels.length !== M) { mocapPanel.say('The pairs come from marker takes with other markers than this one; clear them and pair frames of this take.'); return; }
+      sources.push(markerMotion(from.targets, M, p.frame));
+    }
+    try {
+      const map = fitCrossMap(sources, mocapPairs.map((p) => p.weights), { components: Math.min(4, sources.length - 1) });
+      const F = src.raw.frames;
+      const rows = Array.from({ length: F }, (_, f) => Float32Array.from(map.apply(markerMotion(src.targets, M, f))));
+      const take = createTake(`${src.raw.name} (pairs)`, pose.names, sel.times, rows, { rotation: Array.from({ length: F }, (_, f) => sel.rotation.subarray(f * 4, f * 4 + 4)) }, `mocap pairs: ${src.file}`);
+      take.markers = sel.markers;
+      library.add(take);
+      mocapPanel.say(`Mapped "${src.raw.name}" onto this rig's ${pose.names.length} targets from ${mocapPairs.length} pairs: leave-one-out error ${map.looError.toFixed(3)} (λ ${map.lambda}, ${map.components} components).`);
+    } catch (e) {
+      mocapPanel.say(`Could not map from the pairs: ${(e as Error).message}. Your takes are unchanged.`);
+    }
+  },
+});
+
 let shownTake: Take | null = null;
 library.on(() => {
   panel.setTakes(library.takes, library.selectedId);
   const sel = library.selected;
+  mocapPanel.setMarkerTake(sel && markerSources.has(sel.id) ? sel.name : null);
   if (sel !== shownTake) {
     shownTake = sel;
     timeline.setTake(sel);

@@ -62,3 +62,67 @@ test('a truncated C3D, a wrong processor type and a TRC without markers get mess
   }
   assert.equal((await api(() => window.blendface.takes())).length, before);
 });
+
+test('the Mocap panel solves a marker take again on the actor\'s blendshapes, and maps it through reference pairs posed on the rig', async () => {
+  let take = (await api(() => window.blendface.takes())).find((t) => t.name === 'animface_Jaw');
+  if (!take) {
+    const n0 = await api(() => window.blendface.settled());
+    await s.page.setInputFiles('#csv-file', join(MARKERS, 'animface_Jaw.c3d'));
+    await settle(n0);
+    take = (await api(() => window.blendface.takes())).find((t) => t.name === 'animface_Jaw');
+  }
+  const status = () => api(() => document.getElementById('mocap-status').textContent);
+  await api(() => { document.getElementById('mocap-panel').open = true; });
+  // nothing selected: the panel says so and its buttons are off
+  await s.page.click(`[data-take-id="${take.id}"]`);
+  await s.page.waitForFunction(() => !document.getElementById('mocap-resolve').disabled);
+  await s.page.selectOption('#mocap-method', 'ribera');
+  await s.page.click('#mocap-resolve');
+  await s.page.waitForFunction(() => /^Solved|^Could not/.test(document.getElementById('mocap-status').textContent), null, { timeout: 120000 });
+  assert.match(await status(), /Solved "animface_Jaw" \(actor blendshapes\).*rebuild its markers to [\d.]+ mm RMS \(the character's own shapes: [\d.]+ mm\)/);
+  const mm = (await status()).match(/to ([\d.]+) mm RMS \(the character's own shapes: ([\d.]+) mm/).slice(1).map(Number);
+  assert.ok(mm[0] < mm[1], `the actor's blendshapes rebuild the markers better: ${mm}`);
+  const ribera = (await api(() => window.blendface.takes())).find((t) => t.name === 'animface_Jaw (actor blendshapes)');
+  assert.equal(ribera?.frames, 1590);
+  const jawOf = (id) => api((id) => { const t = window.blendface.takeData(id); const k = t.names.indexOf('jawOpen'); return Array.from({ length: t.frames }, (_, f) => t.weights[f * t.names.length + k]); }, id);
+  const jr = await jawOf(ribera.id);
+  assert.ok(Math.max(...jr) > 0.3 && Math.min(...jr) < 0.05, 'the jaw opens and closes');
+
+  // reference pairs: on the original take, pause on frames and pose a jaw half again as open
+  await s.page.click(`[data-take-id="${take.id}"]`);
+  const jaw = await jawOf(take.id);
+  await s.page.click('#mocap-clear-pairs');
+  const seek = async (f) => { await s.page.locator('#scrub').fill(String(f / 60)); await s.page.locator('#scrub').dispatchEvent('input'); };
+  await seek(0);
+  await s.page.click('#mocap-add-pair');
+  const takesBefore = (await api(() => window.blendface.takes())).length;
+  await s.page.click('#mocap-apply-pairs');
+  assert.match(await status(), /needs at least 3 pairs \(there is 1\)/);
+  assert.equal((await api(() => window.blendface.takes())).length, takesBefore, 'no take is added');
+  // five more frames spread over the opening
+  const order = [...jaw.keys()].sort((a, b) => jaw[a] - jaw[b]);
+  const frames = [0.1, 0.3, 0.5, 0.8, 0.99].map((q) => order[Math.floor(q * (order.length - 1))]);
+  const posed = {};
+  for (const f of frames) {
+    await seek(f);
+    posed[f] = Math.min(1, 1.5 * jaw[f]);
+    await api((v) => window.blendface.set('jawOpen', v), posed[f]);
+    await s.page.click('#mocap-add-pair');
+  }
+  assert.equal(await api(() => document.getElementById('mocap-pairs').textContent), '6 pairs');
+  await s.page.click('#mocap-apply-pairs');
+  assert.match(await status(), /Mapped "animface_Jaw" onto this rig's 52 targets from 6 pairs: leave-one-out error [\d.]+ \(λ/);
+  const mapped = (await api(() => window.blendface.takes())).find((t) => t.name === 'animface_Jaw (pairs)');
+  const jm = await jawOf(mapped.id);
+  // the pairs are reproduced, and the mapped jaw follows the take's (opening wider, as posed)
+  for (const f of frames) assert.ok(Math.abs(jm[f] - posed[f]) < 0.1, `frame ${f}: mapped ${jm[f]} vs posed ${posed[f]}`);
+  const mean = (v) => v.reduce((a, b) => a + b, 0) / v.length;
+  const mj = mean(jaw), mmj = mean(jm);
+  let sxy = 0, sxx = 0, syy = 0;
+  for (let f = 0; f < jaw.length; f++) { sxy += (jaw[f] - mj) * (jm[f] - mmj); sxx += (jaw[f] - mj) ** 2; syy += (jm[f] - mmj) ** 2; }
+  const r = sxy / Math.sqrt(sxx * syy);
+  assert.ok(r > 0.9, `the mapped jaw follows the take's: r ${r}`);
+  assert.ok(mmj > 1.2 * mj, `and opens wider, as posed: mean ${mmj} vs ${mj}`);
+  await s.page.screenshot({ path: join(process.env.SHOT_DIR ?? '/tmp', 'mocap-panel.png') });
+  assert.deepEqual(s.errors, []);
+});

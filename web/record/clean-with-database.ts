@@ -42,7 +42,7 @@ export interface MotionDatabase {
 const DEFAULTS: Required<CleanOptions> = { k: 24, windowS: 0.2, taps: 5, components: 16, ridge: 0.1 };
 
 /** The weights of `take` (mapped to `cols`, −1: 0) at time `t`, linearly between frames, held at the ends. */
-function sampleAt(take: Take, cols: number[], t: number, out: Float32Array, o: number): void {
+function sampleAt(take: Take, cols: Int32Array, t: number, out: Float32Array, o: number): void {
   const T = take.times, F = T.length, m = take.names.length;
   let i = 0;
   if (t <= T[0]) i = 0;
@@ -52,7 +52,7 @@ function sampleAt(take: Take, cols: number[], t: number, out: Float32Array, o: n
   cols.forEach((c, k) => { out[o + k] = c < 0 ? 0 : (1 - u) * take.weights[i * m + c] + u * take.weights[j * m + c]; });
 }
 
-function windowOf(take: Take, cols: number[], f: number, o: Required<CleanOptions>, out: Float32Array, at: number): void {
+function windowOf(take: Take, cols: Int32Array, f: number, o: Required<CleanOptions>, out: Float32Array, at: number): void {
   const n = cols.length;
   for (let s = 0; s < o.taps; s++) {
     const off = o.taps > 1 ? -o.windowS + (2 * o.windowS * s) / (o.taps - 1) : 0;
