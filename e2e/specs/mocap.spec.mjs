@@ -99,9 +99,10 @@ test('the Mocap panel solves a marker take again on the actor\'s blendshapes, an
   await s.page.click('#mocap-apply-pairs');
   assert.match(await status(), /needs at least 3 pairs \(there is 1\)/);
   assert.equal((await api(() => window.blendface.takes())).length, takesBefore, 'no take is added');
-  // five more frames spread over the opening
-  const order = [...jaw.keys()].sort((a, b) => jaw[a] - jaw[b]);
-  const frames = [0.1, 0.3, 0.5, 0.8, 0.99].map((q) => order[Math.floor(q * (order.length - 1))]);
+  // six more frames spread over the opening, as a user picks them (the take is mostly closed: by
+  // the jaw's value, not by time)
+  const top = Math.max(...jaw);
+  const frames = [0.05, 0.2, 0.4, 0.6, 0.8, 1].map((q) => jaw.reduce((best, v, f) => (Math.abs(v - q * top) < Math.abs(jaw[best] - q * top) ? f : best), 0));
   const posed = {};
   for (const f of frames) {
     await seek(f);
@@ -109,12 +110,14 @@ test('the Mocap panel solves a marker take again on the actor\'s blendshapes, an
     await api((v) => window.blendface.set('jawOpen', v), posed[f]);
     await s.page.click('#mocap-add-pair');
   }
-  assert.equal(await api(() => document.getElementById('mocap-pairs').textContent), '6 pairs');
+  assert.equal(await api(() => document.getElementById('mocap-pairs').textContent), '7 pairs');
   await s.page.click('#mocap-apply-pairs');
-  assert.match(await status(), /Mapped "animface_Jaw" onto this rig's 52 targets from 6 pairs: leave-one-out error [\d.]+ \(λ/);
+  assert.match(await status(), /Mapped "animface_Jaw" onto this rig's 52 targets from 7 pairs: leave-one-out error [\d.]+ \(λ/);
   const mapped = (await api(() => window.blendface.takes())).find((t) => t.name === 'animface_Jaw (pairs)');
   const jm = await jawOf(mapped.id);
-  // the pairs are reproduced, and the mapped jaw follows the take's (opening wider, as posed)
+  console.log(`${await status()} At the pairs: ${frames.map((f) => `${posed[f].toFixed(2)} → ${jm[f].toFixed(2)}`).join(', ')}`);
+  // the pairs come back near what was posed (a ridge, not an interpolation), and the mapped jaw
+  // follows the take's (opening wider, as posed)
   for (const f of frames) assert.ok(Math.abs(jm[f] - posed[f]) < 0.1, `frame ${f}: mapped ${jm[f]} vs posed ${posed[f]}`);
   const mean = (v) => v.reduce((a, b) => a + b, 0) / v.length;
   const mj = mean(jaw), mmj = mean(jm);
@@ -122,7 +125,9 @@ test('the Mocap panel solves a marker take again on the actor\'s blendshapes, an
   for (let f = 0; f < jaw.length; f++) { sxy += (jaw[f] - mj) * (jm[f] - mmj); sxx += (jaw[f] - mj) ** 2; syy += (jm[f] - mmj) ** 2; }
   const r = sxy / Math.sqrt(sxx * syy);
   assert.ok(r > 0.9, `the mapped jaw follows the take's: r ${r}`);
-  assert.ok(mmj > 1.2 * mj, `and opens wider, as posed: mean ${mmj} vs ${mj}`);
+  const open = [...jaw.keys()].filter((f) => jaw[f] > 0.2);
+  const wider = mean(open.map((f) => jm[f])) / mean(open.map((f) => jaw[f]));
+  assert.ok(wider > 1.25, `and opens wider where the jaw is open, as posed (1.5×): ${wider}×`);
   await s.page.screenshot({ path: join(process.env.SHOT_DIR ?? '/tmp', 'mocap-panel.png') });
   assert.deepEqual(s.errors, []);
 });
