@@ -60,9 +60,9 @@ function denseCopy(head: HeadMesh, vertices: number): { scene: THREE.Object3D; h
   for (let i = 0; i < p.count; i += 3) edge += new THREE.Vector3().fromBufferAttribute(p, i).distanceTo(new THREE.Vector3().fromBufferAttribute(p, i + 1));
   edge /= p.count / 3;
   let out = g;
-  // edges shorter by about √(the vertex ratio) first, then 15% shorter until there are enough
-  let f = Math.max(1.25, 0.8 * Math.sqrt(vertices / (head.positions.length / 3)));
-  for (let k = 0; k < 24; k++, f *= 1.15) {
+  // edges shorter by about √(the vertex ratio) first, then 10% shorter until there are enough
+  let f = Math.max(1.1, 0.55 * Math.sqrt(vertices / (head.positions.length / 3)));
+  for (let k = 0; k < 40; k++, f *= 1.1) {
     out = mergeVertices(new TessellateModifier(edge / f, 12).modify(g.clone()).deleteAttribute('normal'), 1e-7);
     if (out.attributes.position.count >= vertices) break;
   }
