@@ -4,7 +4,7 @@
 import { execFileSync, spawnSync } from 'node:child_process';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { mkdtempSync, readdirSync, readFileSync } from 'node:fs';
+import { mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { chromium } from 'playwright-core';
 import { DATA, clipFrameUrls, photoDataUrl } from '../tests/support/fixtures.mjs';
@@ -153,7 +153,21 @@ async function autoRigFigures(_ctx, page) {
 }
 
 if (only === 'rig') await withBenchPage('none', rigFigures);
+/** The out-of-rig tracking judge: the avatar rendered at real Live Link Face curves into the tracker. */
+async function avatarFigures(_ctx, page) {
+  const glb = readFileSync(join(DATA, 'rigs/readyplayerme/rpm_avatar_arkit52_visemes.glb')).toString('base64');
+  const rom = readFileSync(join(DATA, 'mocap/alex_rom_3.csv'), 'utf8'), talk = readFileSync(join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv'), 'utf8');
+  // AVATAR_SHOTS=<folder>: a few of the rendered frames as PNG, to look at
+  const shots = process.env.AVATAR_SHOTS;
+  const r = await page.evaluate(([g, a, b, s]) => window.runAvatar(g, a, b, s ? { snapshots: [10, 120, 250, 380] } : {}), [glb, rom, talk, !!shots]);
+  if (shots) r.snapshots.forEach((u, i) => writeFileSync(join(shots, `avatar-frame-${i}.png`), Buffer.from(u.slice(u.indexOf(',') + 1), 'base64')));
+  for (const [id, v, unit] of r.lines) emit(id, v, unit);
+  const rows = Object.entries(r.perTarget).sort((a, b) => b[1].mae - a[1].mae).slice(0, 10);
+  console.log(`  avatar, worst targets (calibrated): ${rows.map(([n, v]) => `${n} ${v.mae.toFixed(3)} (slope ${v.slope.toFixed(2)}, r ${v.r.toFixed(2)})`).join(', ')}`);
+}
+
 if (only === 'autorig') await withBenchPage('none', autoRigFigures);
+if (only === 'avatar') await withBenchPage('none', avatarFigures);
 if (only === 'edit') await withBenchPage('edit', async (ctx, page, server) => {
   for (const [id, v, unit] of await page.evaluate(() => window.benchResults)) emit(id, v, unit);
   await editFigures(ctx, page, server);
@@ -165,6 +179,7 @@ if (only === 'all' || only === 'browser') {
     for (const [id, v, unit] of await page.evaluate(() => window.benchResults)) emit(id, v, unit);
     await rigFigures(ctx, page, server);
     await autoRigFigures(ctx, page, server);
+    await avatarFigures(ctx, page, server);
     await editFigures(ctx, page, server);
     await corpusFigures(ctx, page, server);
     // tracker: 150 decoded frames of the real webcam clip (ffmpeg → JPEG), and the closed-loop quality harness

@@ -196,3 +196,26 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   const r = await autoRigBench(file(bare, 'rpm-bare.glb'), file(artist, 'rpm.glb'), { timing, visemes: visemes ? file(visemes, 'rpm-visemes.glb') : undefined });
   return { lines: r.lines, judge: r.judge, personalise: r.personalise, visemes: r.visemes, report: r.rig.report, kept: r.rig.kept.reduce((a, b) => a + b, 0) };
 };
+// the out-of-rig tracking judge: the avatar rendered at real Live Link Face curves (texts passed in by the runner)
+(window as unknown as { runAvatar: unknown }).runAvatar = async (glb: string, rom: string, talk: string, o: { step?: number; maxFrames?: number; snapshots?: number[] } = {}) => {
+  const { avatarJudge } = await import('./avatar-judge');
+  const { parseLiveLinkCsv } = await import('../../web/io/llf-csv');
+  await initCore();
+  const r = await avatarJudge(base64ToBytes(glb), [
+    { take: parseLiveLinkCsv(rom, 'alex_rom_3.csv').take, light: 'studio' },
+    { take: parseLiveLinkCsv(talk, 'MySlate_3.csv').take, light: 'window' },
+  ], o);
+  const slope = (s: typeof r.uncalibrated, base: string) => ((s.perTarget[`${base}Left`]?.slope ?? NaN) + (s.perTarget[`${base}Right`]?.slope ?? NaN)) / 2;
+  const lines: Line[] = [
+    ['quality.avatar_mae_mean', r.calibrated.maeMean, `weight MAE over 51 targets, after Calibrate neutral (${r.calibrated.frames} frames of two real takes, two lights, head ±30°; uncalibrated ${r.uncalibrated.maeMean.toFixed(3)}, all-zero ${r.zero.maeMean.toFixed(3)}; tracked ${(100 * r.trackedFraction).toFixed(0)}%)`],
+    ['quality.avatar_uncalibrated_mae_mean', r.uncalibrated.maeMean, 'weight MAE over 51 targets, no calibration'],
+    ['quality.avatar_zero_mae_mean', r.zero.maeMean, 'weight MAE of the all-zero tracker on the same frames'],
+    ['quality.avatar_headline_mae_mean', r.calibrated.headlineMean, `the eight headline targets, calibrated (uncalibrated ${r.uncalibrated.headlineMean.toFixed(3)}, all-zero ${r.zero.headlineMean.toFixed(3)})`],
+    ['quality.avatar_head_deg', r.calibrated.headDeg, `degrees, rest-relative (uncalibrated ${r.uncalibrated.headDeg.toFixed(2)}; facing the camera ${r.zero.headDeg.toFixed(2)})`],
+    ['quality.avatar_uncalibrated_neutral_max', r.uncalibrated.neutralMax, `the largest mean reading of any target on 30 neutral frames, uncalibrated (${r.uncalibrated.neutralWorst})`],
+    ['quality.avatar_slope_noseSneer', slope(r.calibrated, 'noseSneer'), 'slope of the reading on the truth, mean of Left/Right, calibrated'],
+    ['quality.avatar_slope_cheekPuff', r.calibrated.perTarget.cheekPuff?.slope ?? NaN, 'slope, calibrated'],
+    ['quality.avatar_slope_eyeWide', slope(r.calibrated, 'eyeWide'), 'slope, mean of Left/Right, calibrated'],
+  ];
+  return { lines, perTarget: r.calibrated.perTarget, uncalibrated: r.uncalibrated.perTarget, snapshots: r.snapshots };
+};

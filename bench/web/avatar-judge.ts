@@ -1,0 +1,214 @@
+/**
+ * The out-of-rig tracking judge (issue 17 §1): the Ready Player Me avatar — its own textures, its
+ * artist's ARKit targets, glasses and beanie — rendered at the weights of real Live Link Face takes
+ * (so targets move together as real faces move them), its head turned by the head bone (±30° yaw,
+ * ±15° pitch, some roll and a sideways drift), under two lighting setups, into the tracker, which
+ * knows neither the rig nor the focal length. The truth is the curves' weights. Nothing the tracker
+ * ships is learnt from this avatar or these curves.
+ *
+ * @example
+ * const r = await avatarJudge(glbBytes, [{ take: rom, light: 'studio' }, { take: talk, light: 'window' }]);
+ * r.uncalibrated.maeMean; r.zero.maeMean; r.calibrated.headDeg;
+ */
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { mapColumns, type Take } from '../../web/record/take';
+import { benchTracker } from './bench-tracker';
+import { QUALITY_TARGETS } from './closed-loop';
+
+export type Lighting = 'studio' | 'window';
+
+export interface AvatarScore {
+  /** Per target: MAE, slope of the reading on the truth, Pearson r (targets with motion). */
+  perTarget: Record<string, { mae: number; slope: number; r: number }>;
+  /** Mean MAE over the 51 judged targets (all but tongueOut), and over the eight headline ones. */
+  maeMean: number;
+  headlineMean: number;
+  /** Rest-relative head angle error (degrees, mean). */
+  headDeg: number;
+  /** On the neutral frames (every true weight 0): the largest mean reading of any target. */
+  neutralMax: number;
+  neutralWorst: string;
+  frames: number;
+}
+
+export interface AvatarJudge {
+  uncalibrated: AvatarScore;
+  /** After *Calibrate neutral* on the first still, neutral frames. */
+  calibrated: AvatarScore;
+  zero: AvatarScore;
+  /** Frames whose face was found, of those rendered. */
+  trackedFraction: number;
+  snapshots: string[];
+}
+
+export interface AvatarJudgeOptions {
+  /** Every n-th frame of each take (default 3), at most `maxFrames` per take (default 300). */
+  step?: number;
+  maxFrames?: number;
+  size?: [number, number];
+  /** Frames whose render to keep as PNG data URLs (for looking at). */
+  snapshots?: number[];
+}
+
+const deg = Math.PI / 180;
+
+/** The avatar, a camera on its face and the two lights. */
+async function stage(glb: Uint8Array, size: [number, number]) {
+  const gltf = await new GLTFLoader().parseAsync(glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer, '');
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0x30343c);
+  scene.add(gltf.scene);
+  gltf.scene.updateMatrixWorld(true);
+  const morphs: THREE.Mesh[] = [];
+  gltf.scene.traverse((o) => { const m = o as THREE.Mesh; if (m.isMesh && m.morphTargetDictionary) morphs.push(m); });
+  const headMesh = morphs.find((m) => /head$/i.test(m.name)) ?? morphs.find((m) => /head/i.test(m.name) && !/wear/i.test(m.name)) ?? morphs[0];
+  // the head as drawn (skinned, neck to crown), the camera on it: it fills 85% of the frame's height (the face about 45%, as a laptop webcam sees it)
+  const box = new THREE.Box3().setFromObject(headMesh, true);
+  const centre = box.getCenter(new THREE.Vector3()), extent = box.getSize(new THREE.Vector3());
+  const camera = new THREE.PerspectiveCamera(30, size[0] / size[1], 0.05, 10);
+  const distance = extent.y / 0.85 / (2 * Math.tan(15 * deg));
+  camera.position.set(centre.x, centre.y, centre.z + distance);
+  camera.lookAt(centre);
+  const directional = (colour: number, intensity: number, x: number, y: number, z: number) => {
+    const l = new THREE.DirectionalLight(colour, intensity);
+    l.position.set(centre.x + x, centre.y + y, centre.z + z);
+    l.target.position.copy(centre);
+    scene.add(l.target);
+    return l;
+  };
+  const lights = {
+    studio: [new THREE.HemisphereLight(0xffffff, 0x555555, 1.6), directional(0xffffff, 1.6, 0.3, 0.6, 1)],
+    window: [new THREE.AmbientLight(0xffffff, 0.45), directional(0xffe2c0, 3.0, 1, 0.3, 0.4)],
+  } satisfies Record<Lighting, THREE.Light[]>;
+  for (const l of Object.values(lights).flat()) scene.add(l);
+  const bone = gltf.scene.getObjectByName('Head') ?? null;
+  const bind = bone?.quaternion.clone() ?? new THREE.Quaternion();
+  const root = gltf.scene.position.clone();
+  const canvas = document.createElement('canvas');
+  canvas.width = size[0]; canvas.height = size[1];
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+  renderer.outputColorSpace = THREE.SRGBColorSpace;
+  const qParent = new THREE.Quaternion(), qDelta = new THREE.Quaternion();
+  return {
+    canvas,
+    names: [...new Set(morphs.flatMap((m) => Object.keys(m.morphTargetDictionary!)))],
+    dispose: () => renderer.dispose(),
+    render(weights: Record<string, number>, yaw: number, pitch: number, roll: number, shift: number, light: Lighting) {
+      for (const m of morphs) for (const [name, i] of Object.entries(m.morphTargetDictionary!)) m.morphTargetInfluences![i] = weights[name] ?? 0;
+      for (const [k, ls] of Object.entries(lights)) for (const l of ls) l.visible = k === light;
+      qDelta.setFromEuler(new THREE.Euler(pitch, yaw, roll, 'YXZ'));
+      if (bone) {
+        // the turn in world axes, expressed in the bone's parent frame
+        bone.parent!.getWorldQuaternion(qParent);
+        bone.quaternion.copy(qParent.clone().invert().multiply(qDelta).multiply(qParent).multiply(bind));
+      }
+      gltf.scene.position.set(root.x + shift * extent.x, root.y, root.z);
+      gltf.scene.updateMatrixWorld(true);
+      renderer.render(scene, camera);
+      return qDelta.clone();
+    },
+  };
+}
+
+/** Scores readings (frames × names) against the truth (same layout). */
+function score(names: string[], truth: Float32Array, got: Float32Array, headErr: number[], neutral: boolean[]): AvatarScore {
+  const n = names.length, F = truth.length / n;
+  const perTarget: AvatarScore['perTarget'] = {};
+  let sum = 0, count = 0, head = 0, hc = 0;
+  names.forEach((name, k) => {
+    if (name === 'tongueOut') return;
+    let e = 0, sx = 0, sy = 0;
+    for (let f = 0; f < F; f++) { const x = truth[f * n + k], y = got[f * n + k]; e += Math.abs(y - x); sx += x; sy += y; }
+    const mx = sx / F, my = sy / F;
+    let sxx = 0, sxy = 0, syy = 0;
+    for (let f = 0; f < F; f++) { const x = truth[f * n + k] - mx, y = got[f * n + k] - my; sxx += x * x; sxy += x * y; syy += y * y; }
+    perTarget[name] = { mae: e / F, slope: sxx > 0 ? sxy / sxx : NaN, r: sxx > 0 && syy > 0 ? sxy / Math.sqrt(sxx * syy) : NaN };
+    sum += e / F; count++;
+  });
+  for (const h of headErr) { head += h; hc++; }
+  let neutralMax = 0, neutralWorst = '';
+  const nf = neutral.filter(Boolean).length;
+  names.forEach((name, k) => {
+    if (name === 'tongueOut' || !nf) return;
+    let s = 0;
+    for (let f = 0; f < F; f++) if (neutral[f]) s += got[f * n + k];
+    if (s / nf > neutralMax) { neutralMax = s / nf; neutralWorst = name; }
+  });
+  const headline = QUALITY_TARGETS.map((t) => perTarget[t]?.mae ?? NaN);
+  return { perTarget, maeMean: sum / count, headlineMean: headline.reduce((a, b) => a + b, 0) / headline.length, headDeg: head / Math.max(1, hc), neutralMax, neutralWorst, frames: F };
+}
+
+/**
+ * Runs the judge: `takes` are the curves (each with its lighting), rendered in turn after 30 still,
+ * neutral frames (the uncalibrated neutral figure is read on them; the calibrated pass calibrates
+ * on their first 20).
+ */
+export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: Lighting }[], o: AvatarJudgeOptions = {}): Promise<AvatarJudge> {
+  const size = o.size ?? [640, 480], step = o.step ?? 3, most = o.maxFrames ?? 300;
+  const st = await stage(glb, size);
+  // the frames: 30 neutral and still, then each take's, with the head moving
+  const frames: { w: Record<string, number>; yaw: number; pitch: number; roll: number; shift: number; light: Lighting; t: number; neutral: boolean }[] = [];
+  let t = 0;
+  for (let f = 0; f < 30; f++) frames.push({ w: {}, yaw: 0, pitch: 0, roll: 0, shift: 0, light: 'studio', t: (t += 1000 / 30), neutral: true });
+  for (const { take, light } of takes) {
+    const cols = mapColumns(take.names, st.names);
+    const m = take.names.length;
+    let used = 0;
+    for (let f = 0; f < take.times.length && used < most; f += step, used++) {
+      const w: Record<string, number> = {};
+      st.names.forEach((name, k) => { if (cols[k] >= 0) w[name] = take.weights[f * m + cols[k]]; });
+      const s = take.times[f];
+      frames.push({ w, yaw: 30 * deg * Math.sin(s / 2.3), pitch: 15 * deg * Math.sin(s / 1.7 + 1), roll: 6 * deg * Math.sin(s / 3.1 + 2), shift: 0.15 * Math.sin(s / 2.9), light, t: (t += (1000 * step) / 30), neutral: false });
+    }
+  }
+  const names = st.names.filter((nm) => /^[a-z]+[A-Z]/.test(nm) && !/^viseme/.test(nm));
+  const truth = new Float32Array(frames.length * names.length);
+  frames.forEach((fr, f) => names.forEach((nm, k) => { truth[f * names.length + k] = fr.w[nm] ?? 0; }));
+  const snapshots: string[] = [];
+  const pass = async (calibrate: boolean) => {
+    const { tracker, pose } = await benchTracker();
+    tracker.focalPx = null;
+    const got = new Float32Array(truth.length);
+    const headErr: number[] = [];
+    let found = 0, rest: THREE.Quaternion | null = null;
+    const done = calibrate ? tracker.calibrate(20) : null;
+    for (let f = 0; f < frames.length; f++) {
+      const fr = frames[f];
+      const qTrue = st.render(fr.w, fr.yaw, fr.pitch, fr.roll, fr.shift, fr.light);
+      if (!calibrate && o.snapshots?.includes(f)) snapshots.push(st.canvas.toDataURL('image/png'));
+      const r = await tracker.trackImage(st.canvas, fr.t);
+      if (calibrate && f === 20) await done;
+      if (!r.found) continue;
+      found++;
+      const w = tracker.weightsByName();
+      names.forEach((nm, k) => { got[f * names.length + k] = w[nm] ?? 0; });
+      const q = new THREE.Quaternion().fromArray(pose.rotation);
+      if (!rest && f >= 20) rest = q.clone();
+      if (rest && !fr.neutral) headErr.push(q.clone().multiply(rest.clone().invert()).angleTo(qTrue) / deg);
+    }
+    return { got, headErr, found };
+  };
+  try {
+    const raw = await pass(false);
+    const cal = await pass(true);
+    const neutral = frames.map((fr) => fr.neutral);
+    // the calibrated pass is scored after its calibration frames; the others on every frame
+    const scored = frames.map((fr) => !fr.neutral);
+    const pick = (x: Float32Array) => Float32Array.from(frames.flatMap((_, f) => (scored[f] ? Array.from(x.subarray(f * names.length, (f + 1) * names.length)) : [])));
+    const tScored = pick(truth);
+    const zeroHead = frames.filter((fr) => !fr.neutral).map((fr) => new THREE.Quaternion().setFromEuler(new THREE.Euler(fr.pitch, fr.yaw, fr.roll, 'YXZ')).angleTo(new THREE.Quaternion()) / deg);
+    const uncal = score(names, tScored, pick(raw.got), raw.headErr, []);
+    uncal.neutralMax = score(names, truth, raw.got, [], neutral).neutralMax;
+    uncal.neutralWorst = score(names, truth, raw.got, [], neutral).neutralWorst;
+    return {
+      uncalibrated: uncal,
+      calibrated: score(names, tScored, pick(cal.got), cal.headErr, []),
+      zero: score(names, tScored, new Float32Array(tScored.length), zeroHead, []),
+      trackedFraction: raw.found / frames.length,
+      snapshots,
+    };
+  } finally {
+    st.dispose();
+  }
+}
