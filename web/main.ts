@@ -52,6 +52,7 @@ import { MarkerFileError, type MarkerTake } from './mocap/marker-take';
 import { canonicalRig, type CanonicalRig } from './mocap/marker-rig';
 import { retargetMarkers } from './mocap/retarget-markers';
 import { fitCrossMap } from './mocap/cross-map';
+import { cleanWithDatabase, motionDatabase } from './record/clean-with-database';
 import { MocapPanel, type MocapMethod } from './ui/mocap-panel';
 import { CorrespondenceError } from './mocap/correspond';
 import { createTake } from './record/take';
@@ -710,6 +711,24 @@ const mocapPairs: { takeId: string; frame: number; names: string[]; weights: Flo
 const nearestFrame = (t: Take, time: number) => { let best = 0; for (let i = 0; i < t.times.length; i++) if (Math.abs(t.times[i] - time) < Math.abs(t.times[best] - time)) best = i; return best; };
 const markerMotion = (targets: Float32Array, M: number, f: number) => Float64Array.from({ length: M * 3 }, (_, i) => targets[f * M * 3 + i] - targets[i]);
 const mocapPanel = new MocapPanel($('panel'), {
+  clean: (k, windowS) => {
+    const sel = library.selected;
+    const others = library.takes.filter((t) => t !== sel);
+    if (!sel || !others.length) { mocapPanel.say('Clean with database needs a selected take and at least one other take as the database.'); return; }
+    if (!(k >= 2) || !(windowS >= 0)) { mocapPanel.say('K must be 2 or more and the window 0 s or more.'); return; }
+    try {
+      const db = motionDatabase(others, sel.names, { k: Math.round(k), windowS });
+      const { weights, ms } = cleanWithDatabase(sel, db);
+      const n = sel.names.length;
+      const rows = Array.from({ length: sel.times.length }, (_, f) => weights.subarray(f * n, (f + 1) * n));
+      const take = createTake(`${sel.name} (cleaned)`, sel.names, sel.times, rows, { rotation: Array.from({ length: sel.times.length }, (_, f) => sel.rotation.subarray(f * 4, f * 4 + 4)), translation: Array.from({ length: sel.times.length }, (_, f) => sel.translation.subarray(f * 3, f * 3 + 3)) }, `cleaned: ${sel.source}`);
+      take.markers = sel.markers;
+      library.add(take);
+      mocapPanel.say(`Cleaned "${sel.name}" against ${others.length} other take${others.length === 1 ? '' : 's'} (${db.frames} frames; K ${Math.round(k)}, window ±${windowS} s) in ${(ms / 1000).toFixed(1)} s, as a new take. A database of motion unlike this take's makes it worse: compare them on the timeline.`);
+    } catch (e) {
+      mocapPanel.say(`Could not clean "${sel.name}": ${(e as Error).message}. Your takes are unchanged.`);
+    }
+  },
   resolve: async (method) => {
     const sel = library.selected, src = sel && markerSources.get(sel.id);
     if (!sel || !src) { mocapPanel.say('Select a marker take first.'); return; }
@@ -765,6 +784,7 @@ library.on(() => {
   panel.setTakes(library.takes, library.selectedId);
   const sel = library.selected;
   mocapPanel.setMarkerTake(sel && markerSources.has(sel.id) ? sel.name : null);
+  mocapPanel.setCleanable(!!sel && library.takes.length > 1);
   if (sel !== shownTake) {
     shownTake = sel;
     timeline.setTake(sel);

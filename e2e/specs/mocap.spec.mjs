@@ -131,3 +131,27 @@ test('the Mocap panel solves a marker take again on the actor\'s blendshapes, an
   await s.page.screenshot({ path: join(process.env.SHOT_DIR ?? '/tmp', 'mocap-panel.png') });
   assert.deepEqual(s.errors, []);
 });
+
+test('Clean with database cleans any take against the other takes, with K and the window shown', async () => {
+  const takes = await api(() => window.blendface.takes());
+  const joint = takes.find((t) => t.name === 'animface_Jaw');
+  const ribera = takes.find((t) => t.name === 'animface_Jaw (actor blendshapes)');
+  assert.ok(joint && ribera, 'the earlier tests made the takes');
+  await api(() => { document.getElementById('mocap-panel').open = true; });
+  await s.page.click(`[data-take-id="${ribera.id}"]`);
+  await s.page.waitForFunction(() => !document.getElementById('clean-take').disabled);
+  assert.equal(await s.page.inputValue('#clean-k'), '24');
+  assert.equal(await s.page.inputValue('#clean-window'), '0.2');
+  await s.page.click('#clean-take');
+  await s.page.waitForFunction(() => /^Cleaned|^Could not/.test(document.getElementById('mocap-status').textContent), null, { timeout: 120000 });
+  assert.match(await api(() => document.getElementById('mocap-status').textContent), /Cleaned "animface_Jaw \(actor blendshapes\)" against \d+ other takes \(\d+ frames; K 24, window ±0.2 s\)/);
+  const cleaned = (await api(() => window.blendface.takes())).find((t) => t.name === 'animface_Jaw (actor blendshapes) (cleaned)');
+  assert.equal(cleaned?.frames, ribera.frames);
+  // the database holds the same performance solved another way: cleaning pulls the take towards it
+  const w = (id) => api((id) => window.blendface.takeData(id), id);
+  const [a, b, c] = [await w(joint.id), await w(ribera.id), await w(cleaned.id)];
+  const gap = (x, y) => { let e = 0; for (let i = 0; i < x.weights.length; i++) e += Math.abs(x.weights[i] - y.weights[i]); return e / x.weights.length; };
+  console.log(`actor-blendshape take vs the joint solve: ${gap(b, a).toFixed(4)} before cleaning, ${gap(c, a).toFixed(4)} after`);
+  assert.ok(gap(c, a) < 0.8 * gap(b, a), `cleaned ${gap(c, a)} vs raw ${gap(b, a)}`);
+  assert.deepEqual(s.errors, []);
+});
