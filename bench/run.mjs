@@ -159,11 +159,19 @@ async function avatarFigures(_ctx, page) {
   const rom = readFileSync(join(DATA, 'mocap/alex_rom_3.csv'), 'utf8'), talk = readFileSync(join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv'), 'utf8');
   // AVATAR_SHOTS=<folder>: a few of the rendered frames as PNG, to look at
   const shots = process.env.AVATAR_SHOTS;
+  // nothing may leave for any host but ours (tasks-vision would post usage logs to a Google host)
+  const off = [];
+  const origin = new URL(page.url()).origin;
+  const watch = (req) => { const u = req.url(); if (!u.startsWith(origin) && !u.startsWith('blob:') && !u.startsWith('data:')) off.push(u); };
+  page.on('request', watch);
+  await page.route((url) => url.origin !== origin, (route) => route.abort());
   const r = await page.evaluate(([g, a, b, s]) => window.runAvatar(g, a, b, s ? { snapshots: [10, 120, 250, 380] } : {}), [glb, rom, talk, !!shots]);
+  page.off('request', watch);
+  emit('quality.avatar_off_origin_requests', off.length, `requests to other hosts during the judge, blocked (${[...new Set(off.map((u) => new URL(u).host))].join(', ') || 'none'})`);
   if (shots) r.snapshots.forEach((u, i) => writeFileSync(join(shots, `avatar-frame-${i}.png`), Buffer.from(u.slice(u.indexOf(',') + 1), 'base64')));
   for (const [id, v, unit] of r.lines) emit(id, v, unit);
   const rows = Object.entries(r.perTarget).sort((a, b) => b[1].mae - a[1].mae).slice(0, 10);
-  console.log(`  avatar, worst targets (calibrated): ${rows.map(([n, v]) => `${n} ${v.mae.toFixed(3)} (slope ${v.slope.toFixed(2)}, r ${v.r.toFixed(2)})`).join(', ')}`);
+  console.log(`  avatar, worst targets (calibrated): ${rows.map(([n, v]) => `${n} ${v.mae.toFixed(3)} (slope ${v.slope.toFixed(2)}, r ${v.r.toFixed(2)}; MediaPipe ${r.mediapipe[n]?.mae.toFixed(3)})`).join(', ')}`);
 }
 
 if (only === 'autorig') await withBenchPage('none', autoRigFigures);

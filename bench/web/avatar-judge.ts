@@ -15,6 +15,7 @@ import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { mapColumns, type Take } from '../../web/record/take';
 import { benchTracker } from './bench-tracker';
 import { QUALITY_TARGETS } from './closed-loop';
+import { faceLandmarker } from './mediapipe-landmarker';
 
 export type Lighting = 'studio' | 'window';
 
@@ -33,6 +34,9 @@ export interface AvatarScore {
 }
 
 export interface AvatarJudge {
+  /** MediaPipe's Face Landmarker on the same frames, as shipped, and with its reading of the first neutral frames subtracted. */
+  mediapipe: AvatarScore;
+  mediapipeNeutral: AvatarScore;
   uncalibrated: AvatarScore;
   /** After *Calibrate neutral* on the first still, neutral frames. */
   calibrated: AvatarScore;
@@ -189,9 +193,35 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     }
     return { got, headErr, found };
   };
+  // the peer: MediaPipe's Face Landmarker on the same frames, scored by the same code
+  const peerPass = async () => {
+    const peer = await faceLandmarker();
+    const got = new Float32Array(truth.length);
+    const headErr: number[] = [];
+    let rest: THREE.Quaternion | null = null;
+    try {
+      for (let f = 0; f < frames.length; f++) {
+        const fr = frames[f];
+        const qTrue = st.render(fr.w, fr.yaw, fr.pitch, fr.roll, fr.shift, fr.light);
+        const r = peer.track(st.canvas, fr.t);
+        if (!r.found) continue;
+        names.forEach((nm, k) => { got[f * names.length + k] = r.weights[nm] ?? 0; });
+        const q = new THREE.Quaternion().fromArray(r.rotation);
+        if (!rest && f >= 20) rest = q.clone();
+        if (rest && !fr.neutral) headErr.push(q.clone().multiply(rest.clone().invert()).angleTo(qTrue) / deg);
+      }
+    } finally {
+      peer.close();
+    }
+    // its neutral reading (the first 20 still frames) subtracted, as a user would calibrate it
+    const base = names.map((_, k) => { let s = 0; for (let f = 0; f < 20; f++) s += got[f * names.length + k]; return s / 20; });
+    const neutralSub = Float32Array.from(got, (v, i) => Math.max(0, v - base[i % names.length]));
+    return { got, neutralSub, headErr };
+  };
   try {
     const raw = await pass(false);
     const cal = await pass(true);
+    const mp = await peerPass();
     const neutral = frames.map((fr) => fr.neutral);
     // the calibrated pass is scored after its calibration frames; the others on every frame
     const scored = frames.map((fr) => !fr.neutral);
@@ -202,6 +232,8 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     uncal.neutralMax = score(names, truth, raw.got, [], neutral).neutralMax;
     uncal.neutralWorst = score(names, truth, raw.got, [], neutral).neutralWorst;
     return {
+      mediapipe: score(names, tScored, pick(mp.got), mp.headErr, []),
+      mediapipeNeutral: score(names, tScored, pick(mp.neutralSub), mp.headErr, []),
       uncalibrated: uncal,
       calibrated: score(names, tScored, pick(cal.got), cal.headErr, []),
       zero: score(names, tScored, new Float32Array(tScored.length), zeroHead, []),

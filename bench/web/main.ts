@@ -208,6 +208,8 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   const slope = (s: typeof r.uncalibrated, base: string) => ((s.perTarget[`${base}Left`]?.slope ?? NaN) + (s.perTarget[`${base}Right`]?.slope ?? NaN)) / 2;
   const lines: Line[] = [
     ['quality.avatar_mae_mean', r.calibrated.maeMean, `weight MAE over 51 targets, after Calibrate neutral (${r.calibrated.frames} frames of two real takes, two lights, head ±30°; uncalibrated ${r.uncalibrated.maeMean.toFixed(3)}, all-zero ${r.zero.maeMean.toFixed(3)}; tracked ${(100 * r.trackedFraction).toFixed(0)}%)`],
+    ['quality.avatar_mp_mae_mean', r.mediapipe.maeMean, `MediaPipe's Face Landmarker (tasks-vision, CPU, VIDEO) on the same frames, as shipped (its neutral reading subtracted: ${r.mediapipeNeutral.maeMean.toFixed(3)}; headline 8: ${r.mediapipe.headlineMean.toFixed(3)} / ${r.mediapipeNeutral.headlineMean.toFixed(3)}; head ${r.mediapipe.headDeg.toFixed(2)}°)`],
+    ['quality.avatar_vs_mediapipe', r.calibrated.maeMean / r.mediapipeNeutral.maeMean, 'x (Blendface calibrated ÷ MediaPipe with its neutral subtracted; lower is better)'],
     ['quality.avatar_uncalibrated_mae_mean', r.uncalibrated.maeMean, 'weight MAE over 51 targets, no calibration'],
     ['quality.avatar_zero_mae_mean', r.zero.maeMean, 'weight MAE of the all-zero tracker on the same frames'],
     ['quality.avatar_headline_mae_mean', r.calibrated.headlineMean, `the eight headline targets, calibrated (uncalibrated ${r.uncalibrated.headlineMean.toFixed(3)}, all-zero ${r.zero.headlineMean.toFixed(3)})`],
@@ -217,5 +219,5 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     ['quality.avatar_slope_cheekPuff', r.calibrated.perTarget.cheekPuff?.slope ?? NaN, 'slope, calibrated'],
     ['quality.avatar_slope_eyeWide', slope(r.calibrated, 'eyeWide'), 'slope, mean of Left/Right, calibrated'],
   ];
-  return { lines, perTarget: r.calibrated.perTarget, uncalibrated: r.uncalibrated.perTarget, snapshots: r.snapshots };
+  return { lines, perTarget: r.calibrated.perTarget, uncalibrated: r.uncalibrated.perTarget, mediapipe: r.mediapipeNeutral.perTarget, snapshots: r.snapshots };
 };
