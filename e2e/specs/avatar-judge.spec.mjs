@@ -1,0 +1,29 @@
+// The out-of-rig tracking judge on a few frames (the full run is `npm run bench`): the Ready Player
+// Me avatar rendered at real Live Link Face weights into Blendface's tracker and, beside it,
+// MediaPipe's Face Landmarker (tasks-vision), which must find the face, read 52 blendshapes, and
+// send nothing to any host but ours.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { openStudio, DATA } from '../harness.mjs';
+
+let s;
+before(async () => { s = await openStudio({ query: 'bench.html?suite=none', page: 'bench' }); });
+after(async () => { await s?.close(); });
+
+test('the avatar judge runs both trackers on the same frames, scores them beside doing nothing, and nothing leaves the origin', async () => {
+  const glb = readFileSync(join(DATA, 'rigs/readyplayerme/rpm_avatar_arkit52_visemes.glb')).toString('base64');
+  const rom = readFileSync(join(DATA, 'mocap/alex_rom_3.csv'), 'utf8'), talk = readFileSync(join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv'), 'utf8');
+  const r = await s.page.evaluate(([g, a, b]) => window.runAvatar(g, a, b, { step: 60, maxFrames: 20 }), [glb, rom, talk]);
+  const v = Object.fromEntries(r.lines.map(([id, x]) => [id, x]));
+  console.log(r.lines.map(([id, x]) => `${id}=${x.toFixed(3)}`).join(' '));
+  for (const id of ['quality.avatar_mae_mean', 'quality.avatar_mp_mae_mean', 'quality.avatar_zero_mae_mean', 'quality.avatar_head_deg']) assert.ok(Number.isFinite(v[id]), id);
+  // MediaPipe read the faces: its 52 scores came back for the judged targets, and they move
+  assert.ok(Object.keys(r.mediapipe).length >= 50, `${Object.keys(r.mediapipe).length} targets scored`);
+  assert.ok(v['quality.avatar_mp_mae_mean'] > 0 && v['quality.avatar_mp_mae_mean'] < 0.5);
+  // both follow the head far better than facing the camera would (23°)
+  assert.ok(v['quality.avatar_head_deg'] < 10, `head ${v['quality.avatar_head_deg']}°`);
+  assert.deepEqual(s.offOrigin(), [], 'a request left for another host');
+  assert.deepEqual(s.errors, []);
+});
