@@ -50,12 +50,12 @@ import { RigEditStore, rigKey, sparseShape, denseShape } from './io/rig-edit-sto
 import { isMarkerCsv, isMarkerFile, readMarkerFile } from './io/import-markers';
 import { MarkerFileError, type MarkerTake } from './mocap/marker-take';
 import { canonicalRig, type CanonicalRig } from './mocap/marker-rig';
-import { retargetMarkers } from './mocap/retarget-markers';
+import { markerMotion, retargetMarkers } from './mocap/retarget-markers';
 import { fitCrossMap } from './mocap/cross-map';
 import { cleanWithDatabase, motionDatabase } from './record/clean-with-database';
 import { MocapPanel, type MocapMethod } from './ui/mocap-panel';
 import { CorrespondenceError } from './mocap/correspond';
-import { createTake } from './record/take';
+import { createTake, frameAt } from './record/take';
 import { WebIO } from '@gltf-transform/core';
 import { MarkerPoints } from './view/marker-points';
 import * as THREE from 'three';
@@ -708,8 +708,8 @@ player.onTime = (t) => {
   showMarkers(t); panel.setTime(t, player.take ? duration(player.take) : 0); timeline.setTime(t); if (!player.playing) panel.setState(recorder.recording, false); };
 /** Deng et al.'s reference pairs: a marker take's frame and the pose made for it (the rig's target order at the time). */
 const mocapPairs: { takeId: string; frame: number; names: string[]; weights: Float32Array }[] = [];
-const nearestFrame = (t: Take, time: number) => { let best = 0; for (let i = 0; i < t.times.length; i++) if (Math.abs(t.times[i] - time) < Math.abs(t.times[best] - time)) best = i; return best; };
-const markerMotion = (targets: Float32Array, M: number, f: number) => Float64Array.from({ length: M * 3 }, (_, i) => targets[f * M * 3 + i] - targets[i]);
+/** The frame nearest `time` (`frameAt` gives the one at or before it). */
+const nearestFrame = (t: Take, time: number) => { const i = frameAt(t, time); return i + 1 < t.times.length && t.times[i + 1] - time < time - t.times[i] ? i + 1 : i; };
 const mocapPanel = new MocapPanel($('panel'), {
   clean: (k, windowS) => {
     const sel = library.selected;

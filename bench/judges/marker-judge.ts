@@ -10,7 +10,7 @@ import { correspondMarkers } from '../../web/mocap/correspond';
 import { type CanonicalRig } from '../../web/mocap/marker-rig';
 export { canonicalRig } from '../../web/mocap/marker-rig';
 import { markerTake, type MarkerTake } from '../../web/mocap/marker-take';
-import { markerBasis, retargetMarkers } from '../../web/mocap/retarget-markers';
+import { markerBasis, markerMotion, retargetMarkers } from '../../web/mocap/retarget-markers';
 import { fitCrossMap } from '../../web/mocap/cross-map';
 import type { ActorBlendshapeOptions } from '../../web/mocap/actor-blendshapes';
 import { stabiliseMarkers } from '../../web/core';
@@ -208,7 +208,7 @@ export function otherActorJudge(rig: CanonicalRig, animface: MarkerTake, curves:
   const rr = solve(take, 'ribera');
   const riberaFitS = (rr.actor?.learnt?.ms ?? performance.now() - t0) / 1000;
   // the source frames: each frame's stabilised marker motion from the neutral, in the rig's frame
-  const motionOf = (targets: Float32Array) => (f: number) => Float64Array.from({ length: M * 3 }, (_, i) => targets[f * M * 3 + i] - targets[i]);
+  const motionOf = (targets: Float32Array) => (f: number) => markerMotion(targets, M, f);
   const motion = motionOf(r.targets);
   // the pairs: from this take (its other frames scored) or from another take of the same actor
   const other = o.pairsFrom ? synthesise(rig, animface, o.pairsFrom, o, actor) : null;

@@ -229,8 +229,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     const tScored = pick(truth);
     const zeroHead = frames.filter((fr) => !fr.neutral).map((fr) => new THREE.Quaternion().setFromEuler(new THREE.Euler(fr.pitch, fr.yaw, fr.roll, 'YXZ')).angleTo(new THREE.Quaternion()) / deg);
     const uncal = score(names, tScored, pick(raw.got), raw.headErr, []);
-    uncal.neutralMax = score(names, truth, raw.got, [], neutral).neutralMax;
-    uncal.neutralWorst = score(names, truth, raw.got, [], neutral).neutralWorst;
+    ({ neutralMax: uncal.neutralMax, neutralWorst: uncal.neutralWorst } = score(names, truth, raw.got, [], neutral));
     return {
       mediapipe: score(names, tScored, pick(mp.got), mp.headErr, []),
       mediapipeNeutral: score(names, tScored, pick(mp.neutralSub), mp.headErr, []),

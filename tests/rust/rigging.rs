@@ -297,7 +297,7 @@ fn gradient_space_personalisation_recovers_targets_from_examples() {
     let bump = |c: DVec3, r: f64, dir: DVec3| -> Vec<f32> {
         m.pos.iter().flat_map(|p| { let s = (1.0 - (*p - c).length_squared() / (r * r)).max(0.0).powi(2); let v = dir * s; [v.x as f32, v.y as f32, v.z as f32] }).collect()
     };
-    let mut spot = |rng: &mut Lcg| DVec3::new(3.0 * (rng.next() - 0.5), 3.0 * (rng.next() - 0.5), 5.0);
+    let spot = |rng: &mut Lcg| DVec3::new(3.0 * (rng.next() - 0.5), 3.0 * (rng.next() - 0.5), 5.0);
     let k = 5;
     let truth: Vec<Vec<f32>> = (0..k).map(|_| bump(spot(&mut rng), 1.2, DVec3::new(rng.next() - 0.5, rng.next() - 0.5, 1.0))).collect();
     let prior: Vec<Vec<f32>> = truth.iter().map(|t| { let e = bump(spot(&mut rng), 1.0, DVec3::new(0.0, 0.3, 0.3)); t.iter().zip(&e).map(|(a, b)| a + b).collect() }).collect();

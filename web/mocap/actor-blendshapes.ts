@@ -135,8 +135,9 @@ export function actorBlendshapes(motion: Float32Array, frames: number, character
   try {
     fitWeights(S);
     characterRms = rebuildRms(S, W);
+    // W always holds the weights for the current P (the guesses first, then each round's shapes)
+    fitWeights(P);
     for (let round = 0; round < rounds; round++) {
-      fitWeights(P);
       // the normal equations shared by every marker: WᵀW + β_eff L, plus α_eff ω per marker
       const WtW = new Float64Array(J * J);
       for (let j = 0; j < F; j++) for (let a = 0; a < J; a++) { const wa = W[j * J + a]; if (wa) for (let b = 0; b < J; b++) WtW[a * J + b] += wa * W[j * J + b]; }

@@ -65,6 +65,17 @@ export interface RetargetResult {
 }
 
 /**
+ * A frame's marker motion from the take's first frame (x y z per marker), from a result's rig-space
+ * `targets` (frames × M × 3): the source vectors of the cross-map and the pairs.
+ *
+ * @example
+ * const source = markerMotion(r.targets, take.labels.length, f);
+ */
+export function markerMotion(targets: Float32Array, M: number, f: number): Float64Array {
+  return Float64Array.from({ length: M * 3 }, (_, i) => targets[f * M * 3 + i] - targets[i]);
+}
+
+/**
  * The markers' rest points on the rig and each target's marker displacement at full weight
  * (target-major, 3 per marker), the basis the solves fit, and per target its largest displacement.
  */

@@ -13,7 +13,7 @@
  */
 import { pca } from '../core';
 import { solveDense } from '../math/solve-dense';
-import { mapColumns, type Take } from './take';
+import { mapColumns, sampleTake, type Take } from './take';
 
 export interface CleanOptions {
   /** Nearest database windows per frame (default 24). */
@@ -41,22 +41,17 @@ export interface MotionDatabase {
 
 const DEFAULTS: Required<CleanOptions> = { k: 24, windowS: 0.2, taps: 5, components: 16, ridge: 0.1 };
 
-/** The weights of `take` (mapped to `cols`, −1: 0) at time `t`, linearly between frames, held at the ends. */
-function sampleAt(take: Take, cols: Int32Array, t: number, out: Float32Array, o: number): void {
-  const T = take.times, F = T.length, m = take.names.length;
-  let i = 0;
-  if (t <= T[0]) i = 0;
-  else if (t >= T[F - 1]) i = F - 1;
-  else { let lo = 0, hi = F - 1; while (hi - lo > 1) { const mid = (lo + hi) >> 1; if (T[mid] <= t) lo = mid; else hi = mid; } i = lo; }
-  const j = Math.min(F - 1, i + 1), u = j > i && T[j] > T[i] ? Math.min(1, Math.max(0, (t - T[i]) / (T[j] - T[i]))) : 0;
-  cols.forEach((c, k) => { out[o + k] = c < 0 ? 0 : (1 - u) * take.weights[i * m + c] + u * take.weights[j * m + c]; });
+/** The weights of `take` read onto the database's names (`cols`, −1: 0) at time `t` (`sampleTake`: linear, held at the ends). */
+function sampleAt(take: Take, cols: Int32Array, t: number, out: Float32Array, o: number, scratch: Float32Array): void {
+  sampleTake(take, t, scratch);
+  cols.forEach((c, k) => { out[o + k] = c < 0 ? 0 : scratch[c]; });
 }
 
-function windowOf(take: Take, cols: Int32Array, f: number, o: Required<CleanOptions>, out: Float32Array, at: number): void {
+function windowOf(take: Take, cols: Int32Array, f: number, o: Required<CleanOptions>, out: Float32Array, at: number, scratch: Float32Array): void {
   const n = cols.length;
   for (let s = 0; s < o.taps; s++) {
     const off = o.taps > 1 ? -o.windowS + (2 * o.windowS * s) / (o.taps - 1) : 0;
-    sampleAt(take, cols, take.times[f] + off, out, at + s * n);
+    sampleAt(take, cols, take.times[f] + off, out, at + s * n, scratch);
   }
 }
 
@@ -74,11 +69,11 @@ export function motionDatabase(takes: Take[], names: string[], options: CleanOpt
   const covered = names.map(() => false);
   let r = 0;
   for (const take of takes) {
-    const cols = mapColumns(take.names, names);
+    const cols = mapColumns(take.names, names), scratch = new Float32Array(take.names.length);
     cols.forEach((c, k) => { if (c >= 0) covered[k] = true; });
     for (let f = 0; f < take.times.length; f++, r++) {
-      windowOf(take, cols, f, o, windows, r * D);
-      sampleAt(take, cols, take.times[f], centres, r * n);
+      windowOf(take, cols, f, o, windows, r * D, scratch);
+      sampleAt(take, cols, take.times[f], centres, r * n, scratch);
     }
   }
   return { names: [...names], windows, centres, frames: total, covered, options: o };
@@ -100,14 +95,14 @@ export function cleanWithDatabase(take: Take, db: MotionDatabase, options: Clean
   const project = (x: ArrayLike<number>, at: number, out: Float64Array) => { for (let c = 0; c < d; c++) { let s = 0; const b = basis[c]; for (let j = 0; j < D; j++) s += b[j] * x[at + j]; out[c] = s; } };
   const Z = new Float64Array(N * d), z = new Float64Array(d);
   for (let i = 0; i < N; i++) { project(db.windows, i * D, z); Z.set(z, i * d); }
-  const cols = mapColumns(take.names, db.names);
+  const cols = mapColumns(take.names, db.names), scratch = new Float32Array(take.names.length);
   const back = db.names.map((nm) => take.names.indexOf(nm));
   const x = new Float32Array(D);
   const out = take.weights.slice();
   const K = Math.min(o.k, N);
   const best = new Int32Array(K), dist = new Float64Array(K);
   for (let f = 0; f < F; f++) {
-    windowOf(take, cols, f, o, x, 0);
+    windowOf(take, cols, f, o, x, 0, scratch);
     project(x, 0, z);
     // the K nearest windows (a sorted insertion over the database)
     let have = 0;

@@ -2,7 +2,6 @@
 //! per-triangle gradients back into vertex displacements: ∇_t(d) = Σᵢ dᵢ gᵢᵀ over the triangle's
 //! three vertices (gᵢ the rows of [x₁−x₀, x₂−x₀] E⁺), and d = argmin Σ_t area_t ‖∇_t(d) − D_t‖².
 
-use super::mesh::TriMesh;
 use super::sparse::{factor, Spd, Triplets};
 use glam::{DMat3, DVec3};
 
@@ -101,20 +100,32 @@ impl Gradients {
         rhs
     }
 
-    /// The Poisson system factored with the `hold` vertices kept at rest, for integrating any
-    /// number of gradient fields (`Integrator::integrate`).
-    pub fn integrator(&self, hold: &[bool]) -> Result<Integrator<'_>, String> {
+    /// The weight that holds a vertex at its given place.
+    pub fn hold_weight(&self) -> f64 {
+        1e4 * self.mean_diag.max(1e-12)
+    }
+
+    /// The Poisson system with the `held` vertices pulled to their place by `hold_weight` (their
+    /// right-hand side is the caller's) and, with nothing held, a faint pull to rest that fixes
+    /// the free translation.
+    pub fn held_system(&self, held: &[bool]) -> Triplets {
         let mut sys = self.poisson.clone();
-        let mu = 1e4 * self.mean_diag.max(1e-12);
+        let mu = self.hold_weight();
         let mut any = false;
-        for (i, &h) in hold.iter().enumerate().take(self.poisson.n) {
+        for (i, &h) in held.iter().enumerate().take(self.poisson.n) {
             if h {
                 sys.add(i, i, mu);
                 any = true;
             }
         }
         sys.add_identity(if any { 1e-9 * self.mean_diag } else { 1e-6 * self.mean_diag });
-        Ok(Integrator { ops: self, spd: factor(&sys)? })
+        sys
+    }
+
+    /// The Poisson system factored with the `hold` vertices kept at rest, for integrating any
+    /// number of gradient fields (`Integrator::integrate`).
+    pub fn integrator(&self, hold: &[bool]) -> Result<Integrator<'_>, String> {
+        Ok(Integrator { ops: self, spd: factor(&self.held_system(hold))? })
     }
 }
 
@@ -129,9 +140,4 @@ impl Integrator<'_> {
     pub fn integrate(&self, d: &[DMat3]) -> Vec<DVec3> {
         self.spd.solve3(&self.ops.rhs(d)).into_iter().map(DVec3::from).collect()
     }
-}
-
-/// Gradients of a mesh's own triangles.
-pub fn of_mesh(m: &TriMesh) -> Gradients {
-    Gradients::new(&m.tri, &m.pos)
 }

@@ -65,17 +65,7 @@ pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec
             refine_weights(&b, examples, weights, &w0, o.keep_weights);
         }
         // step 1, per vertex: (WᵀW + β diag ω_v) B_v = Wᵀ E_v + β diag ω_v B*_v
-        let mut g = DMatrix::<f64>::zeros(k, k);
-        for w in weights.iter() {
-            for a in 0..k {
-                if w[a] == 0.0 {
-                    continue;
-                }
-                for c in 0..k {
-                    g[(a, c)] += w[a] * w[c];
-                }
-            }
-        }
+        let g = gram(weights, k);
         for v in 0..len / 3 {
             let moves = |d: &Vec<f32>| d[v * 3] != 0.0 || d[v * 3 + 1] != 0.0 || d[v * 3 + 2] != 0.0;
             if !examples.iter().any(moves) {
@@ -140,16 +130,7 @@ pub fn personalise_gradients(tri: &[[u32; 3]], rest: &[DVec3], prior: &[Vec<f32>
         if round > 0 {
             refine_weights(&b, examples, weights, &w0, o.keep_weights);
         }
-        let mut g = DMatrix::<f64>::zeros(k, k);
-        for w in weights.iter() {
-            for a in 0..k {
-                if w[a] != 0.0 {
-                    for c in 0..k {
-                        g[(a, c)] += w[a] * w[c];
-                    }
-                }
-            }
-        }
+        let g = gram(weights, k);
         let mut dk: Vec<Vec<DMat3>> = dp.clone();
         for t in 0..tri.len() {
             if !touched[t] {
@@ -160,7 +141,7 @@ pub fn personalise_gradients(tri: &[[u32; 3]], rest: &[DVec3], prior: &[Vec<f32>
             let mut rhs = DMatrix::<f64>::zeros(k, 9);
             for a in 0..k {
                 let m = if peak[a] > 0.0 { fro(&dp[a][t]) / peak[a] } else { 0.0 };
-                let wa = o.prior * ((1.0 + m) / (o.kappa + m)).powf(o.theta);
+                let wa = o.prior * omega(m, o);
                 sys[(a, a)] += wa;
                 let p = dp[a][t].to_cols_array();
                 for c in 0..9 {
@@ -200,8 +181,27 @@ fn norm(x: f32, y: f32, z: f32) -> f64 {
 
 /// Li et al.'s ω for a prior displacement `(x, y, z)` of a target whose largest is `peak`.
 fn locality(x: f32, y: f32, z: f32, peak: f64, o: &PersonaliseOptions) -> f64 {
-    let m = if peak > 0.0 { norm(x, y, z) / peak } else { 0.0 };
+    omega(if peak > 0.0 { norm(x, y, z) / peak } else { 0.0 }, o)
+}
+
+/// Li et al.'s ω = ((1 + m) / (κ + m))^θ for a prior's motion `m` (over its largest).
+fn omega(m: f64, o: &PersonaliseOptions) -> f64 {
     ((1.0 + m) / (o.kappa + m)).powf(o.theta)
+}
+
+/// WᵀW over the examples' weights (K × K).
+fn gram(weights: &[Vec<f64>], k: usize) -> DMatrix<f64> {
+    let mut g = DMatrix::<f64>::zeros(k, k);
+    for w in weights {
+        for a in 0..k {
+            if w[a] != 0.0 {
+                for c in 0..k {
+                    g[(a, c)] += w[a] * w[c];
+                }
+            }
+        }
+    }
+    g
 }
 
 /// Step 2: each example's weights given the targets, bounded to [0, 1], near the weights given.

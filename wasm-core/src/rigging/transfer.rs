@@ -47,8 +47,7 @@ pub fn facing_pairs(m: &TriMesh) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     let mut ring = vec![usize::MAX; m.pos.len()];
     for &a in &ends {
-        // the vertices within PAIR_MIN_EDGES edges of a
-        let mut near = vec![a];
+        // mark the vertices within PAIR_MIN_EDGES edges of a
         ring[a] = a;
         let mut front = vec![a];
         for _ in 0..PAIR_MIN_EDGES {
@@ -58,7 +57,6 @@ pub fn facing_pairs(m: &TriMesh) -> Vec<(usize, usize)> {
                     if ring[w as usize] != a {
                         ring[w as usize] = a;
                         next.push(w as usize);
-                        near.push(w as usize);
                     }
                 }
             }
@@ -152,23 +150,15 @@ impl Transfer {
     /// Vertices with `hold[i]` keep their rest position; `fixed` vertices get the displacement given.
     pub fn shape(&self, source_rest: &[DVec3], source_delta: &[DVec3], hold: &[bool], fixed: &[(usize, DVec3)]) -> Result<Vec<DVec3>, String> {
         let n = self.target_rest.len();
-        let mut sys = self.ops.poisson.clone();
-        let mu = 1e4 * self.ops.mean_diag.max(1e-12);
-        let mut any = false;
-        for (i, &h) in hold.iter().enumerate().take(n) {
-            if h {
-                sys.add(i, i, mu);
-                any = true;
-            }
-        }
         let mut pinned = vec![None; n];
         for &(i, d) in fixed {
             if i < n && !hold[i] {
-                sys.add(i, i, mu);
                 pinned[i] = Some(d);
-                any = true;
             }
         }
+        let held: Vec<bool> = (0..n).map(|i| hold[i] || pinned[i].is_some()).collect();
+        let mut sys = self.ops.held_system(&held);
+        let mu = self.ops.hold_weight();
         // the sides of each opening move apart or together as the source's do (a pinned side is
         // left to its contact; a held side stays and its tie pulls the other)
         let wp = PAIR_WEIGHT * self.ops.mean_diag.max(1e-12);
@@ -183,8 +173,6 @@ impl Transfer {
             sys.add(b, a, -wp);
             ties.push((a, b, source_delta[a] - source_delta[b]));
         }
-        // with nothing held, a faint pull to rest fixes the free translation
-        sys.add_identity(if any { 1e-9 * self.ops.mean_diag } else { 1e-6 * self.ops.mean_diag });
         // S − I per triangle: the gradient of the displacement the source triangle asks for
         let wanted: Vec<DMat3> = self
             .ops
