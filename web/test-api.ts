@@ -62,7 +62,7 @@ export interface Studio {
   readonly tracker: import('./track/tracker').Tracker | null;
 }
 
-interface TrackedFrame { found: boolean; w: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number; n: number; irises: number[] | null; lids: { left: number; right: number } | null }
+interface TrackedFrame { found: boolean; w: Record<string, number>; pose?: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number; n: number; irises: number[] | null; lids: { left: number; right: number } | null }
 
 /** What the tests read of a tracked frame: weights, the landmarks' box, nose tip, irises, lid gaps. */
 function describeFrame(f: import('./track/tracker').TrackFrame, w: Record<string, number>): TrackedFrame {
@@ -350,14 +350,24 @@ export function exposeTestApi(s: Studio) {
       const frames: TrackedFrame[] = [];
       const prev = t.onFrame;
       const t0 = performance.now();
-      const finish = () => { t.onFrame = prev; resolve(frames); };
-      t.onFrame = (f) => {
+      const timers: ReturnType<typeof setTimeout>[] = [];
+      let done = false;
+      // once only: a later call may have wrapped onFrame again by the time a timer fires
+      const finish = () => {
+        if (done) return;
+        done = true;
+        timers.forEach(clearTimeout);
+        t.onFrame = prev;
+        resolve(frames);
+      };
+      const collect = (f: import('./track/tracker').TrackFrame) => {
         prev(f);
         frames.push(describeFrame(f, t.weightsByName()));
         if (performance.now() - t0 >= ms && frames.length >= minFrames) finish();
       };
-      setTimeout(() => { if (frames.length >= minFrames) finish(); }, ms);
-      setTimeout(finish, Math.max(ms, 60_000));
+      t.onFrame = collect;
+      timers.push(setTimeout(() => { if (frames.length >= minFrames) finish(); }, ms));
+      timers.push(setTimeout(finish, Math.max(ms, 60_000)));
     }),
     /**
      * Tracks decoded frames one after another (`Tracker.trackSequence`, each frame's time at `fps`),
@@ -374,11 +384,12 @@ export function exposeTestApi(s: Studio) {
       try {
         // a live frame already in flight when pausing also arrives here: keep only this sequence's
         const seen = new Map<object, Record<string, number>>();
+        const posed = new Map<object, Record<string, number>>();
         const prev = t.onFrame;
-        t.onFrame = (f) => { prev(f); seen.set(f, t.weightsByName()); };
+        t.onFrame = (f) => { prev(f); seen.set(f, t.weightsByName()); posed.set(f, api.weights()); };
         let frames: import('./track/tracker').TrackFrame[];
         try { frames = await t.trackSequence(bitmaps, bitmaps.map((_, i) => t0 + (i * 1000) / fps)); } finally { t.onFrame = prev; }
-        return frames.map((f) => describeFrame(f, seen.get(f) ?? t.weightsByName()));
+        return frames.map((f) => ({ ...describeFrame(f, seen.get(f)!), pose: posed.get(f)! }));
       } finally { t.paused = wasPaused; }
     },
     trackerWeights: () => s.tracker?.weightsByName() ?? null,

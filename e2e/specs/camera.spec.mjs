@@ -187,15 +187,15 @@ test('the camera drives a full-body avatar: its head bone turns, its feet stay; 
   assert.ok((await s.page.evaluate(() => window.blendface.compareWithThree())) < 1e-5, 'the core draws the tracked head as three.js does');
   // restricted to the eyes, the camera leaves every other target where it was
   await s.page.selectOption('#camera-set', 'region:eyes');
-  await s.page.waitForTimeout(300);
-  const held = (await s.page.evaluate(() => window.blendface.collectTracking(1500, 6))).filter((f) => f.found);
-  const ws = [];
-  for (let k = 0; k < 5; k++) { ws.push(await s.page.evaluate(() => window.blendface.weights())); await s.page.waitForTimeout(150); }
+  // tracked frame by frame (a blink at about 24.5 s of the clip), so a busy machine sees the same
+  const held = (await s.page.evaluate(([u, fps]) => window.blendface.trackFrames(u, fps), [clipFrames.slice(250, 290), 25])).filter((f) => f.found);
+  assert.ok(held.length > 30, `${held.length} of 40 frames tracked`);
+  // what the pose shows after each frame (the tracker itself still solves every target)
+  const ws = held.map((f) => f.pose);
   const changed = (n) => Math.max(...ws.map((x) => x[n])) - Math.min(...ws.map((x) => x[n]));
   const names = Object.keys(ws[0]);
-  assert.ok(held.length > 3);
   assert.deepEqual(names.filter((n) => !/^eye/.test(n) && changed(n) > 0), [], 'only eye targets move');
-  assert.ok(names.some((n) => /^eye/.test(n) && changed(n) > 0), 'eye targets still follow the camera');
+  assert.ok(names.some((n) => /^eye/.test(n) && changed(n) > 0.05), 'eye targets still follow the camera');
   await s.page.selectOption('#camera-set', 'default');
   // Stop: the readout no longer shows fps, calibration buttons are off, and a late frame changes nothing
   await s.page.click('#camera-start');
