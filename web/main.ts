@@ -50,14 +50,18 @@ import { RigEditStore, rigKey, sparseShape, denseShape } from './io/rig-edit-sto
 import { isMarkerCsv, isMarkerFile, readMarkerFile } from './io/import-markers';
 import { MarkerFileError, type MarkerTake } from './mocap/marker-take';
 import { canonicalRig, type CanonicalRig } from './mocap/marker-rig';
-import { markerMotion, retargetMarkers } from './mocap/retarget-markers';
+import { markerMotion, retargetSteps, type RetargetResult } from './mocap/retarget-markers';
+import { runStepsAsync } from './math/steps';
 import { fitCrossMap } from './mocap/cross-map';
 import { cleanWithDatabase, motionDatabase } from './record/clean-with-database';
 import { MocapPanel, type MocapMethod } from './ui/mocap-panel';
 import { CorrespondenceError } from './mocap/correspond';
+import { loadPlacement, savePlacement, type SurfacePoint } from './mocap/marker-placement';
 import { createTake, frameAt } from './record/take';
 import { WebIO } from '@gltf-transform/core';
 import { MarkerPoints } from './view/marker-points';
+import { MarkerPlacer } from './view/marker-placer';
+import { SourcePreview } from './view/source-preview';
 import * as THREE from 'three';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 
@@ -152,6 +156,7 @@ function useRig(gltf: GLTF, label: string, from: RigSource): boolean {
   }
   endPreview();
   pins.clear();
+  stopPlacing();
   model?.dispose();
   model = next;
   source = from;
@@ -327,6 +332,7 @@ function rebuildRig() {
   old.root.updateMatrixWorld(true);
   const next = RigModel.fromObject(old.root, old.label, {});
   pins.clear();
+  stopPlacing();
   old.dispose();
   model = next;
   pose.retarget(next.targets);
@@ -578,8 +584,12 @@ function togglePlay() {
 let markerRig: Promise<CanonicalRig> | null = null;
 let builtinBytes: Uint8Array | null = null;
 
-/** Marker takes as read, by the id of the take solved from them (for solving again and for pairs). */
-const markerSources = new Map<string, { raw: MarkerTake; file: string; targets: Float32Array }>();
+/**
+ * Marker takes as read, by the id of the take solved from them (for solving again and for pairs),
+ * with where each marker sat on the face for that solve (`points`) and where the automatic
+ * correspondence puts it (`auto`).
+ */
+const markerSources = new Map<string, { raw: MarkerTake; file: string; targets: Float32Array; points: SurfacePoint[]; auto: SurfacePoint[] }>();
 
 /** A marker take solved on the built-in face by `method`, as a take of the 52 ARKit weights. */
 async function solveMarkerTake(raw: MarkerTake, file: string, method: MocapMethod, name = raw.name) {
@@ -588,13 +598,20 @@ async function solveMarkerTake(raw: MarkerTake, file: string, method: MocapMetho
   markerRig ??= new WebIO().readBinary(bytes).then(canonicalRig);
   const rig = await markerRig;
   const t0 = performance.now();
-  const r = retargetMarkers(raw, rig.core, rig.surface, { method });
+  const placed = loadPlacement(raw.labels, rig.surface.positions.length / 3);
+  mocapPanel.setProgress(0);
+  let r: RetargetResult;
+  try {
+    r = await runStepsAsync(retargetSteps(raw, rig.core, rig.surface, { method, placed }), (p) => mocapPanel.setProgress(p));
+  } finally {
+    mocapPanel.setProgress(null);
+  }
   const F = raw.frames, n = rig.names.length;
   const rows = Array.from({ length: F }, (_, i) => r.weights.subarray(i * n, (i + 1) * n));
   const rotation = Array.from({ length: F }, (_, i) => r.rotation.subarray(i * 4, i * 4 + 4));
   const t = createTake(name, rig.names, r.times, rows, { rotation }, `mocap: ${file}`);
   t.markers = { labels: raw.labels, xyz: r.targets, valid: raw.valid };
-  markerSources.set(t.id, { raw, file, targets: r.targets });
+  markerSources.set(t.id, { raw, file, targets: r.targets, points: r.correspondence.points, auto: r.autoPoints });
   return { take: t, r, ms: performance.now() - t0 };
 }
 
@@ -700,17 +717,75 @@ const timeline = new Timeline($<HTMLCanvasElement>('timeline'), $('timeline-cont
 // a marker take's markers over the built-in face (where they were solved) as it plays
 const markerPoints = new MarkerPoints();
 const showMarkers = (t: number) => {
+  if (placing) { markerPoints.hide(); view.requestRender(); return; }
   const face = model && model.label === BUILTIN_LABEL ? model.bindings[0]?.mesh ?? null : null;
   markerPoints.show(face, player.take, t);
   view.requestRender();
 };
 player.onTime = (t) => {
-  showMarkers(t); panel.setTime(t, player.take ? duration(player.take) : 0); timeline.setTime(t); if (!player.playing) panel.setState(recorder.recording, false); };
-/** Deng et al.'s reference pairs: a marker take's frame and the pose made for it (the rig's target order at the time). */
-const mocapPairs: { takeId: string; frame: number; names: string[]; weights: Float32Array }[] = [];
+  showMarkers(t); showSource(); panel.setTime(t, player.take ? duration(player.take) : 0); timeline.setTime(t); if (!player.playing) panel.setState(recorder.recording, false); };
+/**
+ * Deng et al.'s reference pairs: a take's frame (`source`: a marker take's marker motion, or any
+ * other take's weights; `kind` says which, and of which markers or names) and the pose made for it
+ * (the rig's target order at the time).
+ */
+const mocapPairs: { kind: string; source: Float64Array; frame: number; names: string[]; weights: Float32Array }[] = [];
+/** What a pair reads of frame `f` of take `t`. */
+function pairSource(t: Take, f: number): { kind: string; source: Float64Array } {
+  const src = markerSources.get(t.id);
+  if (src) return { kind: `the markers ${src.raw.labels.join(', ')}`, source: markerMotion(src.targets, src.raw.labels.length, f) };
+  const n = t.names.length;
+  return { kind: `the targets ${t.names.join(', ')}`, source: Float64Array.from(t.weights.subarray(f * n, (f + 1) * n)) };
+}
+// the selected take as performed, on the built-in face, beside the rig being posed (drawn while the Mocap panel is open)
+const sourcePreview = new SourcePreview(DEFAULT_RIG_URL);
+function showSource() {
+  if (!mocapPanel.root.open) return;
+  sourcePreview.show(library.selected, player.time).catch((e) => mocapPanel.say(`The take's preview could not be drawn: ${(e as Error).message}.`));
+}
 /** The frame nearest `time` (`frameAt` gives the one at or before it). */
 const nearestFrame = (t: Take, time: number) => { const i = frameAt(t, time); return i + 1 < t.times.length && t.times[i + 1] - time < time - t.times[i] ? i + 1 : i; };
+// markers dragged to other places on the built-in face (Mocap panel, Place markers)
+const placer = new MarkerPlacer(view, () => model);
+let placing: { takeId: string; labels: string[]; points: SurfacePoint[] } | null = null;
+function stopPlacing() {
+  if (!placing) return;
+  placer.hide();
+  placing = null;
+  mocapPanel.setPlacing(false);
+  showMarkers(player.time);
+}
+placer.onPick = (label) => mocapPanel.say(`Moving "${label}": drop it on the face.`);
+placer.onPlaced = (label, point) => {
+  if (!placing) return;
+  const stored = loadPlacement(placing.labels);
+  stored[label] = point;
+  savePlacement(placing.labels, stored);
+  placing.points[placing.labels.indexOf(label)] = point;
+  const n = Object.keys(stored).length;
+  mocapPanel.say(`Placed "${label}" (${n} marker${n === 1 ? '' : 's'} placed by hand, kept in this browser for this marker set). Press Solve again to solve the take with the new places.`);
+};
 const mocapPanel = new MocapPanel($('panel'), {
+  placeMarkers: (on) => {
+    if (!on) { placer.hide(); placing = null; showMarkers(player.time); mocapPanel.say('Done placing markers.'); return true; }
+    const sel = library.selected, src = sel && markerSources.get(sel.id);
+    if (!sel || !src) { mocapPanel.say('Select a marker take first.'); return false; }
+    if (model?.label !== BUILTIN_LABEL) { mocapPanel.say('Markers are placed on the built-in face, which marker takes are solved on, and another rig is open: reload the studio to open the built-in face, then place them.'); return false; }
+    player.pause();
+    markerPoints.hide();
+    placing = { takeId: sel.id, labels: src.raw.labels, points: src.points.map((p) => ({ vertices: [...p.vertices], bary: [...p.bary] }) as SurfacePoint) };
+    placer.show(placing.labels, placing.points, Object.keys(loadPlacement(placing.labels)));
+    mocapPanel.say(`Drag a marker of "${src.raw.name}" to another point of the face (${placing.labels.length} markers; green: placed by hand).`);
+    return true;
+  },
+  resetPlacement: () => {
+    const sel = library.selected, src = sel && markerSources.get(sel.id);
+    if (!sel || !src) { mocapPanel.say('Select a marker take first.'); return; }
+    const n = Object.keys(loadPlacement(src.raw.labels)).length;
+    savePlacement(src.raw.labels, {});
+    if (placing) { placing.points = src.auto.map((p) => ({ vertices: [...p.vertices], bary: [...p.bary] }) as SurfacePoint); placer.show(placing.labels, placing.points); }
+    mocapPanel.say(n ? `Forgot ${n} place${n === 1 ? '' : 's'} dragged by hand: the markers go where the automatic correspondence puts them on the next solve.` : 'No marker of this set was placed by hand.');
+  },
   clean: (k, windowS) => {
     const sel = library.selected;
     const others = library.takes.filter((t) => t !== sel);
@@ -732,6 +807,7 @@ const mocapPanel = new MocapPanel($('panel'), {
   resolve: async (method) => {
     const sel = library.selected, src = sel && markerSources.get(sel.id);
     if (!sel || !src) { mocapPanel.say('Select a marker take first.'); return; }
+    if (!mocapPanel.progress.hidden) { mocapPanel.say('A take is being solved: wait for it to finish.'); return; }
     const label = { joint: 'joint', direct: 'direct', ribera: 'actor blendshapes' }[method];
     mocapPanel.say(`Solving "${src.raw.name}" (${label})…`);
     try {
@@ -745,48 +821,49 @@ const mocapPanel = new MocapPanel($('panel'), {
   },
   addPair: () => {
     const sel = library.selected;
-    if (!sel || !markerSources.has(sel.id)) { mocapPanel.say('Select a marker take first.'); return; }
-    if (mocapPairs.length && mocapPairs[0].names.join() !== pose.names.join()) mocapPairs.length = 0;
+    if (!sel) { mocapPanel.say('Select a take first.'); return; }
     const frame = nearestFrame(sel, player.time);
-    mocapPairs.push({ takeId: sel.id, frame, names: [...pose.names], weights: pose.weights.slice() });
+    const { kind, source } = pairSource(sel, frame);
+    let note = '';
+    if (mocapPairs.length && mocapPairs[0].names.join() !== pose.names.join()) { mocapPairs.length = 0; note = ' (the earlier pairs were posed on another rig and were cleared)'; }
+    if (mocapPairs.length && mocapPairs[0].kind !== kind) { mocapPairs.length = 0; note = ' (the earlier pairs came from a take of other markers or targets and were cleared)'; }
+    mocapPairs.push({ kind, source, frame, names: [...pose.names], weights: pose.weights.slice() });
     mocapPanel.setPairs(mocapPairs.length);
-    mocapPanel.say(`Paired frame ${frame} of "${sel.name}" with the pose as it is now.`);
+    mocapPanel.say(`Paired frame ${frame} of "${sel.name}" with the pose as it is now${note}.`);
   },
   clearPairs: () => { mocapPairs.length = 0; mocapPanel.setPairs(0); mocapPanel.say('Pairs cleared.'); },
   applyPairs: () => {
-    const sel = library.selected, src = sel && markerSources.get(sel.id);
-    if (!sel || !src) { mocapPanel.say('Select a marker take first.'); return; }
+    const sel = library.selected;
+    if (!sel) { mocapPanel.say('Select a take first.'); return; }
     if (mocapPairs.length && mocapPairs[0].names.join() !== pose.names.join()) { mocapPairs.length = 0; mocapPanel.setPairs(0); mocapPanel.say('The pairs were posed on another rig and were cleared: pair frames with poses of this rig.'); return; }
     if (mocapPairs.length < 3) { mocapPanel.say(`Map from pairs needs at least 3 pairs (there ${mocapPairs.length === 1 ? 'is 1' : `are ${mocapPairs.length}`}): pause on a frame, pose the rig to match it, press Pair.`); return; }
-    const M = src.raw.labels.length;
-    const sources: Float64Array[] = [];
-    for (const p of mocapPairs) {
-      const from = markerSources.get(p.takeId);
-      if (!from || from.raw.labels.length !== M) { mocapPanel.say('The pairs come from marker takes with other markers than this one; clear them and pair frames of this take.'); return; }
-      sources.push(markerMotion(from.targets, M, p.frame));
-    }
+    const F = sel.times.length;
+    if (pairSource(sel, 0).kind !== mocapPairs[0].kind) { mocapPanel.say(`The pairs come from a take of other ${markerSources.has(sel.id) ? 'markers' : 'targets'} than "${sel.name}": clear them and pair frames of this take.`); return; }
     try {
-      const map = fitCrossMap(sources, mocapPairs.map((p) => p.weights), { components: Math.min(4, sources.length - 1) });
-      const F = src.raw.frames;
-      const rows = Array.from({ length: F }, (_, f) => Float32Array.from(map.apply(markerMotion(src.targets, M, f))));
-      const take = createTake(`${src.raw.name} (pairs)`, pose.names, sel.times, rows, { rotation: Array.from({ length: F }, (_, f) => sel.rotation.subarray(f * 4, f * 4 + 4)) }, `mocap pairs: ${src.file}`);
+      const map = fitCrossMap(mocapPairs.map((p) => p.source), mocapPairs.map((p) => p.weights), { components: Math.min(4, mocapPairs.length - 1) });
+      const rows = Array.from({ length: F }, (_, f) => Float32Array.from(map.apply(pairSource(sel, f).source)));
+      const head = { rotation: Array.from({ length: F }, (_, f) => sel.rotation.subarray(f * 4, f * 4 + 4)), translation: Array.from({ length: F }, (_, f) => sel.translation.subarray(f * 3, f * 3 + 3)) };
+      const src = markerSources.get(sel.id);
+      const take = createTake(`${src?.raw.name ?? sel.name} (pairs)`, pose.names, sel.times, rows, head, `pairs: ${src?.file ?? sel.source}`);
       take.markers = sel.markers;
       library.add(take);
-      mocapPanel.say(`Mapped "${src.raw.name}" onto this rig's ${pose.names.length} targets from ${mocapPairs.length} pairs: leave-one-out error ${map.looError.toFixed(3)} (λ ${map.lambda}, ${map.components} components).`);
+      mocapPanel.say(`Mapped "${src?.raw.name ?? sel.name}" onto this rig's ${pose.names.length} targets from ${mocapPairs.length} pairs: leave-one-out error ${map.looError.toFixed(3)} (λ ${map.lambda}, ${map.components} components).`);
     } catch (e) {
       mocapPanel.say(`Could not map from the pairs: ${(e as Error).message}. Your takes are unchanged.`);
     }
   },
-});
+}, sourcePreview.canvas);
+mocapPanel.root.addEventListener('toggle', showSource);
 
 let shownTake: Take | null = null;
 library.on(() => {
   panel.setTakes(library.takes, library.selectedId);
   const sel = library.selected;
-  mocapPanel.setMarkerTake(sel && markerSources.has(sel.id) ? sel.name : null);
-  mocapPanel.setCleanable(!!sel && library.takes.length > 1);
+  mocapPanel.setSelection(sel?.name ?? null, !!sel && markerSources.has(sel.id), !!sel && library.takes.length > 1);
+  showSource();
   if (sel !== shownTake) {
     shownTake = sel;
+    if (placing && placing.takeId !== sel?.id) stopPlacing();
     timeline.setTake(sel);
     player.load(sel);
     if (sel) player.seek(0);
@@ -912,4 +989,4 @@ const ready = (async () => {
   updateButtons();
 })();
 
-exposeTestApi({ autoRig: autoRigPanel, markerPoints, editor: { get editor() { return editor; }, sculpt, panel: editPanel, preview: splitPreview, save: async (format: 'glb' | 'gltf') => { lastSaved = null; await saveEditedRig(format); return lastSaved; }, bytes: (format: 'glb' | 'gltf') => saveRig(source!, model!, (mesh) => primitiveIndex.get(mesh), { format }), analyse: (k: number) => analyseTargets(model!, readTargets(model!), k), targetNamed: (n: string) => targetNamed(readTargets(model!), n) }, options: studioOptions, get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });
+exposeTestApi({ autoRig: autoRigPanel, markerPoints, placer, sourcePreview, editor: { get editor() { return editor; }, sculpt, panel: editPanel, preview: splitPreview, save: async (format: 'glb' | 'gltf') => { lastSaved = null; await saveEditedRig(format); return lastSaved; }, bytes: (format: 'glb' | 'gltf') => saveRig(source!, model!, (mesh) => primitiveIndex.get(mesh), { format }), analyse: (k: number) => analyseTargets(model!, readTargets(model!), k), targetNamed: (n: string) => targetNamed(readTargets(model!), n) }, options: studioOptions, get settled() { return settled; }, importCsv, ready, pose, history, view, pins, get model() { return model; }, openFiles, undo, redo, messages: $('message'), library, recorder, player, timeline, get tracker() { return tracker; } });

@@ -2,6 +2,7 @@
  * `window.blendface`: the handle headless tests (and curious users in the console) drive the
  * studio by. Everything here goes through the same objects the UI uses.
  */
+import { loadPlacement } from './mocap/marker-placement';
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
@@ -38,6 +39,10 @@ export interface Studio {
   autoRig: import('./rigging/auto-rig-panel').AutoRigPanel;
   /** A marker take's markers drawn over the built-in face. */
   markerPoints: import('./view/marker-points').MarkerPoints;
+  /** Placing markers by hand on the built-in face. */
+  placer: import('./view/marker-placer').MarkerPlacer;
+  /** The Mocap panel's view of the selected take as performed. */
+  sourcePreview: import('./view/source-preview').SourcePreview;
   /** The rig editor (targets, sculpting, save). */
   editor: EditorApi;
   /** Studio switches for tests (`morphOnCpu`: draw the next rigs loaded by CPU morphing). */
@@ -81,6 +86,19 @@ function describeFrame(f: import('./track/tracker').TrackFrame, w: Record<string
 export function exposeTestApi(s: Studio) {
   const api = {
     ready: s.ready.then(() => true),
+    /** The names the Mocap panel's take preview drove at its last draw. */
+    sourcePreviewDriven: () => [...s.sourcePreview.driven],
+    /** Where marker `label` is drawn while placing markers (client px; null: not shown). */
+    placedMarkerAt: (label: string) => s.placer.screenPosition(label),
+    /** The places dragged by hand for the selected marker take's marker set. */
+    markerPlacement: () => { const m = s.library.selected?.markers; return m ? loadPlacement(m.labels) : null; },
+    /** The selected take's markers at frame `f`, by label (rig root space; null when not seen there). */
+    takeMarkers: (f = 0) => {
+      const m = s.library.selected?.markers;
+      if (!m) return null;
+      const M = m.labels.length;
+      return Object.fromEntries(m.labels.map((l, k) => [l, m.valid[f * M + k] ? Array.from(m.xyz.subarray((f * M + k) * 3, (f * M + k) * 3 + 3)) : null]));
+    },
     names: () => [...s.pose.names],
     /** Draw the rigs loaded from now on by CPU morphing (true) or GPU morph targets (false, the default unless a rig needs it). */
     setMorphOnCpu: (on: boolean) => { s.options.morphOnCpu = on; },

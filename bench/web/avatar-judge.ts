@@ -12,7 +12,8 @@
  */
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
-import { mapColumns, type Take } from '../../web/record/take';
+import { cleanWithDatabase, motionDatabase } from '../../web/record/clean-with-database';
+import { createTake, mapColumns, type Take } from '../../web/record/take';
 import { benchTracker } from './bench-tracker';
 import { QUALITY_TARGETS } from './closed-loop';
 import { faceLandmarker } from './mediapipe-landmarker';
@@ -41,6 +42,11 @@ export interface AvatarJudge {
   /** After *Calibrate neutral* on the first still, neutral frames. */
   calibrated: AvatarScore;
   zero: AvatarScore;
+  /**
+   * Chai et al.'s *Clean with database* on the calibrated readings: each take's readings cleaned
+   * against the other takes' true curves (never its own), scored on the same frames as `calibrated`.
+   */
+  cleaned: AvatarScore;
   /** Frames whose face was found, of those rendered. */
   trackedFraction: number;
   snapshots: string[];
@@ -152,10 +158,10 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
   const size = o.size ?? [640, 480], step = o.step ?? 3, most = o.maxFrames ?? 300;
   const st = await stage(glb, size);
   // the frames: 30 neutral and still, then each take's, with the head moving
-  const frames: { w: Record<string, number>; yaw: number; pitch: number; roll: number; shift: number; light: Lighting; t: number; neutral: boolean }[] = [];
+  const frames: { w: Record<string, number>; yaw: number; pitch: number; roll: number; shift: number; light: Lighting; t: number; neutral: boolean; take: number; s: number }[] = [];
   let t = 0;
-  for (let f = 0; f < 30; f++) frames.push({ w: {}, yaw: 0, pitch: 0, roll: 0, shift: 0, light: 'studio', t: (t += 1000 / 30), neutral: true });
-  for (const { take, light } of takes) {
+  for (let f = 0; f < 30; f++) frames.push({ w: {}, yaw: 0, pitch: 0, roll: 0, shift: 0, light: 'studio', t: (t += 1000 / 30), neutral: true, take: -1, s: 0 });
+  for (const [ti, { take, light }] of takes.entries()) {
     const cols = mapColumns(take.names, st.names);
     const m = take.names.length;
     let used = 0;
@@ -163,7 +169,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       const w: Record<string, number> = {};
       st.names.forEach((name, k) => { if (cols[k] >= 0) w[name] = take.weights[f * m + cols[k]]; });
       const s = take.times[f];
-      frames.push({ w, yaw: 30 * deg * Math.sin(s / 2.3), pitch: 15 * deg * Math.sin(s / 1.7 + 1), roll: 6 * deg * Math.sin(s / 3.1 + 2), shift: 0.15 * Math.sin(s / 2.9), light, t: (t += (1000 * step) / 30), neutral: false });
+      frames.push({ w, yaw: 30 * deg * Math.sin(s / 2.3), pitch: 15 * deg * Math.sin(s / 1.7 + 1), roll: 6 * deg * Math.sin(s / 3.1 + 2), shift: 0.15 * Math.sin(s / 2.9), light, t: (t += (1000 * step) / 30), neutral: false, take: ti, s });
     }
   }
   const names = st.names.filter((nm) => /^[a-z]+[A-Z]/.test(nm) && !/^viseme/.test(nm));
@@ -229,6 +235,17 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     const tScored = pick(truth);
     const zeroHead = frames.filter((fr) => !fr.neutral).map((fr) => new THREE.Quaternion().setFromEuler(new THREE.Euler(fr.pitch, fr.yaw, fr.roll, 'YXZ')).angleTo(new THREE.Quaternion()) / deg);
     const uncal = score(names, tScored, pick(raw.got), raw.headErr, []);
+    // each take's calibrated readings, as a take at the curves' own times, cleaned against the others
+    const cleaned = Float32Array.from(cal.got);
+    takes.forEach((_, ti) => {
+      const idx = frames.flatMap((fr, f) => (fr.take === ti ? [f] : []));
+      const others = takes.filter((_, j) => j !== ti).map((x) => x.take);
+      if (!idx.length || !others.length) return;
+      const rows = idx.map((f) => cal.got.subarray(f * names.length, (f + 1) * names.length));
+      const read = createTake('read', names, idx.map((f) => frames[f].s), rows);
+      const c = cleanWithDatabase(read, motionDatabase(others, names)).weights;
+      idx.forEach((f, i) => cleaned.set(c.subarray(i * names.length, (i + 1) * names.length), f * names.length));
+    });
     ({ neutralMax: uncal.neutralMax, neutralWorst: uncal.neutralWorst } = score(names, truth, raw.got, [], neutral));
     return {
       mediapipe: score(names, tScored, pick(mp.got), mp.headErr, []),
@@ -236,6 +253,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       uncalibrated: uncal,
       calibrated: score(names, tScored, pick(cal.got), cal.headErr, []),
       zero: score(names, tScored, new Float32Array(tScored.length), zeroHead, []),
+      cleaned: score(names, tScored, pick(cleaned), cal.headErr, []),
       trackedFraction: raw.found / frames.length,
       snapshots,
     };

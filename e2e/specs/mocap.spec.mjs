@@ -155,3 +155,123 @@ test('Clean with database cleans any take against the other takes, with K and th
   assert.ok(gap(c, a) < 0.8 * gap(b, a), `cleaned ${gap(c, a)} vs raw ${gap(b, a)}`);
   assert.deepEqual(s.errors, []);
 });
+
+test('Place markers: a marker dragged to another point of the face sits there, is kept over a reload, solves the take with it, and resets', async () => {
+  let take = (await api(() => window.blendface.takes())).find((t) => t.name === 'animface_Jaw');
+  await api(() => { document.getElementById('mocap-panel').open = true; });
+  await s.page.click(`[data-take-id="${take.id}"]`);
+  await s.page.waitForFunction(() => !document.getElementById('mocap-place').disabled);
+  const status = () => api(() => document.getElementById('mocap-status').textContent);
+  const before = await api(() => window.blendface.takeMarkers(0));
+  await s.page.click('#mocap-place');
+  assert.equal(await s.page.getAttribute('#mocap-place', 'aria-pressed'), 'true');
+  assert.match(await status(), /Drag a marker of "animface_Jaw" to another point of the face \(41 markers/);
+  // drag the left mouth corner 40 px towards the chin, with the mouse
+  const from = await api(() => window.blendface.placedMarkerAt('Mouth_Lend'));
+  assert.ok(from, 'the marker is drawn');
+  const weightsBefore = await api(() => window.blendface.weights());
+  await s.page.mouse.move(from[0], from[1]);
+  await s.page.mouse.down();
+  for (let k = 1; k <= 8; k++) await s.page.mouse.move(from[0], from[1] + 5 * k);
+  await s.page.mouse.up();
+  const to = await api(() => window.blendface.placedMarkerAt('Mouth_Lend'));
+  assert.ok(Math.hypot(to[0] - from[0], to[1] - from[1] - 40) < 3, `dropped under the pointer: ${to} (from ${from})`);
+  assert.deepEqual(await api(() => window.blendface.weights()), weightsBefore, 'placing a marker does not pose the rig (no pin, no orbit)');
+  assert.match(await status(), /Placed "Mouth_Lend" \(1 marker placed by hand, kept in this browser for this marker set\)/);
+  assert.deepEqual(Object.keys(await api(() => window.blendface.markerPlacement())), ['Mouth_Lend']);
+  await s.page.screenshot({ path: join(process.env.SHOT_DIR ?? '/tmp', 'mocap-place.png') });
+  // Solve again uses the new place: the corner's rest point moved, every other marker stayed
+  await s.page.selectOption('#mocap-method', 'joint');
+  await s.page.click('#mocap-resolve');
+  await s.page.waitForFunction(() => /^Solved|^Could not/.test(document.getElementById('mocap-status').textContent), null, { timeout: 120000 });
+  assert.equal(await s.page.getAttribute('#mocap-place', 'aria-pressed'), 'false', 'a new take selected ends placing');
+  const solved = (await api(() => window.blendface.takes())).at(-1);
+  assert.equal(solved.name, 'animface_Jaw (joint)');
+  const after = await api(() => window.blendface.takeMarkers(0));
+  const dist = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+  const moved = Object.keys(before).filter((l) => before[l] && after[l] && dist(before[l], after[l]) > 1e-5);
+  assert.deepEqual(moved, ['Mouth_Lend']);
+  // kept over a reload, and used by the next import of the same marker set
+  await s.page.reload();
+  await s.page.waitForFunction(() => window.blendface?.ready);
+  await api(() => window.blendface.ready);
+  const n0 = await api(() => window.blendface.settled());
+  await s.page.setInputFiles('#csv-file', join(MARKERS, 'animface_Jaw.c3d'));
+  await settle(n0);
+  take = (await api(() => window.blendface.takes())).at(-1);
+  await s.page.click(`[data-take-id="${take.id}"]`);
+  const again = await api(() => window.blendface.takeMarkers(0));
+  assert.ok(dist(again.Mouth_Lend, after.Mouth_Lend) < 1e-5, 'the reimported take puts the corner where it was dragged');
+  assert.ok(dist(again.Chin, before.Chin) < 1e-5);
+  // Reset places: forgotten, and the next import lands where the correspondence puts it
+  await api(() => { document.getElementById('mocap-panel').open = true; });
+  await s.page.click('#mocap-place-reset');
+  assert.match(await status(), /Forgot 1 place dragged by hand/);
+  assert.deepEqual(await api(() => window.blendface.markerPlacement()), {});
+  const n1 = await api(() => window.blendface.settled());
+  await s.page.setInputFiles('#csv-file', join(MARKERS, 'animface_Jaw.c3d'));
+  await settle(n1);
+  await s.page.click(`[data-take-id="${(await api(() => window.blendface.takes())).at(-1).id}"]`);
+  const reset = await api(() => window.blendface.takeMarkers(0));
+  assert.ok(dist(reset.Mouth_Lend, before.Mouth_Lend) < 1e-5);
+  assert.deepEqual(s.errors, []);
+});
+
+test('reference pairs map an ARKit take onto a rig with other targets (Khronos "Key 1..8"), the take shown as performed beside it', async () => {
+  const n0 = await api(() => window.blendface.settled());
+  await s.page.setInputFiles('#csv-file', join(DATA, 'mocap/alex_rom_3.csv'));
+  await settle(n0);
+  const take = (await api(() => window.blendface.takes())).at(-1);
+  assert.equal(take.name, 'alex_rom_3');
+  const dir = join(DATA, 'rigs/khronos/MorphStressTest');
+  await s.page.setInputFiles('#rig-file', ['MorphStressTest.gltf', 'MorphStressTest.bin', 'Base_AO.png', 'TinyGrid.png', 'ColorSwatches.png'].map((f) => join(dir, f)));
+  await s.page.waitForFunction(() => window.blendface.rig()?.label === 'MorphStressTest.gltf');
+  await api(() => { document.getElementById('mocap-panel').open = true; });
+  await s.page.click(`[data-take-id="${take.id}"]`);
+  await s.page.waitForFunction(() => !document.getElementById('mocap-add-pair').disabled);
+  assert.equal(await s.page.locator('#mocap-place').isDisabled(), true, 'not a marker take: nothing to place');
+  const status = () => api(() => document.getElementById('mocap-status').textContent);
+  const data = await api((id) => window.blendface.takeData(id), take.id);
+  const col = (name) => Array.from({ length: data.frames }, (_, f) => data.weights[f * data.names.length + data.names.indexOf(name)]);
+  const jaw = col('jawOpen'), blink = col('eyeBlinkLeft');
+  const rate = data.frames / take.duration;
+  const seek = async (f) => { await s.page.locator('#scrub').fill(String(f / rate)); await s.page.locator('#scrub').dispatchEvent('input'); };
+  // the take plays on the built-in face in the preview: its pixels change with the jaw
+  const preview = () => api(() => document.getElementById('source-preview').toDataURL());
+  const wide = jaw.indexOf(Math.max(...jaw)), shut = jaw.findIndex((v, f) => v < 0.02 && blink[f] < 0.05);
+  await seek(shut);
+  const p0 = await preview();
+  await seek(wide);
+  await s.page.waitForFunction(() => !document.getElementById('source-preview').hidden);
+  assert.notEqual(await preview(), p0, 'the preview shows the take at the frame');
+  assert.ok((await api(() => window.blendface.sourcePreviewDriven())).includes('jawOpen'));
+  await api(() => { document.getElementById('rig-panel').open = false; document.getElementById('mocap-panel').scrollIntoView(); });
+  await s.page.screenshot({ path: join(process.env.SHOT_DIR ?? '/tmp', 'mocap-pairs-khronos.png') });
+  // a user's pairs: Key 1 posed as the jaw, Key 2 as the left blink, on frames spread over both
+  await s.page.click('#mocap-clear-pairs');
+  const picks = new Set([shut, wide]);
+  for (const q of [0.25, 0.5, 0.75]) picks.add(jaw.reduce((b, v, f) => (Math.abs(v - q * jaw[wide]) < Math.abs(jaw[b] - q * jaw[wide]) ? f : b), 0));
+  for (const q of [0.5, 1]) picks.add(blink.reduce((b, v, f) => (Math.abs(v - q * Math.max(...blink)) < Math.abs(blink[b] - q * Math.max(...blink)) ? f : b), 0));
+  for (const f of picks) {
+    await seek(f);
+    await api(([a, b]) => { window.blendface.set('Key 1', a); window.blendface.set('Key 2', b); }, [jaw[f], blink[f]]);
+    await s.page.click('#mocap-add-pair');
+  }
+  assert.match(await status(), /^Paired frame \d+ of "alex_rom_3" with the pose as it is now\.$/);
+  await s.page.click('#mocap-apply-pairs');
+  assert.match(await status(), /Mapped "alex_rom_3" onto this rig's 8 targets from \d+ pairs: leave-one-out error [\d.]+/);
+  const mapped = (await api(() => window.blendface.takes())).find((t) => t.name === 'alex_rom_3 (pairs)');
+  assert.deepEqual(mapped.names, await api(() => window.blendface.names()));
+  const out = await api((id) => window.blendface.takeData(id), mapped.id);
+  const key = (k) => Array.from({ length: out.frames }, (_, f) => out.weights[f * out.names.length + out.names.indexOf(k)]);
+  const corr = (x, y) => { const mx = x.reduce((a, b) => a + b) / x.length, my = y.reduce((a, b) => a + b) / y.length; let sxy = 0, sxx = 0, syy = 0; for (let i = 0; i < x.length; i++) { sxy += (x[i] - mx) * (y[i] - my); sxx += (x[i] - mx) ** 2; syy += (y[i] - my) ** 2; } return sxy / Math.sqrt(sxx * syy); };
+  const rj = corr(jaw, key('Key 1')), rb = corr(blink, key('Key 2'));
+  console.log(`ARKit → Key 1..8 from ${picks.size} pairs: Key 1 follows jawOpen r ${rj.toFixed(3)}, Key 2 follows eyeBlinkLeft r ${rb.toFixed(3)}; Key 3 max ${Math.max(...key('Key 3')).toFixed(3)}`);
+  assert.ok(rj > 0.8 && rb > 0.8, `r ${rj}, ${rb}`);
+  assert.ok(Math.max(...key('Key 3')) < 0.05, 'a key no pair used stays still');
+  // the map plays on this rig: at the wide frame Key 1 is up
+  await s.page.click(`[data-take-id="${mapped.id}"]`);
+  await seek(wide);
+  assert.ok((await api(() => window.blendface.weights()))['Key 1'] > 0.5 * jaw[wide]);
+  assert.deepEqual(s.errors, []);
+});

@@ -31,6 +31,17 @@ describe('cross-mapping by example (Deng et al. 2006, Eq 4.4/4.5)', () => {
     for (const w of got) for (const v of w) { expect(v).toBeGreaterThanOrEqual(0); expect(v).toBeLessThanOrEqual(1); }
   });
 
+  it('reduces weight vectors of any length by PCA too (a 61-column Live Link Face row)', () => {
+    const rnd = seededRandom(5);
+    const draw = () => Array.from({ length: 6 }, () => rnd());
+    const wide = (s: number[]) => Array.from({ length: 61 }, (_, i) => s[i % 6] * (i < 52 ? 1 : 0.1));
+    const train = Array.from({ length: 30 }, draw), test = Array.from({ length: 100 }, draw);
+    const map = fitCrossMap(train.map(wide), train.map(truth), { components: 4 });
+    expect(map.components).toBe(4);
+    const mean = [0, 1, 2].map((c) => train.reduce((t, s) => t + truth(s)[c], 0) / train.length);
+    expect(mae(test.map((s) => map.apply(wide(s))), test.map(truth))).toBeLessThan(0.8 * mae(test.map(() => mean), test.map(truth)));
+  });
+
   it('reduces marker motion by PCA first: three hidden face controls seen through 60 noisy coordinates', () => {
     const rnd = seededRandom(11);
     const gauss = () => Math.sqrt(-2 * Math.log(rnd())) * Math.cos(2 * Math.PI * rnd());

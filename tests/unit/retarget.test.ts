@@ -55,3 +55,53 @@ describe('marker retargeting, another actor (synthetic with truth)', () => {
     expect(r.looError).toBeLessThan(0.3);
   });
 });
+
+describe('markers placed by hand', () => {
+  it('a placed marker sits where it was put, the others where the correspondence puts them; the place is kept per marker set', async () => {
+    const { rig, animface } = await load();
+    const { retargetMarkers } = await import('../../web/mocap/retarget-markers');
+    const { loadPlacement, savePlacement } = await import('../../web/mocap/marker-placement');
+    const few = { ...animface, frames: 30, xyz: animface.xyz.subarray(0, 30 * animface.labels.length * 3), valid: animface.valid.subarray(0, 30 * animface.labels.length) };
+    const auto = retargetMarkers(few, rig.core, rig.surface);
+    const m = animface.labels.indexOf('Mouth_Lend');
+    // the triangle of another marker (the chin's), at its middle
+    const chin = auto.autoPoints[animface.labels.indexOf('Chin')];
+    const store = new Map<string, string>();
+    const storage = { getItem: (k: string) => store.get(k) ?? null, setItem: (k: string, v: string) => { store.set(k, v); }, removeItem: (k: string) => { store.delete(k); } };
+    savePlacement(animface.labels, { Mouth_Lend: { vertices: chin.vertices, bary: [1 / 3, 1 / 3, 1 / 3] } }, storage);
+    // the same set in another column order finds it; bad entries are dropped
+    expect(Object.keys(loadPlacement([...animface.labels].reverse(), Infinity, storage))).toEqual(['Mouth_Lend']);
+    expect(loadPlacement(animface.labels, 10, storage)).toEqual({});
+    const placed = loadPlacement(animface.labels, rig.surface.positions.length / 3, storage);
+    const r = retargetMarkers(few, rig.core, rig.surface, { placed });
+    const P = rig.surface.positions, at = (f: number, k: number) => Array.from(r.targets.subarray((f * animface.labels.length + k) * 3, (f * animface.labels.length + k) * 3 + 3));
+    const centre = [0, 1, 2].map((a) => chin.vertices.reduce((s, v) => s + P[v * 3 + a] / 3, 0));
+    at(0, m).forEach((x, a) => expect(x).toBeCloseTo(centre[a], 5));
+    expect(r.correspondence.points[m]).toEqual({ vertices: chin.vertices, bary: [1 / 3, 1 / 3, 1 / 3] });
+    // every other marker where it was
+    animface.labels.forEach((_, k) => { if (k !== m) expect(r.correspondence.points[k]).toEqual(auto.correspondence.points[k]); });
+    // and the solve changes with it (the mouth corner now rides on the chin)
+    let diff = 0;
+    for (let i = 0; i < r.weights.length; i++) diff = Math.max(diff, Math.abs(r.weights[i] - auto.weights[i]));
+    expect(diff).toBeGreaterThan(1e-3);
+    savePlacement(animface.labels, {}, storage);
+    expect(store.size).toBe(0);
+  });
+});
+
+describe('the solve as steps', () => {
+  it('run with the page given turns, the actor-blendshape solve reports rising progress to 1 and gives what the straight run gives', async () => {
+    const { rig, animface } = await load();
+    const { retargetMarkers, retargetSteps } = await import('../../web/mocap/retarget-markers');
+    const { runStepsAsync } = await import('../../web/math/steps');
+    const few = { ...animface, frames: 200, xyz: animface.xyz.subarray(0, 200 * animface.labels.length * 3), valid: animface.valid.subarray(0, 200 * animface.labels.length) };
+    const straight = retargetMarkers(few, rig.core, rig.surface, { method: 'ribera' });
+    const seen: number[] = [];
+    const stepped = await runStepsAsync(retargetSteps(few, rig.core, rig.surface, { method: 'ribera' }), (p) => seen.push(p), 0);
+    expect(Array.from(stepped.weights)).toEqual(Array.from(straight.weights));
+    expect(seen.length).toBeGreaterThan(5);
+    for (let i = 1; i < seen.length; i++) expect(seen[i]).toBeGreaterThanOrEqual(seen[i - 1]);
+    expect(seen[0]).toBeLessThan(0.2);
+    expect(seen.at(-1)).toBe(1);
+  });
+});

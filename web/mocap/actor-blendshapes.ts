@@ -19,6 +19,7 @@
  */
 import { CoreSolver } from '../core';
 import { solveDense } from '../math/solve-dense';
+import { runSteps, type Steps } from '../math/steps';
 
 export interface ActorBlendshapeOptions {
   /** α, the pull towards the initial guesses, relative to the mean weight energy per target (default 1). */
@@ -54,6 +55,11 @@ export interface ActorBlendshapes {
  * whether the markers see it (the others keep the character's shape and weight 0).
  */
 export function actorBlendshapes(motion: Float32Array, frames: number, character: Float32Array, seen: boolean[], o: ActorBlendshapeOptions = {}): ActorBlendshapes {
+  return runSteps(actorBlendshapeSteps(motion, frames, character, seen, o));
+}
+
+/** `actorBlendshapes` as steps that yield its progress (for a progress bar: `runStepsAsync`). */
+export function* actorBlendshapeSteps(motion: Float32Array, frames: number, character: Float32Array, seen: boolean[], o: ActorBlendshapeOptions = {}): Steps<ActorBlendshapes> {
   const t0 = performance.now();
   const K = seen.length, R = character.length / K, M = R / 3;
   const alpha = o.alpha ?? 1, beta = o.beta ?? 0.1, rounds = o.rounds ?? 3, minSim = o.minSimilarity ?? 0.5;
@@ -114,7 +120,10 @@ export function actorBlendshapes(motion: Float32Array, frames: number, character
     }
     return Math.sqrt(e / (F * M));
   };
-  const fitWeights = (basis: Float64Array) => {
+  // the share of the work done so far, for the progress: each weight fit is one unit, each round's shapes another
+  const units = 2 + 2 * rounds;
+  let done = 0;
+  const fitWeights = function* (basis: Float64Array): Steps<void> {
     const mat = new Float64Array(R * J);
     for (let r = 0; r < R; r++) for (let a = 0; a < J; a++) mat[r * J + a] = basis[ids[a] * R + r];
     solver.setMatrix(R, mat);
@@ -123,20 +132,22 @@ export function actorBlendshapes(motion: Float32Array, frames: number, character
     solver.setRegularization(new Float64Array(J).fill(1e-3 * scale), new Float64Array(J).fill(1e-4 * scale));
     solver.setTemporal(0);
     for (let j = 0; j < F; j++) {
+      if (j % 64 === 63) yield (done + j / F) / units;
       solver.setRhs(A.subarray(j * R, (j + 1) * R));
       solver.weights.fill(0);
       solver.solve();
       const w = solver.weights;
       for (let a = 0; a < J; a++) W[j * J + a] = w[a];
     }
+    done++;
   };
   const rms: number[] = [];
   let characterRms = 0;
   try {
-    fitWeights(S);
+    yield* fitWeights(S);
     characterRms = rebuildRms(S, W);
     // W always holds the weights for the current P (the guesses first, then each round's shapes)
-    fitWeights(P);
+    yield* fitWeights(P);
     for (let round = 0; round < rounds; round++) {
       // the normal equations shared by every marker: WᵀW + β_eff L, plus α_eff ω per marker
       const WtW = new Float64Array(J * J);
@@ -164,10 +175,12 @@ export function actorBlendshapes(motion: Float32Array, frames: number, character
             rhs[a * 3 + c] = v + bEff * ls;
           }
         }
+        if (m % 8 === 7) yield (done + m / M) / units;
         if (!solveDense(sys, rhs, J, 3)) continue;
         for (let a = 0; a < J; a++) for (let c = 0; c < 3; c++) P[ids[a] * R + m * 3 + c] = rhs[a * 3 + c];
       }
-      fitWeights(P);
+      done++;
+      yield* fitWeights(P);
       rms.push(rebuildRms(P, W));
     }
   } finally {

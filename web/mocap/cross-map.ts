@@ -41,7 +41,9 @@ export interface CrossMap {
 function reducer(sources: ArrayLike<number>[], k: number): { reduce: (x: ArrayLike<number>) => Float64Array; dims: number } {
   const len = sources[0].length;
   if (!k) return { reduce: (x) => Float64Array.from(x), dims: len };
-  const r = pca(sources.map((s) => Float32Array.from(s)), Math.min(k, sources.length));
+  // (the core's PCA takes x y z triples: a weight vector is padded with zeros to a multiple of 3)
+  const padded = Math.ceil(len / 3) * 3;
+  const r = pca(sources.map((s) => { const v = new Float32Array(padded); v.set(Array.from(s)); return v; }), Math.min(k, sources.length));
   const comps = r.components;
   return {
     dims: comps.length,

@@ -13,8 +13,10 @@
 import * as THREE from 'three';
 import { stabiliseMarkers, FaceFit, type CoreRig } from '../core';
 import type { MarkerTake } from './marker-take';
-import { actorBlendshapes, type ActorBlendshapeOptions, type ActorBlendshapes } from './actor-blendshapes';
+import { actorBlendshapeSteps, type ActorBlendshapeOptions, type ActorBlendshapes } from './actor-blendshapes';
+import { runSteps, within, type Steps } from '../math/steps';
 import { applySim, correspondMarkers, type Correspondence, type MarkerSurface } from './correspond';
+import type { Placement } from './marker-placement';
 
 /** Labels of markers on the skull: forehead, nose bridge, temples, ears, head bands. */
 export const SKULL = /fore ?head|nose ?top|nose ?bridge|bridge|temple|ear(?!th)|head ?band|^head/i;
@@ -22,6 +24,8 @@ export const SKULL = /fore ?head|nose ?top|nose ?bridge|bridge|temple|ear(?!th)|
 export interface RetargetOptions {
   /** The user's pick of head markers (one flag per marker), instead of the skull markers or the least moving ones. */
   headMarkers?: Uint8Array;
+  /** Markers the user placed by hand (label → surface point): they sit there, the others where the automatic correspondence puts them. */
+  placed?: Placement;
   /** The frame taken as the actor's neutral (default 0). */
   reference?: number;
   /**
@@ -53,6 +57,8 @@ export interface RetargetResult {
   rotation: Float32Array;
   translation: Float32Array;
   correspondence: Correspondence;
+  /** Where the automatic correspondence put each marker (before `placed`). */
+  autoPoints: Correspondence['points'];
   /** Per target, whether the markers see it (the others were held at 0). */
   seen: boolean[];
   /** The markers' rig-space targets per frame (frames × markers × 3), for drawing and measuring. */
@@ -110,7 +116,7 @@ export function markerBasis(core: CoreRig, vertices: Uint32Array, bary: Float32A
  * marker displacement at full weight as its basis; the take's reference frame calibrates the
  * actor's own neutral.
  */
-function jointFit(take: MarkerTake, model: { rest: Float32Array; basis: Float32Array }, seen: boolean[], skull: Uint8Array, o: RetargetOptions): Float32Array {
+function* jointFit(take: MarkerTake, model: { rest: Float32Array; basis: Float32Array }, seen: boolean[], skull: Uint8Array, o: RetargetOptions): Steps<Float32Array> {
   const M = take.labels.length, F = take.frames, n = seen.length;
   const neutral = model.rest, basis = model.basis.slice();
   seen.forEach((x, k) => { if (!x) basis.fill(0, k * M * 3, (k + 1) * M * 3); });
@@ -126,6 +132,7 @@ function jointFit(take: MarkerTake, model: { rest: Float32Array; basis: Float32A
     fit.calibrate(filled.subarray(ref * M * 3, (ref + 1) * M * 3));
     fit.finishCalibration();
     for (let f = 0; f < F; f++) {
+      if (f % 64 === 63) yield f / F;
       fit.fit(filled.subarray(f * M * 3, (f + 1) * M * 3));
       out.set(fit.weights, f * n);
     }
@@ -156,6 +163,16 @@ export function fillGaps(take: MarkerTake): Float32Array {
 }
 
 export function retargetMarkers(take: MarkerTake, core: CoreRig, surface: MarkerSurface, o: RetargetOptions = {}): RetargetResult {
+  return runSteps(retargetSteps(take, core, surface, o));
+}
+
+/**
+ * `retargetMarkers` as steps that yield its progress, for a progress bar.
+ *
+ * @example
+ * const r = await runStepsAsync(retargetSteps(take, rig.core, rig.surface, { method: 'ribera' }), (p) => (bar.value = p));
+ */
+export function* retargetSteps(take: MarkerTake, core: CoreRig, surface: MarkerSurface, o: RetargetOptions = {}): Steps<RetargetResult> {
   const M = take.labels.length, F = take.frames, ref = Math.min(o.reference ?? 0, F - 1);
   const t0 = performance.now();
   // the head rides on the markers a marker set puts on the skull (forehead, nose bridge, temples),
@@ -164,6 +181,8 @@ export function retargetMarkers(take: MarkerTake, core: CoreRig, surface: Marker
   const st = stabiliseMarkers(take, { reference: ref, keep: o.keepHead ?? 6, pick: pick.reduce((a, b) => a + b, 0) >= 3 ? pick : undefined });
   const t1 = performance.now();
   const corr = correspondMarkers(take.labels, st.xyz.subarray(ref * M * 3, (ref + 1) * M * 3), take.valid.subarray(ref * M, (ref + 1) * M), surface);
+  const autoPoints = corr.points;
+  if (o.placed) corr.points = corr.points.map((p, m) => o.placed![take.labels[m]] ?? p);
   const t2 = performance.now();
   // the markers' rest points on the rig, and their displacements mapped in by the alignment's s R
   const P = surface.positions;
@@ -192,13 +211,13 @@ export function retargetMarkers(take: MarkerTake, core: CoreRig, surface: Marker
     if (!basis) {
       const motion = new Float32Array(F * M * 3);
       for (let f = 0; f < F; f++) for (let m = 0; m < M; m++) for (let k = 0; k < 3; k++) motion[(f * M + m) * 3 + k] = targets[(f * M + m) * 3 + k] - rest[m][k];
-      learnt = actorBlendshapes(motion, F, model.basis, seen, o.ribera);
+      learnt = yield* within(actorBlendshapeSteps(motion, F, model.basis, seen, o.ribera), 0.05, 0.7);
       basis = learnt.basis;
     }
     if (basis.length !== model.basis.length) throw new Error(`the actor's blendshapes are for ${basis.length / (M * 3)} targets at ${M} markers; this rig has ${model.basis.length / (M * 3)}`);
     actor = { basis, learnt };
-    weights = jointFit(take, { rest: model.rest, basis }, seen, pick, o);
-  } else if ((o.method ?? 'joint') === 'joint') weights = jointFit(take, model, seen, pick, o);
+    weights = yield* within(jointFit(take, { rest: model.rest, basis }, seen, pick, o), 0.7, 1);
+  } else if ((o.method ?? 'joint') === 'joint') weights = yield* within(jointFit(take, model, seen, pick, o), 0.05, 1);
   else weights = core.retargetMarkers(vertices, bary, targets, valid, F, { temporal: o.temporal ?? 1e-2, l2: o.l2 ?? 1e-2, l1: o.l1 ?? 1e-3 });
   const t3 = performance.now();
   // the head: each frame's rigid map from the reference, expressed in rig space (R' = Ra R Raᵀ)
@@ -217,5 +236,5 @@ export function retargetMarkers(take: MarkerTake, core: CoreRig, surface: Marker
   }
   const times = Float64Array.from({ length: F }, (_, f) => f / take.rate);
   const headMarkers = take.labels.filter((_, m) => st.weights[m] > 0);
-  return { times, weights, rotation, translation, correspondence: corr, seen, targets, headMarkers, actor, ms: { stabilise: t1 - t0, correspond: t2 - t1, solve: t3 - t2 } };
+  return { times, weights, rotation, translation, correspondence: corr, autoPoints, seen, targets, headMarkers, actor, ms: { stabilise: t1 - t0, correspond: t2 - t1, solve: t3 - t2 } };
 }

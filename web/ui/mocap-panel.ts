@@ -18,6 +18,10 @@ export interface MocapActions {
   clearPairs(): void;
   /** Map the selected marker take through the pairs, as a new take. */
   applyPairs(): void;
+  /** Show the selected marker take's markers on the face to drag them to other places (on), or stop (off); false: refused (the reason said). */
+  placeMarkers(on: boolean): boolean;
+  /** Forget the places dragged by hand for this marker set. */
+  resetPlacement(): void;
   /** Clean the selected take (any take) against the other takes as the motion database (Chai et al.), as a new take. */
   clean(k: number, windowS: number): void;
 }
@@ -32,50 +36,79 @@ export class MocapPanel {
   readonly root = el('details', { className: 'rig-panel mocap-panel', id: 'mocap-panel' });
   readonly method = el('select', { id: 'mocap-method', title: 'How the markers become weights' }, ...METHODS.map(([v, t, title]) => el('option', { value: v, textContent: t, title })));
   readonly status = el('div', { id: 'mocap-status', className: 'mocap-status' });
+  /** The solve's progress (shown while a take is solved). */
+  readonly progress = el('progress', { id: 'mocap-progress', className: 'mocap-progress', max: 1, value: 0, hidden: true });
   readonly pairs = el('span', { id: 'mocap-pairs', textContent: 'no pairs' });
   readonly k = el('input', { id: 'clean-k', type: 'number', min: '2', max: '200', step: '1', value: '24', title: 'Nearest database windows per frame' });
   readonly windowS = el('input', { id: 'clean-window', type: 'number', min: '0', max: '2', step: '0.05', value: '0.2', title: 'Half-width of the window compared, seconds' });
-  private buttons: HTMLButtonElement[] = [];
+  /** Buttons that need a marker take selected, and those that need any take. */
+  private markerButtons: HTMLButtonElement[] = [];
+  private takeButtons: HTMLButtonElement[] = [];
   private cleanBtn: HTMLButtonElement;
+  private placeBtn: HTMLButtonElement;
+  /** Whether the markers are shown for placing. */
+  placing = false;
 
-  constructor(container: HTMLElement, a: MocapActions) {
-    const btn = (id: string, text: string, title: string, on: () => void) => {
+  /** `preview`: the take as performed, shown beside the rig while pairing (source-preview.ts). */
+  constructor(container: HTMLElement, a: MocapActions, preview?: HTMLCanvasElement) {
+    const btn = (list: HTMLButtonElement[], id: string, text: string, title: string, on: () => void) => {
       const b = el('button', { id, textContent: text, title });
       b.addEventListener('click', on);
-      this.buttons.push(b);
+      list.push(b);
       return b;
     };
     const row = (...kids: (Node | string)[]) => el('div', { className: 'edit-row' }, ...kids);
+    const hint = (text: string) => el('p', { className: 'mocap-hint', textContent: text });
+    const head = (text: string) => el('div', { className: 'mocap-head', textContent: text });
+    this.placeBtn = btn(this.markerButtons, 'mocap-place', 'Place markers', 'Show the markers on the face and drag them to other places (kept in this browser for this marker set)', () => this.setPlacing(!this.placing, a));
     this.root.append(
       el('summary', { textContent: 'Mocap' }),
-      el('p', { className: 'mocap-hint', textContent: 'Select a marker take (C3D, TRC or marker CSV) in the takes list.' }),
-      row('Method ', this.method, btn('mocap-resolve', 'Solve again', 'Solve the selected marker take again by this method, as a new take', () => a.resolve(this.method.value as MocapMethod))),
-      el('p', { className: 'mocap-hint', textContent: 'Reference pairs (Deng et al.): pause on a frame, pose the rig to match it, and pair them; a few spread over the take.' }),
-      row(btn('mocap-add-pair', 'Pair frame ↔ pose', 'Pair the take\'s current frame with the pose as it is now', () => a.addPair()), this.pairs,
-        btn('mocap-clear-pairs', 'Clear', 'Forget the pairs', () => a.clearPairs())),
-      row(btn('mocap-apply-pairs', 'Map take from pairs', 'Map every frame of the take through the pairs onto this rig\'s targets, as a new take', () => a.applyPairs())),
-      el('p', { className: 'mocap-hint', textContent: 'Clean with database (Chai et al.): any selected take, against the other takes as examples of real motion.' }),
+      head('Marker takes'),
+      hint('Select a marker take (C3D, TRC or marker CSV) in the takes list. Place markers, then drag one to another point of the face; Solve again uses the new places.'),
+      row(this.placeBtn, btn(this.markerButtons, 'mocap-place-reset', 'Reset places', 'Forget the places dragged by hand for this marker set', () => a.resetPlacement())),
+      row('Method ', this.method, btn(this.markerButtons, 'mocap-resolve', 'Solve again', 'Solve the selected marker take again by this method, as a new take', () => a.resolve(this.method.value as MocapMethod))),
+      head('Reference pairs (Deng et al.)'),
+      hint('Any take onto this rig, whatever its targets: pause on a frame, pose the rig to match the take (shown below as performed), and pair them; a few spread over the take.'),
+      ...(preview ? [preview] : []),
+      row(btn(this.takeButtons, 'mocap-add-pair', 'Pair frame ↔ pose', 'Pair the take\'s current frame with the pose as it is now', () => a.addPair()), this.pairs,
+        btn(this.takeButtons, 'mocap-clear-pairs', 'Clear', 'Forget the pairs', () => a.clearPairs())),
+      row(btn(this.takeButtons, 'mocap-apply-pairs', 'Map take from pairs', 'Map every frame of the take through the pairs onto this rig\'s targets, as a new take', () => a.applyPairs())),
+      head('Clean with database (Chai et al.)'),
+      hint('Any selected take, against the other takes as examples of real motion.'),
       row('K ', this.k, ' window ±', this.windowS, ' s ', (this.cleanBtn = el('button', { id: 'clean-take', textContent: 'Clean', title: 'Clean the selected take against the other takes, as a new take' }))),
+      this.progress,
       this.status,
     );
     this.cleanBtn.addEventListener('click', () => a.clean(Number(this.k.value), Number(this.windowS.value)));
     container.append(this.root);
-    this.setMarkerTake(null);
-    this.setCleanable(false);
+    this.setSelection(null, false, false);
   }
 
-  /** Whether a take is selected and there are others to clean it with. */
-  setCleanable(on: boolean) {
-    this.cleanBtn.disabled = !on;
-    this.k.disabled = this.windowS.disabled = !on;
+  /** Turns placing on or off (the button shows which) and tells `a`. */
+  setPlacing(on: boolean, a?: MocapActions) {
+    if (a && !a.placeMarkers(on)) on = false;
+    this.placing = on;
+    this.placeBtn.setAttribute('aria-pressed', String(on));
+    this.placeBtn.textContent = on ? 'Done placing' : 'Place markers';
   }
 
-  /** The selected take's marker name (null: not a marker take) enables the panel. */
-  setMarkerTake(name: string | null) {
-    for (const b of this.buttons) b.disabled = !name;
-    this.method.disabled = !name;
-    if (!name) this.status.textContent = 'No marker take selected.';
-    else if (this.status.textContent === 'No marker take selected.') this.status.textContent = `Marker take "${name}".`;
+  /**
+   * The selected take (its name; null: none) enables the panel: `marker`, whether it is a marker
+   * take (placing and solving again), `others`, whether other takes can be its database.
+   */
+  setSelection(name: string | null, marker: boolean, others: boolean) {
+    for (const b of this.markerButtons) b.disabled = !name || !marker;
+    this.method.disabled = !name || !marker;
+    for (const b of this.takeButtons) b.disabled = !name;
+    this.cleanBtn.disabled = this.k.disabled = this.windowS.disabled = !name || !others;
+    if (!name) this.status.textContent = 'No take selected.';
+    else if (this.status.textContent === 'No take selected.') this.status.textContent = `${marker ? 'Marker take' : 'Take'} "${name}".`;
+  }
+
+  /** Shows the solve's progress (0 … 1), or hides the bar (null). */
+  setProgress(fraction: number | null) {
+    this.progress.hidden = fraction === null;
+    if (fraction !== null) this.progress.value = fraction;
   }
 
   setPairs(n: number) {
