@@ -13,7 +13,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { cleanWithDatabase, motionDatabase } from '../../web/record/clean-with-database';
-import { createTake, mapColumns, type Take } from '../../web/record/take';
+import { createTake, mapColumns, sampleTake, type Take } from '../../web/record/take';
 import { benchTracker } from './bench-tracker';
 import { QUALITY_TARGETS } from './closed-loop';
 import { faceLandmarker } from './mediapipe-landmarker';
@@ -47,6 +47,8 @@ export interface AvatarJudge {
    * against the other takes' true curves (never its own), scored on the same frames as `calibrated`.
    */
   cleaned: AvatarScore;
+  /** The baseline for `cleaned`: the same readings averaged over the same window (±0.2 s, 5 taps), no database. */
+  smoothed: AvatarScore;
   /** Frames whose face was found, of those rendered. */
   trackedFraction: number;
   snapshots: string[];
@@ -236,7 +238,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     const zeroHead = frames.filter((fr) => !fr.neutral).map((fr) => new THREE.Quaternion().setFromEuler(new THREE.Euler(fr.pitch, fr.yaw, fr.roll, 'YXZ')).angleTo(new THREE.Quaternion()) / deg);
     const uncal = score(names, tScored, pick(raw.got), raw.headErr, []);
     // each take's calibrated readings, as a take at the curves' own times, cleaned against the others
-    const cleaned = Float32Array.from(cal.got);
+    const cleaned = Float32Array.from(cal.got), smoothed = Float32Array.from(cal.got);
     takes.forEach((_, ti) => {
       const idx = frames.flatMap((fr, f) => (fr.take === ti ? [f] : []));
       const others = takes.filter((_, j) => j !== ti).map((x) => x.take);
@@ -245,6 +247,12 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       const read = createTake('read', names, idx.map((f) => frames[f].s), rows);
       const c = cleanWithDatabase(read, motionDatabase(others, names)).weights;
       idx.forEach((f, i) => cleaned.set(c.subarray(i * names.length, (i + 1) * names.length), f * names.length));
+      const tap = new Float32Array(names.length);
+      idx.forEach((f, i) => {
+        const acc = new Float32Array(names.length);
+        for (let q = -2; q <= 2; q++) { sampleTake(read, read.times[i] + 0.1 * q, tap); for (let k = 0; k < names.length; k++) acc[k] += tap[k] / 5; }
+        smoothed.set(acc, f * names.length);
+      });
     });
     ({ neutralMax: uncal.neutralMax, neutralWorst: uncal.neutralWorst } = score(names, truth, raw.got, [], neutral));
     return {
@@ -254,6 +262,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       calibrated: score(names, tScored, pick(cal.got), cal.headErr, []),
       zero: score(names, tScored, new Float32Array(tScored.length), zeroHead, []),
       cleaned: score(names, tScored, pick(cleaned), cal.headErr, []),
+      smoothed: score(names, tScored, pick(smoothed), cal.headErr, []),
       trackedFraction: raw.found / frames.length,
       snapshots,
     };

@@ -217,6 +217,7 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     ['quality.avatar_uncalibrated_neutral_max', r.uncalibrated.neutralMax, `the largest mean reading of any target on 30 neutral frames, uncalibrated (${r.uncalibrated.neutralWorst})`],
     ['retarget.clean_mae', r.cleaned.maeMean, `weight MAE over 51 targets: the calibrated readings above after Clean with database (each take against the other's true curves; headline 8: ${r.cleaned.headlineMean.toFixed(3)}; all-zero ${r.zero.maeMean.toFixed(3)})`],
     ['retarget.clean_vs_raw', r.cleaned.maeMean / r.calibrated.maeMean, `x (cleaned ÷ the same readings uncleaned, ${r.calibrated.maeMean.toFixed(3)}; headline 8: ${(r.cleaned.headlineMean / r.calibrated.headlineMean).toFixed(2)})`],
+    ['retarget.clean_smooth_mae', r.smoothed.maeMean, `the baseline without a database: the same readings averaged over the same ±0.2 s window (headline 8: ${r.smoothed.headlineMean.toFixed(3)})`],
     ['quality.avatar_slope_noseSneer', slope(r.calibrated, 'noseSneer'), 'slope of the reading on the truth, mean of Left/Right, calibrated'],
     ['quality.avatar_slope_cheekPuff', r.calibrated.perTarget.cheekPuff?.slope ?? NaN, 'slope, calibrated'],
     ['quality.avatar_slope_eyeWide', slope(r.calibrated, 'eyeWide'), 'slope, mean of Left/Right, calibrated'],
