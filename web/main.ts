@@ -589,10 +589,10 @@ let builtinBytes: Uint8Array | null = null;
  * with where each marker sat on the face for that solve (`points`) and where the automatic
  * correspondence puts it (`auto`).
  */
-const markerSources = new Map<string, { raw: MarkerTake; file: string; targets: Float32Array; points: SurfacePoint[]; auto: SurfacePoint[] }>();
+const markerSources = new Map<string, { raw: MarkerTake; file: string; targets: Float32Array; points: SurfacePoint[]; auto: SurfacePoint[]; headMarkers: string[] }>();
 
 /** A marker take solved on the built-in face by `method`, as a take of the 52 ARKit weights. */
-async function solveMarkerTake(raw: MarkerTake, file: string, method: MocapMethod, name = raw.name) {
+async function solveMarkerTake(raw: MarkerTake, file: string, method: MocapMethod, name = raw.name, headMarkers?: string[]) {
   if (!builtinBytes) throw new Error('the built-in face did not load, so there is nothing to solve the markers on');
   const bytes = builtinBytes;
   markerRig ??= new WebIO().readBinary(bytes).then(canonicalRig);
@@ -602,7 +602,8 @@ async function solveMarkerTake(raw: MarkerTake, file: string, method: MocapMetho
   mocapPanel.setProgress(0);
   let r: RetargetResult;
   try {
-    r = await runStepsAsync(retargetSteps(raw, rig.core, rig.surface, { method, placed }), (p) => mocapPanel.setProgress(p));
+    const head = headMarkers ? Uint8Array.from(raw.labels, (l) => (headMarkers.includes(l) ? 1 : 0)) : undefined;
+    r = await runStepsAsync(retargetSteps(raw, rig.core, rig.surface, { method, placed, headMarkers: head }), (p) => mocapPanel.setProgress(p));
   } finally {
     mocapPanel.setProgress(null);
   }
@@ -611,7 +612,7 @@ async function solveMarkerTake(raw: MarkerTake, file: string, method: MocapMetho
   const rotation = Array.from({ length: F }, (_, i) => r.rotation.subarray(i * 4, i * 4 + 4));
   const t = createTake(name, rig.names, r.times, rows, { rotation }, `mocap: ${file}`);
   t.markers = { labels: raw.labels, xyz: r.targets, valid: raw.valid };
-  markerSources.set(t.id, { raw, file, targets: r.targets, points: r.correspondence.points, auto: r.autoPoints });
+  markerSources.set(t.id, { raw, file, targets: r.targets, points: r.correspondence.points, auto: r.autoPoints, headMarkers: r.headMarkers });
   return { take: t, r, ms: performance.now() - t0 };
 }
 
@@ -809,12 +810,14 @@ const mocapPanel = new MocapPanel($('panel'), {
     if (!sel || !src) { mocapPanel.say('Select a marker take first.'); return; }
     if (!mocapPanel.progress.hidden) { mocapPanel.say('A take is being solved: wait for it to finish.'); return; }
     const label = { joint: 'joint', direct: 'direct', ribera: 'actor blendshapes' }[method];
+    const head = mocapPanel.chosenHead();
+    if (head.length < 3) { mocapPanel.say(`Pick at least 3 head markers (${head.length} picked): the head's motion is a rigid fit on them.`); return; }
     mocapPanel.say(`Solving "${src.raw.name}" (${label})…`);
     try {
-      const { take, r, ms } = await solveMarkerTake(src.raw, src.file, method, `${src.raw.name} (${label})`);
+      const { take, r, ms } = await solveMarkerTake(src.raw, src.file, method, `${src.raw.name} (${label})`, head);
       library.add(take);
       const learnt = r.actor?.learnt, mm = r.correspondence.toRig.s;
-      mocapPanel.say(`Solved "${src.raw.name}" (${label}) in ${(ms / 1000).toFixed(1)} s as a new take${learnt ? `: the actor's blendshapes rebuild its markers to ${(learnt.rms.at(-1)! / mm).toFixed(2)} mm RMS (the character's own shapes: ${(learnt.characterRms / mm).toFixed(2)} mm)` : ''}.`);
+      mocapPanel.say(`Solved "${src.raw.name}" (${label}; head from ${r.headMarkers.join(', ')}) in ${(ms / 1000).toFixed(1)} s as a new take${learnt ? `: the actor's blendshapes rebuild its markers to ${(learnt.rms.at(-1)! / mm).toFixed(2)} mm RMS (the character's own shapes: ${(learnt.characterRms / mm).toFixed(2)} mm)` : ''}.`);
     } catch (e) {
       mocapPanel.say(`Could not solve "${src.raw.name}": ${(e as Error).message}. Your takes are unchanged.`);
     }
@@ -860,6 +863,8 @@ library.on(() => {
   panel.setTakes(library.takes, library.selectedId);
   const sel = library.selected;
   mocapPanel.setSelection(sel?.name ?? null, !!sel && markerSources.has(sel.id), !!sel && library.takes.length > 1);
+  const src = sel && markerSources.get(sel.id);
+  if (sel !== shownTake) mocapPanel.setHeadMarkers(src?.raw.labels ?? [], src?.headMarkers ?? []);
   showSource();
   if (sel !== shownTake) {
     shownTake = sel;

@@ -79,7 +79,7 @@ test('the Mocap panel solves a marker take again on the actor\'s blendshapes, an
   await s.page.selectOption('#mocap-method', 'ribera');
   await s.page.click('#mocap-resolve');
   await s.page.waitForFunction(() => /^Solved|^Could not/.test(document.getElementById('mocap-status').textContent), null, { timeout: 120000 });
-  assert.match(await status(), /Solved "animface_Jaw" \(actor blendshapes\).*rebuild its markers to [\d.]+ mm RMS \(the character's own shapes: [\d.]+ mm\)/);
+  assert.match(await status(), /Solved "animface_Jaw" \(actor blendshapes; head from ForeHead_M, ForeHead_L, ForeHead_R, NoseTop\).*rebuild its markers to [\d.]+ mm RMS \(the character's own shapes: [\d.]+ mm\)/);
   const mm = (await status()).match(/to ([\d.]+) mm RMS \(the character's own shapes: ([\d.]+) mm/).slice(1).map(Number);
   assert.ok(mm[0] < mm[1], `the actor's blendshapes rebuild the markers better: ${mm}`);
   const ribera = (await api(() => window.blendface.takes())).find((t) => t.name === 'animface_Jaw (actor blendshapes)');
@@ -87,6 +87,23 @@ test('the Mocap panel solves a marker take again on the actor\'s blendshapes, an
   const jawOf = (id) => api((id) => { const t = window.blendface.takeData(id); const k = t.names.indexOf('jawOpen'); return Array.from({ length: t.frames }, (_, f) => t.weights[f * t.names.length + k]); }, id);
   const jr = await jawOf(ribera.id);
   assert.ok(Math.max(...jr) > 0.3 && Math.min(...jr) < 0.05, 'the jaw opens and closes');
+
+  // the head markers are the user's to pick: the skull's four are chosen; two are too few
+  await s.page.click(`[data-take-id="${take.id}"]`);
+  assert.deepEqual(await api(() => Array.from(document.getElementById('mocap-head').selectedOptions, (o) => o.value)), ['ForeHead_M', 'ForeHead_L', 'ForeHead_R', 'NoseTop']);
+  assert.equal(await api(() => document.getElementById('mocap-head').options.length), 41);
+  await s.page.selectOption('#mocap-head', ['ForeHead_L', 'ForeHead_R']);
+  await s.page.selectOption('#mocap-method', 'joint');
+  await s.page.click('#mocap-resolve');
+  assert.match(await status(), /Pick at least 3 head markers \(2 picked\)/);
+  await s.page.selectOption('#mocap-head', ['ForeHead_L', 'ForeHead_R', 'ForeHead_M']);
+  await s.page.click('#mocap-resolve');
+  await s.page.waitForFunction(() => /^Solved|^Could not/.test(document.getElementById('mocap-status').textContent), null, { timeout: 120000 });
+  assert.match(await status(), /Solved "animface_Jaw" \(joint; head from ForeHead_M, ForeHead_L, ForeHead_R\)/);
+  const three = (await api(() => window.blendface.takes())).at(-1);
+  const j3 = await jawOf(three.id);
+  assert.ok(Math.max(...j3) > 0.3 && Math.min(...j3) < 0.05, 'the jaw still opens and closes');
+  await s.page.click(`[data-take-id="${three.id}"] .take-delete`);
 
   // reference pairs: on the original take, pause on frames and pose a jaw half again as open
   await s.page.click(`[data-take-id="${take.id}"]`);

@@ -35,6 +35,8 @@ const METHODS: [MocapMethod, string, string][] = [
 export class MocapPanel {
   readonly root = el('details', { className: 'rig-panel mocap-panel', id: 'mocap-panel' });
   readonly method = el('select', { id: 'mocap-method', title: 'How the markers become weights' }, ...METHODS.map(([v, t, title]) => el('option', { value: v, textContent: t, title })));
+  /** The markers the head's motion is taken from (the skull's, or the take's stillest; the user may pick others). */
+  readonly head = el('select', { id: 'mocap-head', className: 'mocap-head-markers', multiple: true, size: 4, title: 'The markers the head\'s rigid motion is fitted on (Ctrl-click to pick several; at least 3)' });
   readonly status = el('div', { id: 'mocap-status', className: 'mocap-status' });
   /** The solve's progress (shown while a take is solved). */
   readonly progress = el('progress', { id: 'mocap-progress', className: 'mocap-progress', max: 1, value: 0, hidden: true });
@@ -66,6 +68,8 @@ export class MocapPanel {
       head('Marker takes'),
       hint('Select a marker take (C3D, TRC or marker CSV) in the takes list. Place markers, then drag one to another point of the face; Solve again uses the new places.'),
       row(this.placeBtn, btn(this.markerButtons, 'mocap-place-reset', 'Reset places', 'Forget the places dragged by hand for this marker set', () => a.resetPlacement())),
+      el('label', { className: 'mocap-label', textContent: 'Head markers (the head\'s motion is fitted on these)' }),
+      this.head,
       row('Method ', this.method, btn(this.markerButtons, 'mocap-resolve', 'Solve again', 'Solve the selected marker take again by this method, as a new take', () => a.resolve(this.method.value as MocapMethod))),
       head('Reference pairs (Deng et al.)'),
       hint('Any take onto this rig, whatever its targets: pause on a frame, pose the rig to match the take (shown below as performed), and pair them; a few spread over the take.'),
@@ -98,11 +102,22 @@ export class MocapPanel {
    */
   setSelection(name: string | null, marker: boolean, others: boolean) {
     for (const b of this.markerButtons) b.disabled = !name || !marker;
-    this.method.disabled = !name || !marker;
+    this.method.disabled = this.head.disabled = !name || !marker;
     for (const b of this.takeButtons) b.disabled = !name;
     this.cleanBtn.disabled = this.k.disabled = this.windowS.disabled = !name || !others;
     if (!name) this.status.textContent = 'No take selected.';
     else if (this.status.textContent === 'No take selected.') this.status.textContent = `${marker ? 'Marker take' : 'Take'} "${name}".`;
+  }
+
+  /** Lists a marker take's labels with `chosen` selected as its head markers (none: empty list). */
+  setHeadMarkers(labels: string[], chosen: string[]) {
+    const on = new Set(chosen);
+    this.head.replaceChildren(...labels.map((l) => el('option', { value: l, textContent: l, selected: on.has(l) })));
+  }
+
+  /** The head markers picked. */
+  chosenHead(): string[] {
+    return Array.from(this.head.selectedOptions, (o) => o.value);
   }
 
   /** Shows the solve's progress (0 … 1), or hides the bar (null). */
