@@ -723,6 +723,12 @@ const showMarkers = (t: number) => {
   markerPoints.show(face, player.take, t);
   view.requestRender();
 };
+// where the rig puts a playing marker take's markers at the pose drawn, beside the take's own
+view.beforeRender(() => {
+  const src = player.take && markerSources.get(player.take.id);
+  if (!src || !model || model.label !== BUILTIN_LABEL || !markerPoints.shown) { markerPoints.showFit(null); return; }
+  markerPoints.showFit(model.core.points(Uint32Array.from(src.points.flatMap((p) => p.vertices)), Float32Array.from(src.points.flatMap((p) => p.bary))), model.root);
+});
 player.onTime = (t) => {
   showMarkers(t); showSource(); panel.setTime(t, player.take ? duration(player.take) : 0); timeline.setTime(t); if (!player.playing) panel.setState(recorder.recording, false); };
 /**

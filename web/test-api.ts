@@ -230,12 +230,13 @@ export function exposeTestApi(s: Studio) {
     renderNow: () => s.view.renderNow(),
     /** The markers drawn over the face now (world positions), and the drawn face's vertices (world) to measure them against. */
     markersDrawn: () => {
+      s.view.renderNow();
       const m = s.model!;
       const pts = s.markerPoints.worldPositions();
       const mesh = m.bindings[0].mesh;
       const p = m.core.evaluated(), v = new THREE.Vector3(), face: number[][] = [];
       for (let i = 0; i < mesh.geometry.attributes.position.count; i++) face.push(m.root.localToWorld(v.set(p[i * 3], p[i * 3 + 1], p[i * 3 + 2])).toArray());
-      return { points: pts, face };
+      return { points: pts, fit: s.markerPoints.worldPositions(true), face };
     },
     /** One take's data (names, frames, weights frame-major, head rotations). */
     takeData: (id: string) => { const t = s.library.takes.find((x) => x.id === id)!; return { names: [...t.names], frames: t.times.length, weights: Array.from(t.weights), rotation: Array.from(t.rotation) }; },

@@ -34,6 +34,11 @@ test('the AnimFace Jaw take (C3D) imports as an ARKit take that opens and closes
   const gaps = d.points.map((p) => Math.min(...d.face.map((q) => Math.hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2])))).sort((a, b) => a - b);
   console.log(`markers off the drawn face at the widest jaw: median ${(100 * gaps[20] / size).toFixed(2)}%, worst ${(100 * gaps[40] / size).toFixed(2)}% of its size`);
   assert.ok(gaps[20] < 0.03 * size && gaps[40] < 0.1 * size, `markers ${gaps[20]}…${gaps[40]} from the face (size ${size})`);
+  // beside each, where the rig puts it at the solved pose: the solve's miss, small against the jaw's travel
+  assert.equal(d.fit.length, 41);
+  const misses = d.points.map((p, i) => Math.hypot(p[0] - d.fit[i][0], p[1] - d.fit[i][1], p[2] - d.fit[i][2])).sort((a, b) => a - b);
+  console.log(`the rig's markers off the take's at the widest jaw: median ${(100 * misses[20] / size).toFixed(2)}%, worst ${(100 * misses[40] / size).toFixed(2)}% of its size`);
+  assert.ok(misses[20] < 0.03 * size, `median miss ${misses[20] / size}`);
   // TRC of the same take: the same weights
   const n1 = await api(() => window.blendface.settled());
   await s.page.setInputFiles('#csv-file', join(MARKERS, 'animface_Jaw.trc'));

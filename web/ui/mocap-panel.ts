@@ -37,6 +37,7 @@ export class MocapPanel {
   readonly method = el('select', { id: 'mocap-method', title: 'How the markers become weights' }, ...METHODS.map(([v, t, title]) => el('option', { value: v, textContent: t, title })));
   /** The markers the head's motion is taken from (the skull's, or the take's stillest; the user may pick others). */
   readonly head = el('select', { id: 'mocap-head', className: 'mocap-head-markers', multiple: true, size: 4, title: 'The markers the head\'s rigid motion is fitted on (Ctrl-click to pick several; at least 3)' });
+  private headLabel = el('label', { className: 'mocap-label', textContent: 'Head markers (the head\'s motion is fitted on these)' });
   readonly status = el('div', { id: 'mocap-status', className: 'mocap-status' });
   /** The solve's progress (shown while a take is solved). */
   readonly progress = el('progress', { id: 'mocap-progress', className: 'mocap-progress', max: 1, value: 0, hidden: true });
@@ -68,7 +69,7 @@ export class MocapPanel {
       head('Marker takes'),
       hint('Select a marker take (C3D, TRC or marker CSV) in the takes list. Place markers, then drag one to another point of the face; Solve again uses the new places.'),
       row(this.placeBtn, btn(this.markerButtons, 'mocap-place-reset', 'Reset places', 'Forget the places dragged by hand for this marker set', () => a.resetPlacement())),
-      el('label', { className: 'mocap-label', textContent: 'Head markers (the head\'s motion is fitted on these)' }),
+      this.headLabel,
       this.head,
       row('Method ', this.method, btn(this.markerButtons, 'mocap-resolve', 'Solve again', 'Solve the selected marker take again by this method, as a new take', () => a.resolve(this.method.value as MocapMethod))),
       head('Reference pairs (Deng et al.)'),
@@ -86,6 +87,7 @@ export class MocapPanel {
     this.cleanBtn.addEventListener('click', () => a.clean(Number(this.k.value), Number(this.windowS.value)));
     container.append(this.root);
     this.setSelection(null, false, false);
+    this.setHeadMarkers([], []);
   }
 
   /** Turns placing on or off (the button shows which) and tells `a`. */
@@ -106,13 +108,16 @@ export class MocapPanel {
     for (const b of this.takeButtons) b.disabled = !name;
     this.cleanBtn.disabled = this.k.disabled = this.windowS.disabled = !name || !others;
     if (!name) this.status.textContent = 'No take selected.';
-    else if (this.status.textContent === 'No take selected.') this.status.textContent = `${marker ? 'Marker take' : 'Take'} "${name}".`;
+    else if (name !== this.shown) this.status.textContent = `${marker ? 'Marker take' : 'Take'} "${name}".`;
+    this.shown = name;
   }
+  private shown: string | null = null;
 
   /** Lists a marker take's labels with `chosen` selected as its head markers (none: empty list). */
   setHeadMarkers(labels: string[], chosen: string[]) {
     const on = new Set(chosen);
     this.head.replaceChildren(...labels.map((l) => el('option', { value: l, textContent: l, selected: on.has(l) })));
+    this.head.hidden = this.headLabel.hidden = !labels.length;
   }
 
   /** The head markers picked. */

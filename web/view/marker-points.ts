@@ -1,7 +1,8 @@
 /**
  * A marker take's markers drawn over the built-in face as it plays: small points in the face
  * mesh's own space (so they turn with the head), at the take's frame for the player's time,
- * drawn over the surface; markers not seen in that frame are left out.
+ * drawn over the surface; markers not seen in that frame are left out. Beside them (`showFit`),
+ * smaller, where the rig puts each marker at the pose drawn: the gap is what the solve left.
  *
  * @example
  * const dots = new MarkerPoints();
@@ -13,6 +14,9 @@ import type { Take } from '../record/take';
 export class MarkerPoints {
   private points: THREE.Points | null = null;
   private material = new THREE.PointsMaterial({ color: 0x52d1ff, size: 7, sizeAttenuation: false, depthTest: false, transparent: true, opacity: 0.95 });
+  /** Where the rig puts the markers at the pose drawn (smaller, orange): the solve's fit beside the take's markers. */
+  private fit: THREE.Points | null = null;
+  private fitMaterial = new THREE.PointsMaterial({ color: 0xff7a1a, size: 5, sizeAttenuation: false, depthTest: false, transparent: true, opacity: 0.95 });
   /** How many markers the last `show` drew. */
   shown = 0;
 
@@ -48,17 +52,53 @@ export class MarkerPoints {
     this.shown = n;
   }
 
+  /**
+   * Draws where the rig puts each marker at the pose drawn (`at`: x y z per marker, the core's
+   * points at the take's marker binding, in the rig root's space; `root`: that root); null hides
+   * them. Call it before each render while a marker take plays.
+   */
+  showFit(at: Float32Array | null, root?: THREE.Object3D) {
+    if (!this.points || !at) { this.hideFit(); return; }
+    const n = at.length / 3;
+    if (!this.fit || this.fit.parent !== this.points.parent || (this.fit.geometry.attributes.position as THREE.BufferAttribute).count !== n) {
+      this.hideFit();
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.Float32BufferAttribute(new Float32Array(n * 3), 3));
+      this.fit = new THREE.Points(g, this.fitMaterial);
+      this.fit.renderOrder = 16;
+      this.fit.frustumCulled = false;
+      this.fit.name = 'marker-fit';
+      this.points.parent!.add(this.fit);
+    }
+    const attr = this.fit.geometry.attributes.position as THREE.BufferAttribute;
+    // root space → the face mesh's own space (the markers' space)
+    const mesh = this.points.parent!;
+    root?.updateMatrixWorld(true);
+    const m = new THREE.Matrix4().copy(mesh.matrixWorld).invert();
+    if (root) m.multiply(root.matrixWorld);
+    const v = new THREE.Vector3(), out = attr.array as Float32Array;
+    for (let i = 0; i < n; i++) v.fromArray(at, i * 3).applyMatrix4(m).toArray(out, i * 3);
+    attr.needsUpdate = true;
+  }
+
+  private hideFit() {
+    if (this.fit) { this.fit.removeFromParent(); this.fit.geometry.dispose(); this.fit = null; }
+  }
+
   hide() {
     if (this.points) { this.points.removeFromParent(); this.points.geometry.dispose(); this.points = null; }
+    this.hideFit();
     this.shown = 0;
   }
 
-  /** The drawn markers' world positions (for tests). */
-  worldPositions(): number[][] {
-    if (!this.points) return [];
-    const a = this.points.geometry.attributes.position, v = new THREE.Vector3(), out: number[][] = [];
-    this.points.updateMatrixWorld(true);
-    for (let i = 0; i < this.shown; i++) out.push(v.fromBufferAttribute(a, i).applyMatrix4(this.points.matrixWorld).toArray());
+  /** The drawn markers' world positions (for tests); `fit`: where the rig puts them instead (every marker). */
+  worldPositions(fit = false): number[][] {
+    const pts = fit ? this.fit : this.points;
+    if (!pts) return [];
+    const a = pts.geometry.attributes.position, v = new THREE.Vector3(), out: number[][] = [];
+    pts.updateMatrixWorld(true);
+    const n = fit ? a.count : this.shown;
+    for (let i = 0; i < n; i++) out.push(v.fromBufferAttribute(a, i).applyMatrix4(pts.matrixWorld).toArray());
     return out;
   }
 }

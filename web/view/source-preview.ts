@@ -45,7 +45,7 @@ export class SourcePreview {
       gltf.scene.traverse((o) => { const m = o as THREE.Mesh; if (m.isMesh && m.morphTargetDictionary) this.meshes.push(m); });
       // framed on the face, from the front
       const box = new THREE.Box3().setFromObject(gltf.scene), c = box.getCenter(new THREE.Vector3()), size = box.getSize(new THREE.Vector3());
-      const d = (0.62 * Math.max(size.x, size.y)) / Math.tan((this.camera.fov * Math.PI) / 360);
+      const d = (0.5 * Math.max(size.x, size.y)) / Math.tan((this.camera.fov * Math.PI) / 360);
       this.camera.position.set(c.x, c.y, c.z + size.z / 2 + d);
       this.camera.lookAt(c);
     })();
