@@ -181,6 +181,12 @@ if (only === 'edit') await withBenchPage('edit', async (ctx, page, server) => {
   await editFigures(ctx, page, server);
 });
 if (only === 'corpus') await withBenchPage('none', corpusFigures);
+/** The real-footage judge: 20 s of the webcam clip (its talk and blinks), both trackers. */
+async function clipFigures(_ctx, page) {
+  for (const [id, v, unit] of await page.evaluate(([u, fps]) => window.runClipJudge(u, fps), [clipFrameUrls({ start: 10, seconds: 20 }), 25])) emit(id, v, unit);
+}
+if (only === 'clip') await withBenchPage('none', clipFigures);
+if (only === 'track') await withBenchPage('none', async (_ctx, page) => { for (const [id, v, unit] of await page.evaluate((u) => window.runTrack(u), clipFrameUrls({ seconds: 6 }))) emit(id, v, unit); });
 
 if (only === 'all' || only === 'browser') {
   await withBenchPage('all', async (ctx, page, server) => {
@@ -188,6 +194,7 @@ if (only === 'all' || only === 'browser') {
     await rigFigures(ctx, page, server);
     await autoRigFigures(ctx, page, server);
     await avatarFigures(ctx, page, server);
+    await clipFigures(ctx, page, server);
     await editFigures(ctx, page, server);
     await corpusFigures(ctx, page, server);
     // tracker: 150 decoded frames of the real webcam clip (ffmpeg → JPEG), and the closed-loop quality harness

@@ -43,6 +43,7 @@ line('retarget.mae_same_seen', joint.maeSeen, `MAE (the ${joint.seen} targets th
 line('retarget.mae_same_seen_zero', joint.zeroSeen, 'MAE (do-nothing baseline on the same targets)');
 line('retarget.mae_same_direct', direct.maeMean, 'MAE (the same frames, stabilised first then solved: the alternative method)');
 line('retarget.mae_same_vs_zero', joint.maeMean / joint.zeroMean, 'x (same-face MAE ÷ the do-nothing baseline)');
+console.log(`  same face, per target (joint / direct): ${Object.keys(joint.mae).map((k) => `${k} ${joint.mae[k].toFixed(3)}/${direct.mae[k].toFixed(3)}`).join(', ')}`);
 
 // the other actor (§4b): the rig warped (mouth wider, chin longer, jaw motion 1.3×, brows uneven)
 // performs the same held-out curves; the character's own targets solve it directly, and Deng et
@@ -58,6 +59,8 @@ line('retarget.mae_actor_zero', actor.zero, 'MAE (the do-nothing baseline on the
 line('retarget.rbf_loo_err', actor.looError, `RMS weight error, leave-one-out over the ${actor.pairs} pairs (what the user is shown)`);
 const worst = Object.entries(actor.perTarget).sort((a, b) => b[1].direct - a[1].direct).slice(0, 6);
 console.log(`  other actor, direct's worst targets: ${worst.map(([k, v]) => `${k} ${v.direct.toFixed(3)} (Deng ${v.deng.toFixed(3)})`).join(', ')}`);
+// every target, each method (MAE, same frames): direct / Ribera / Deng
+console.log(`  other actor, per target (direct / Ribera / Deng): ${Object.entries(actor.perTarget).map(([k, v]) => `${k} ${v.direct.toFixed(3)}/${v.ribera.toFixed(3)}/${v.deng.toFixed(3)}`).join(', ')}`);
 const slate = parseLiveLinkCsv(readFileSync(join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv'), 'utf8'), 'MySlate_3_Jason_Millers_iPhone.csv').take;
 const across = otherActorJudge(rig, jaw, heldOut, { frames: 600, pairsFrom: slate });
 line('retarget.mae_deng_actor_other_take', across.deng, `MAE (pairs from another take of the same actor, MySlate, all ${across.scored} frames of alex_rom_3 scored; direct ${across.direct.toFixed(4)}, zero ${across.zero.toFixed(4)}, LOO ${across.looError.toFixed(4)})`);

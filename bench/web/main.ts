@@ -151,6 +151,16 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     // the plain 468-point mesh model, for comparison (no irises, no refined lips/eyes)
     const mesh = await trackBench(frames, undefined, 'mesh');
     for (const id of ['track.landmarks_ms', 'track.step_ms', 'track.fps']) ours.push([id.replace('track.', 'track.mesh_'), mesh.find((l) => l[0] === id)![1], `${mesh.find((l) => l[0] === id)![2]} (plain mesh model)`]);
+    // the same boundary for both (a frame in on the main thread → weights out there), one thread
+    // each, and ours on two; the anchor is tasks-vision's FaceLandmarker with blendshapes
+    const { blendfaceStep, landmarkerStep } = await import('./boundary-bench');
+    const part = frames.slice(0, 80);
+    const one = await blendfaceStep(part, 1), two = await blendfaceStep(part, 2), lmk = await landmarkerStep(part);
+    ours.push(['track.step_1t_ms', one.stepMs, 'ms (a frame in on the main thread → weights out there, one ort thread)'],
+      ['track.step_2t_ms', two.stepMs, `ms (the same, ${two.threads} ort threads)`],
+      ['track.fps_2t', two.fps, `frames/s (streamed, ${two.threads} ort threads)`],
+      ['track.landmarker_step_1t_ms', lmk.stepMs, `ms (MediaPipe's FaceLandmarker, tasks-vision, blendshapes and matrices on, CPU, VIDEO mode, the same boundary and frames; face on ${lmk.found}/${part.length})`],
+      ['track.step_vs_landmarker', one.stepMs / lmk.stepMs, `x (one thread each; median of ${ROUNDS} side-by-side rounds; 2 threads: ${(two.stepMs / lmk.stepMs).toFixed(2)})`]);
     const theirs: Line[] = [];
     try {
       theirs.push(...(await mediapipeBench(frames, true)));
@@ -167,6 +177,19 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   const ratios = across('track.step_vs_mediapipe');
   return [...rounds[0].map(([id, , unit]) => [id, median(across(id)), unit] as Line),
     ['track.step_vs_mediapipe_lo', Math.min(...ratios), 'x (best round)'], ['track.step_vs_mediapipe_hi', Math.max(...ratios), 'x (worst round)']];
+};
+// the real-footage judge: the webcam clip through both trackers, jitter on still stretches and agreement
+(window as unknown as { runClipJudge: unknown }).runClipJudge = async (urls: string[], fps: number) => {
+  const { clipJudge } = await import('./clip-judge');
+  await initCore();
+  const r = await clipJudge(await decodeFrames(urls), fps);
+  const top = Object.entries(r.agreement).sort((a, b) => b[1] - a[1]);
+  const lines: Line[] = [
+    ['quality.clip_jitter', r.jitter, `mean per-target standard deviation on ${r.runs} still stretches (${r.stillFrames} of ${r.frames} frames of the webcam clip, found from the pixels), after Calibrate neutral on the first second; MediaPipe's Face Landmarker on the same frames: ${r.peerJitter.toFixed(4)}`],
+    ['quality.clip_mp_jitter', r.peerJitter, 'the same for MediaPipe (the peer, as shipped)'],
+    ['quality.clip_agreement_mean', r.agreementMean, `Pearson r of each target's reading on MediaPipe's over the clip, mean over ${Object.keys(r.agreement).length} targets both move (headline 8: ${r.agreementHeadline.toFixed(3)}; best ${top.slice(0, 3).map(([n, v]) => `${n} ${v.toFixed(2)}`).join(', ')}; worst ${top.slice(-3).map(([n, v]) => `${n} ${v.toFixed(2)}`).join(', ')})`],
+  ];
+  return lines;
 };
 // the skinned avatar (bytes passed in by the runner: test data is outside public/)
 (window as unknown as { runRig: unknown }).runRig = async (b64: string, name: string) => {

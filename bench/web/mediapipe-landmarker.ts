@@ -12,13 +12,23 @@ import { FaceLandmarker, FilesetResolver } from '@mediapipe/tasks-vision';
 
 export interface PeerFrame { found: boolean; weights: Record<string, number>; rotation: [number, number, number, number] }
 
-export async function faceLandmarker(): Promise<{ track(image: HTMLCanvasElement, timeMs: number): PeerFrame; close(): void }> {
+export async function faceLandmarker(): Promise<{ track(image: HTMLCanvasElement | ImageBitmap, timeMs: number): PeerFrame; close(): void }> {
   const base = `${import.meta.env.BASE_URL}generated/mediapipe-tasks`;
-  const fileset = await FilesetResolver.forVisionTasks(`${base}/wasm`);
-  const lm = await FaceLandmarker.createFromOptions(fileset, {
-    baseOptions: { modelAssetPath: `${base}/face_landmarker.task`, delegate: 'CPU' },
-    runningMode: 'VIDEO', numFaces: 1, outputFaceBlendshapes: true, outputFacialTransformationMatrixes: true,
-  });
+  // the legacy face_mesh runtime (mediapipe-bench.ts) leaves an emscripten `Module` on the page,
+  // which this runtime's loader would take as its own: hidden while it loads
+  const g = globalThis as { Module?: unknown };
+  const legacy = g.Module;
+  delete g.Module;
+  let lm: FaceLandmarker;
+  try {
+    const fileset = await FilesetResolver.forVisionTasks(`${base}/wasm`);
+    lm = await FaceLandmarker.createFromOptions(fileset, {
+      baseOptions: { modelAssetPath: `${base}/face_landmarker.task`, delegate: 'CPU' },
+      runningMode: 'VIDEO', numFaces: 1, outputFaceBlendshapes: true, outputFacialTransformationMatrixes: true,
+    });
+  } finally {
+    if (legacy !== undefined) g.Module = legacy;
+  }
   const m = new THREE.Matrix4(), q = new THREE.Quaternion(), p = new THREE.Vector3(), s = new THREE.Vector3();
   let last = -Infinity;
   return {
