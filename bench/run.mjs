@@ -176,6 +176,15 @@ async function avatarFigures(_ctx, page) {
 
 if (only === 'autorig') await withBenchPage('none', autoRigFigures);
 if (only === 'avatar') await withBenchPage('none', avatarFigures);
+// the tracker's layers, each off in turn, on the out-of-rig judge (docs/tracking.md's ablation; not in `all`: five judge runs)
+if (only === 'ablation') await withBenchPage('none', async (_ctx, page) => {
+  const glb = readFileSync(join(DATA, 'rigs/readyplayerme/rpm_avatar_arkit52_visemes.glb')).toString('base64');
+  const rom = readFileSync(join(DATA, 'mocap/alex_rom_3.csv'), 'utf8'), talk = readFileSync(join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv'), 'utf8');
+  await page.route((url) => url.origin !== new URL(page.url()).origin, (route) => route.abort());
+  for (const r of await page.evaluate(([g, a, b]) => window.runAvatarAblation(g, a, b), [glb, rom, talk])) {
+    emit(`quality.ablation_${r.layer}_avatar_mae_mean`, r.cal, `weight MAE over 51 targets, calibrated (uncalibrated ${r.uncal.toFixed(3)}; headline 8 ${r.headline.toFixed(3)}; head ${r.head.toFixed(2)}°; uncalibrated neutral max ${r.neutralMax.toFixed(2)})`);
+  }
+});
 if (only === 'edit') await withBenchPage('edit', async (ctx, page, server) => {
   for (const [id, v, unit] of await page.evaluate(() => window.benchResults)) emit(id, v, unit);
   await editFigures(ctx, page, server);

@@ -15,6 +15,7 @@ import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { cleanWithDatabase, motionDatabase } from '../../web/record/clean-with-database';
 import { createTake, mapColumns, sampleTake, type Take } from '../../web/record/take';
 import { benchTracker } from './bench-tracker';
+import type { TrackerOptions } from '../../web/track/tracker';
 import { QUALITY_TARGETS } from './closed-loop';
 import { faceLandmarker } from './mediapipe-landmarker';
 
@@ -61,6 +62,10 @@ export interface AvatarJudgeOptions {
   size?: [number, number];
   /** Frames whose render to keep as PNG data URLs (for looking at). */
   snapshots?: number[];
+  /** The tracker's options (an ablation: a layer off), default the studio's. */
+  tracker?: TrackerOptions;
+  /** Run MediaPipe beside it (default true; off for ablations, whose baseline is the full tracker). */
+  peer?: boolean;
 }
 
 const deg = Math.PI / 180;
@@ -179,7 +184,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
   frames.forEach((fr, f) => names.forEach((nm, k) => { truth[f * names.length + k] = fr.w[nm] ?? 0; }));
   const snapshots: string[] = [];
   const pass = async (calibrate: boolean) => {
-    const { tracker, pose } = await benchTracker();
+    const { tracker, pose } = await benchTracker(o.tracker);
     tracker.focalPx = null;
     const got = new Float32Array(truth.length);
     const headErr: number[] = [];
@@ -229,7 +234,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
   try {
     const raw = await pass(false);
     const cal = await pass(true);
-    const mp = await peerPass();
+    const mp = o.peer === false ? { got: new Float32Array(truth.length), neutralSub: new Float32Array(truth.length), headErr: [] as number[] } : await peerPass();
     const neutral = frames.map((fr) => fr.neutral);
     // the calibrated pass is scored after its calibration frames; the others on every frame
     const scored = frames.map((fr) => !fr.neutral);

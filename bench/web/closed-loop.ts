@@ -12,6 +12,7 @@ import * as THREE from 'three';
 import { loadGltfUrl } from '../../web/io/load-gltf';
 import { GUIDED_EXPRESSIONS } from '../../web/track/tracker';
 import { benchTracker } from './bench-tracker';
+import { faceLandmarker } from './mediapipe-landmarker';
 import { FaceRender, type FaceRenderOptions } from './face-render';
 import * as L from '../../web/rig/default-face/landmarks';
 import { seededRandom } from '../../tests/support/random.mjs';
@@ -79,6 +80,8 @@ export interface ClosedLoopOptions {
   /** Tell the tracker the camera's focal length (default true; false: `focalPx` or its default guess). */
   knownFocal?: boolean;
   focalPx?: number;
+  /** Also run MediaPipe's Face Landmarker on the same frames, scored by the same code (default false). */
+  peer?: boolean;
 }
 
 export interface ClosedLoopResult {
@@ -109,6 +112,8 @@ export interface ClosedLoopResult {
    */
   zero: { mae: Record<string, number>; maeMean: number; headDeg: number };
   neutral: { mae: Record<string, number>; maeMean: number };
+  /** With `peer`: MediaPipe's Face Landmarker on the frames the tracker found, as shipped and with its reading of the calibration frames subtracted. */
+  peer?: { mae: Record<string, number>; maeMean: number; neutralMaeMean: number };
   /** Mean over frames of the summed weights of all targets the frames do not use (false activations). */
   spurious: number;
   /** Held still for a second (after settling): mean standard deviation of the weights, largest head wobble (°). */
@@ -161,10 +166,13 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   };
   let snaps: ClosedLoopResult['snapshots'];
   const lmErr: Record<string, number[]> = Object.fromEntries(Object.keys(regions).map((k) => [k, []]));
+  const peer = opt.peer ? await faceLandmarker() : null;
+  let peerLast: Record<string, number> = {};
   const render = async (weights: Float32Array, yaw: number, pitch: number, roll: number) => {
     face.render(weights, yaw, pitch, roll);
     face.project(truthLm);
     clock += 1000 / 30;
+    if (peer) peerLast = peer.track(canvas, clock).weights;
     if (opt.hybrid) {
       const p = await tracker.landmarksOf(canvas);
       if (!p.found || !p.landmarks) return { found: false };
@@ -192,7 +200,11 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   // neutral calibration: a second of the relaxed face, facing the camera
   const done = tracker.calibrate(20);
   const blink = Float32Array.from(names, (n) => (/^eyeBlink/.test(n) ? 1 : 0));
-  for (let f = 0; f < 20; f++) await render(opt.blinkWhileCalibrating && f >= 6 && f < 11 ? blink : w, 0, 0, 0);
+  const peerRest: Record<string, number> = {};
+  for (let f = 0; f < 20; f++) {
+    await render(opt.blinkWhileCalibrating && f >= 6 && f < 11 ? blink : w, 0, 0, 0);
+    for (const [n, v] of Object.entries(peerLast)) peerRest[n] = (peerRest[n] ?? 0) + v / 20;
+  }
   await done;
   // the neutral-only baseline: what the tracker reads on the neutral face, right after calibrating
   const atRest = tracker.weightsByName();
@@ -258,6 +270,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   });
   let a = { w: idx.map(() => 0), yaw: 0, pitch: 0, roll: 0 }, b = keyPose();
   const err: number[][] = targets.map(() => []);
+  const peerErr: number[][] = targets.map(() => []), peerNeutralErr: number[][] = targets.map(() => []);
   const headErr: number[] = [];
   const spurious: number[] = [];
   const trace: ClosedLoopResult['trace'] = [];
@@ -275,6 +288,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     tracked++;
     const got = tracker.weightsByName();
     targets.forEach((n, k) => err[k].push(Math.abs(got[n] - w[idx[k]])));
+    if (peer) targets.forEach((n, k) => { peerErr[k].push(Math.abs((peerLast[n] ?? 0) - w[idx[k]])); peerNeutralErr[k].push(Math.abs(Math.max(0, (peerLast[n] ?? 0) - (peerRest[n] ?? 0)) - w[idx[k]])); });
     spurious.push(Object.entries(got).reduce((acc, [n, v]) => acc + (measured.has(n) ? 0 : v), 0));
     qTrue.setFromEuler(new THREE.Euler(pitch, yaw, roll, 'YXZ'));
     qEst.fromArray(trackPose.rotation);
@@ -315,8 +329,11 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const jitter = mean(targets.map((_, k) => sd(settled.map((h) => h[k]))));
   face.dispose();
   tracker.dispose();
+  peer?.close();
+  const peerMae = Object.fromEntries(targets.map((n, k) => [n, mean(peerErr[k])]));
   const rig = opt.deltas ? { basis: tracker.basis.basis, rowWeights: tracker.rowWeights, names: tracker.basis.names } : undefined;
   const landmarkPx = Object.fromEntries(Object.entries(lmErr).map(([k, e]) => [k, mean(e)]));
   return { targets: [...targets], rig, mae, slope, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead), spurious: mean(spurious),
-    zero: { mae: zeroMae, maeMean: mean(Object.values(zeroMae)), headDeg: zeroHead }, neutral: { mae: neutralMae, maeMean: mean(Object.values(neutralMae)) } };
+    zero: { mae: zeroMae, maeMean: mean(Object.values(zeroMae)), headDeg: zeroHead }, neutral: { mae: neutralMae, maeMean: mean(Object.values(neutralMae)) },
+    peer: peer ? { mae: peerMae, maeMean: mean(Object.values(peerMae)), neutralMaeMean: mean(targets.map((_, k) => mean(peerNeutralErr[k]))) } : undefined };
 }

@@ -38,12 +38,13 @@ const results: Line[] = [];
   await initCore();
   const r = await runClosedLoop(url, { frames, fit });
   // one seed's motion is a noisy judge (0.10–0.15 from seed to seed): the same over five more
-  const bySeed = async (list: number[]) => { const runs: (typeof r)[] = []; for (const seed of list) runs.push(await runClosedLoop(url, { frames, fit, seed, jitterFrames: 0 })); return runs; };
+  const bySeed = async (list: number[], peer = false) => { const runs: (typeof r)[] = []; for (const seed of list) runs.push(await runClosedLoop(url, { frames, fit, seed, jitterFrames: 0, peer })); return runs; };
   const meanOf = (runs: (typeof r)[], f: (x: typeof r) => number) => runs.reduce((t, x) => t + f(x), 0) / runs.length;
   const seeds = [3, 5, 9, 11, 13], more = [r, ...(await bySeed(seeds))];
   const overSeeds = (f: (x: typeof r) => number) => meanOf(more, f);
   // held-out seeds: never used for learning or tuning (docs/benchmarks.md); the goal figures are these
-  const heldout = await bySeed(HELDOUT_SEEDS);
+  // (MediaPipe's Face Landmarker beside it on the same frames)
+  const heldout = await bySeed(HELDOUT_SEEDS, true);
   const overHeldout = (f: (x: typeof r) => number) => meanOf(heldout, f);
   const g = await runClosedLoop(url, { frames, fit, gaze: true });
   // the fit alone: the true landmarks, and the same with 1 px of noise on every coordinate
@@ -76,6 +77,7 @@ const results: Line[] = [];
     ['quality.zero_mae_mean_6seeds', overSeeds((x) => x.zero.maeMean), `weight (do-nothing baseline, the same seeds)`],
     ['quality.head_deg_6seeds', overSeeds((x) => x.headDeg), `degrees (mean over seeds 7, ${seeds.join(', ')})`],
     ['quality.heldout_mae_mean', overHeldout((x) => x.maeMean), `weight (held-out seeds ${HELDOUT_SEEDS.join(', ')}: never tuned on)`],
+    ['quality.heldout_mp_mae_mean', overHeldout((x) => x.peer!.maeMean), `weight (MediaPipe's Face Landmarker on the same frames, as shipped; its neutral reading subtracted: ${overHeldout((x) => x.peer!.neutralMaeMean).toFixed(3)})`],
     ['quality.heldout_zero_mae_mean', overHeldout((x) => x.zero.maeMean), 'weight (do-nothing baseline on the held-out seeds)'],
     ['quality.heldout_neutral_only_mae_mean', overHeldout((x) => x.neutral.maeMean), 'weight (neutral-only baseline on the held-out seeds)'],
     ['quality.heldout_vs_zero', overHeldout((x) => x.maeMean) / overHeldout((x) => x.zero.maeMean), 'ratio of the held-out error to the do-nothing one (lower is better)'],
@@ -218,6 +220,26 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   const file = (b64: string, name: string) => new File([base64ToBytes(b64) as BlobPart], name, { type: 'model/gltf-binary' });
   const r = await autoRigBench(file(bare, 'rpm-bare.glb'), file(artist, 'rpm.glb'), { timing, visemes: visemes ? file(visemes, 'rpm-visemes.glb') : undefined });
   return { lines: r.lines, judge: r.judge, personalise: r.personalise, visemes: r.visemes, report: r.rig.report, kept: r.rig.kept.reduce((a, b) => a + b, 0) };
+};
+// the simplification ablation on the out-of-rig judge: each layer of the tracker off in turn, no peer
+(window as unknown as { runAvatarAblation: unknown }).runAvatarAblation = async (glb: string, rom: string, talk: string) => {
+  const { avatarJudge } = await import('./avatar-judge');
+  const { parseLiveLinkCsv } = await import('../../web/io/llf-csv');
+  await initCore();
+  const takes = [{ take: parseLiveLinkCsv(rom, 'alex_rom_3.csv').take, light: 'studio' as const }, { take: parseLiveLinkCsv(talk, 'MySlate_3.csv').take, light: 'window' as const }];
+  const layers: [string, import('../../web/track/tracker').TrackerOptions][] = [
+    ['full', {}],
+    ['no_network_response', { networkResponse: null }],
+    ['no_response_columns', { responseColumns: null }],
+    ['no_error_modes', { errorModes: null }],
+    ['no_mirrored_reading', { mirrorPass: 'off' }],
+  ];
+  const out: { layer: string; cal: number; uncal: number; headline: number; head: number; neutralMax: number }[] = [];
+  for (const [layer, tracker] of layers) {
+    const r = await avatarJudge(base64ToBytes(glb), takes, { tracker, peer: false });
+    out.push({ layer, cal: r.calibrated.maeMean, uncal: r.uncalibrated.maeMean, headline: r.calibrated.headlineMean, head: r.calibrated.headDeg, neutralMax: r.uncalibrated.neutralMax });
+  }
+  return out;
 };
 // the out-of-rig tracking judge: the avatar rendered at real Live Link Face curves (texts passed in by the runner)
 (window as unknown as { runAvatar: unknown }).runAvatar = async (glb: string, rom: string, talk: string, o: { step?: number; maxFrames?: number; snapshots?: number[] } = {}) => {
