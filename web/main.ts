@@ -56,7 +56,7 @@ import { fitCrossMap } from './mocap/cross-map';
 import { cleanWithDatabase, motionDatabase } from './record/clean-with-database';
 import { MocapPanel, type MocapMethod } from './ui/mocap-panel';
 import { CorrespondenceError } from './mocap/correspond';
-import { loadPlacement, savePlacement, type SurfacePoint } from './mocap/marker-placement';
+import { bindingOf, loadPlacement, savePlacement, type SurfacePoint } from './mocap/marker-placement';
 import { createTake, frameAt } from './record/take';
 import { WebIO } from '@gltf-transform/core';
 import { MarkerPoints } from './view/marker-points';
@@ -589,7 +589,7 @@ let builtinBytes: Uint8Array | null = null;
  * with where each marker sat on the face for that solve (`points`) and where the automatic
  * correspondence puts it (`auto`).
  */
-const markerSources = new Map<string, { raw: MarkerTake; file: string; targets: Float32Array; points: SurfacePoint[]; auto: SurfacePoint[]; headMarkers: string[] }>();
+const markerSources = new Map<string, { raw: MarkerTake; file: string; targets: Float32Array; points: SurfacePoint[]; binding: ReturnType<typeof bindingOf>; auto: SurfacePoint[]; headMarkers: string[] }>();
 
 /** A marker take solved on the built-in face by `method`, as a take of the 52 ARKit weights. */
 async function solveMarkerTake(raw: MarkerTake, file: string, method: MocapMethod, name = raw.name, headMarkers?: string[]) {
@@ -612,7 +612,7 @@ async function solveMarkerTake(raw: MarkerTake, file: string, method: MocapMetho
   const rotation = Array.from({ length: F }, (_, i) => r.rotation.subarray(i * 4, i * 4 + 4));
   const t = createTake(name, rig.names, r.times, rows, { rotation }, `mocap: ${file}`);
   t.markers = { labels: raw.labels, xyz: r.targets, valid: raw.valid };
-  markerSources.set(t.id, { raw, file, targets: r.targets, points: r.correspondence.points, auto: r.autoPoints, headMarkers: r.headMarkers });
+  markerSources.set(t.id, { raw, file, targets: r.targets, points: r.correspondence.points, binding: bindingOf(r.correspondence.points), auto: r.autoPoints, headMarkers: r.headMarkers });
   return { take: t, r, ms: performance.now() - t0 };
 }
 
@@ -727,7 +727,7 @@ const showMarkers = (t: number) => {
 view.beforeRender(() => {
   const src = player.take && markerSources.get(player.take.id);
   if (!src || !model || model.label !== BUILTIN_LABEL || !markerPoints.shown) { markerPoints.showFit(null); return; }
-  markerPoints.showFit(model.core.points(Uint32Array.from(src.points.flatMap((p) => p.vertices)), Float32Array.from(src.points.flatMap((p) => p.bary))), model.root);
+  markerPoints.showFit(model.core.points(src.binding.vertices, src.binding.bary), model.root);
 });
 player.onTime = (t) => {
   showMarkers(t); showSource(); panel.setTime(t, player.take ? duration(player.take) : 0); timeline.setTime(t); if (!player.playing) panel.setState(recorder.recording, false); };
@@ -737,12 +737,12 @@ player.onTime = (t) => {
  * (the rig's target order at the time).
  */
 const mocapPairs: { kind: string; source: Float64Array; frame: number; names: string[]; weights: Float32Array }[] = [];
-/** What a pair reads of frame `f` of take `t`. */
-function pairSource(t: Take, f: number): { kind: string; source: Float64Array } {
+/** What a pair reads of take `t`: which markers or targets (`kind`, to match pairs with takes), and frame `f`'s vector. */
+function pairSource(t: Take): { kind: string; at: (f: number) => Float64Array } {
   const src = markerSources.get(t.id);
-  if (src) return { kind: `the markers ${src.raw.labels.join(', ')}`, source: markerMotion(src.targets, src.raw.labels.length, f) };
+  if (src) { const M = src.raw.labels.length; return { kind: `the markers ${src.raw.labels.join(', ')}`, at: (f) => markerMotion(src.targets, M, f) }; }
   const n = t.names.length;
-  return { kind: `the targets ${t.names.join(', ')}`, source: Float64Array.from(t.weights.subarray(f * n, (f + 1) * n)) };
+  return { kind: `the targets ${t.names.join(', ')}`, at: (f) => Float64Array.from(t.weights.subarray(f * n, (f + 1) * n)) };
 }
 // the selected take as performed, on the built-in face, beside the rig being posed (drawn while the Mocap panel is open)
 const sourcePreview = new SourcePreview(DEFAULT_RIG_URL);
@@ -832,7 +832,8 @@ const mocapPanel = new MocapPanel($('panel'), {
     const sel = library.selected;
     if (!sel) { mocapPanel.say('Select a take first.'); return; }
     const frame = nearestFrame(sel, player.time);
-    const { kind, source } = pairSource(sel, frame);
+    const { kind, at } = pairSource(sel);
+    const source = at(frame);
     let note = '';
     if (mocapPairs.length && mocapPairs[0].names.join() !== pose.names.join()) { mocapPairs.length = 0; note = ' (the earlier pairs were posed on another rig and were cleared)'; }
     if (mocapPairs.length && mocapPairs[0].kind !== kind) { mocapPairs.length = 0; note = ' (the earlier pairs came from a take of other markers or targets and were cleared)'; }
@@ -847,10 +848,11 @@ const mocapPanel = new MocapPanel($('panel'), {
     if (mocapPairs.length && mocapPairs[0].names.join() !== pose.names.join()) { mocapPairs.length = 0; mocapPanel.setPairs(0); mocapPanel.say('The pairs were posed on another rig and were cleared: pair frames with poses of this rig.'); return; }
     if (mocapPairs.length < 3) { mocapPanel.say(`Map from pairs needs at least 3 pairs (there ${mocapPairs.length === 1 ? 'is 1' : `are ${mocapPairs.length}`}): pause on a frame, pose the rig to match it, press Pair.`); return; }
     const F = sel.times.length;
-    if (pairSource(sel, 0).kind !== mocapPairs[0].kind) { mocapPanel.say(`The pairs come from a take of other ${markerSources.has(sel.id) ? 'markers' : 'targets'} than "${sel.name}": clear them and pair frames of this take.`); return; }
+    const from = pairSource(sel);
+    if (from.kind !== mocapPairs[0].kind) { mocapPanel.say(`The pairs come from a take of other ${markerSources.has(sel.id) ? 'markers' : 'targets'} than "${sel.name}": clear them and pair frames of this take.`); return; }
     try {
       const map = fitCrossMap(mocapPairs.map((p) => p.source), mocapPairs.map((p) => p.weights), { components: Math.min(4, mocapPairs.length - 1) });
-      const rows = Array.from({ length: F }, (_, f) => Float32Array.from(map.apply(pairSource(sel, f).source)));
+      const rows = Array.from({ length: F }, (_, f) => Float32Array.from(map.apply(from.at(f))));
       const head = { rotation: Array.from({ length: F }, (_, f) => sel.rotation.subarray(f * 4, f * 4 + 4)), translation: Array.from({ length: F }, (_, f) => sel.translation.subarray(f * 3, f * 3 + 3)) };
       const src = markerSources.get(sel.id);
       const take = createTake(`${src?.raw.name ?? sel.name} (pairs)`, pose.names, sel.times, rows, head, `pairs: ${src?.file ?? sel.source}`);

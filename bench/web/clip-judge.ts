@@ -15,6 +15,9 @@
 import { benchTracker } from './bench-tracker';
 import { faceLandmarker } from './mediapipe-landmarker';
 import { QUALITY_TARGETS } from './closed-loop';
+import { correlation, mean } from '../../tests/support/stats.mjs';
+
+const variance = (v: number[]) => { const m = mean(v); return mean(v.map((x) => (x - m) ** 2)); };
 
 export interface ClipJudge {
   /** Mean per-target standard deviation over the still runs: Blendface, MediaPipe. */
@@ -95,10 +98,7 @@ export async function clipJudge(frames: ImageBitmap[], fps: number, o: { stillFr
   const agreement: Record<string, number> = {};
   for (const n of names) {
     const x = ours.slice(calFrames).map((r) => r[n] ?? 0), y = theirs.slice(calFrames).map((r) => r[n] ?? 0);
-    const mx = x.reduce((a, b) => a + b, 0) / x.length, my = y.reduce((a, b) => a + b, 0) / y.length;
-    let sxy = 0, sxx = 0, syy = 0;
-    for (let i = 0; i < x.length; i++) { sxy += (x[i] - mx) * (y[i] - my); sxx += (x[i] - mx) ** 2; syy += (y[i] - my) ** 2; }
-    if (sxx > 1e-8 && syy > 1e-8) agreement[n] = sxy / Math.sqrt(sxx * syy);
+    if (variance(x) > 1e-8 / x.length && variance(y) > 1e-8 / y.length) agreement[n] = correlation(x, y);
   }
   const rs = Object.values(agreement), head = QUALITY_TARGETS.map((t) => agreement[t]).filter((v) => v !== undefined);
   return {

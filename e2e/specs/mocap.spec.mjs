@@ -5,7 +5,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { openStudio, DATA } from '../harness.mjs';
+import { openStudio, DATA, correlation } from '../harness.mjs';
 
 const MARKERS = join(DATA, 'mocap/markers');
 let s;
@@ -286,8 +286,7 @@ test('reference pairs map an ARKit take onto a rig with other targets (Khronos "
   assert.deepEqual(mapped.names, await api(() => window.blendface.names()));
   const out = await api((id) => window.blendface.takeData(id), mapped.id);
   const key = (k) => Array.from({ length: out.frames }, (_, f) => out.weights[f * out.names.length + out.names.indexOf(k)]);
-  const corr = (x, y) => { const mx = x.reduce((a, b) => a + b) / x.length, my = y.reduce((a, b) => a + b) / y.length; let sxy = 0, sxx = 0, syy = 0; for (let i = 0; i < x.length; i++) { sxy += (x[i] - mx) * (y[i] - my); sxx += (x[i] - mx) ** 2; syy += (y[i] - my) ** 2; } return sxy / Math.sqrt(sxx * syy); };
-  const rj = corr(jaw, key('Key 1')), rb = corr(blink, key('Key 2'));
+  const rj = correlation(jaw, key('Key 1')), rb = correlation(blink, key('Key 2'));
   console.log(`ARKit → Key 1..8 from ${picks.size} pairs: Key 1 follows jawOpen r ${rj.toFixed(3)}, Key 2 follows eyeBlinkLeft r ${rb.toFixed(3)}; Key 3 max ${Math.max(...key('Key 3')).toFixed(3)}`);
   assert.ok(rj > 0.8 && rb > 0.8, `r ${rj}, ${rb}`);
   assert.ok(Math.max(...key('Key 3')) < 0.05, 'a key no pair used stays still');

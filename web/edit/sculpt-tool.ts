@@ -103,11 +103,6 @@ export class SculptTool {
     this.mask = k.slice();
   }
 
-  private ndc(e: PointerEvent): THREE.Vector2 {
-    const r = this.view.canvas.getBoundingClientRect();
-    return new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1);
-  }
-
   private hit(ndc: THREE.Vector2, m: RigModel) {
     this.raycaster.setFromCamera(ndc, this.view.camera);
     return this.raycaster.intersectObjects(m.meshes, false).find((h) => h.face) ?? null;
@@ -154,7 +149,7 @@ export class SculptTool {
     if (!this.on || e.button !== 0 || e.altKey || this.stroke) return;
     const m = this.model();
     if (!m) return;
-    const h = this.hit(this.ndc(e), m);
+    const h = this.hit(this.view.ndc(e), m);
     if (!h) return; // a miss orbits
     e.preventDefault();
     e.stopImmediatePropagation();
@@ -178,8 +173,7 @@ export class SculptTool {
       this.hooks.refuse(/weight ~0/.test(msg) ? `Dial "${this.settings.target}" in first: its weight is 0 in this mix, and a sculpt is stored divided by it (edit in context).` : `The stroke could not start: ${msg}`);
       return;
     }
-    this.view.controls.enabled = false;
-    try { this.view.canvas.setPointerCapture(e.pointerId); } catch { /* synthetic pointer */ }
+    this.view.holdPointer(e);
     const original = binding.mesh.geometry;
     const live = this.liveGeometry(original, m, binding);
     binding.mesh.geometry = live;
@@ -237,7 +231,7 @@ export class SculptTool {
     if (!this.on) return;
     const m = this.model();
     if (!m) return;
-    const ndc = this.ndc(e);
+    const ndc = this.view.ndc(e);
     const s = this.stroke;
     if (!s) {
       // hover: the cursor on the surface, sized as the brush would be
@@ -270,8 +264,7 @@ export class SculptTool {
     if (!s) return;
     e.stopImmediatePropagation();
     this.stroke = null;
-    this.view.controls.enabled = true;
-    try { if (this.view.canvas.hasPointerCapture(e.pointerId)) this.view.canvas.releasePointerCapture(e.pointerId); } catch { /* released */ }
+    this.view.releasePointer(e);
     this.finish(s);
   }
 

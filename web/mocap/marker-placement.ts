@@ -17,6 +17,11 @@ export type Placement = Record<string, SurfacePoint>;
 
 const PREFIX = 'blendface.markerPlacement:';
 
+/** Surface points as the core's point queries take them: 3 vertex indices and 3 weights per point. */
+export function bindingOf(points: readonly SurfacePoint[]): { vertices: Uint32Array; bary: Float32Array } {
+  return { vertices: Uint32Array.from(points.flatMap((p) => p.vertices)), bary: Float32Array.from(points.flatMap((p) => p.bary)) };
+}
+
 /** The storage key of a marker set: its labels, sorted, so the order of a file's columns does not matter. */
 export function placementKey(labels: string[]): string {
   return PREFIX + [...labels].sort().join('|');

@@ -16,7 +16,7 @@ import type { MarkerTake } from './marker-take';
 import { actorBlendshapeSteps, type ActorBlendshapeOptions, type ActorBlendshapes } from './actor-blendshapes';
 import { runSteps, within, type Steps } from '../math/steps';
 import { applySim, correspondMarkers, type Correspondence, type MarkerSurface } from './correspond';
-import type { Placement } from './marker-placement';
+import { bindingOf, type Placement } from './marker-placement';
 
 /** Labels of markers on the skull: forehead, nose bridge, temples, ears, head bands. */
 export const SKULL = /fore ?head|nose ?top|nose ?bridge|bridge|temple|ear(?!th)|head ?band|^head/i;
@@ -196,8 +196,7 @@ export function* retargetSteps(take: MarkerTake, core: CoreRig, surface: MarkerS
     const d = [0, 1, 2].map((k) => st.xyz[i * 3 + k] - st.xyz[(ref * M + m) * 3 + k]);
     for (let k = 0; k < 3; k++) targets[i * 3 + k] = rest[m][k] + s * (r[k * 3] * d[0] + r[k * 3 + 1] * d[1] + r[k * 3 + 2] * d[2]);
   }
-  const vertices = Uint32Array.from(corr.points.flatMap((p) => p.vertices));
-  const bary = Float32Array.from(corr.points.flatMap((p) => p.bary));
+  const { vertices, bary } = bindingOf(corr.points);
   // targets the markers cannot see (eye rotations, the tongue: they move no marker much) stay at 0
   const model = markerBasis(core, vertices, bary);
   const most = Math.max(...model.response);

@@ -11,8 +11,9 @@
  */
 import * as THREE from 'three';
 import type { RigModel } from '../rig/rig-model';
-import type { SurfacePoint } from '../mocap/marker-placement';
+import { bindingOf, type SurfacePoint } from '../mocap/marker-placement';
 import type { Viewport } from './viewport';
+import { surfacePointAt } from './pins';
 
 const tmp = new THREE.Vector3();
 
@@ -20,6 +21,8 @@ export class MarkerPlacer {
   private labels: string[] = [];
   private points: SurfacePoint[] = [];
   private spheres: THREE.Mesh[] = [];
+  /** `points` as the core takes them (made again when a point moves). */
+  private binding: ReturnType<typeof bindingOf> | null = null;
   private dragging: { index: number; point: SurfacePoint | null } | null = null;
   private raycaster = new THREE.Raycaster();
   private material = new THREE.MeshStandardMaterial({ color: 0x52d1ff, emissive: 0x0b4a66, roughness: 0.4, depthTest: false });
@@ -49,6 +52,7 @@ export class MarkerPlacer {
     this.hide();
     this.labels = [...labels];
     this.points = points.map((p) => ({ vertices: [...p.vertices], bary: [...p.bary] }) as SurfacePoint);
+    this.binding = null;
     this.manual = new Set(manual);
     for (const l of labels) {
       const s = new THREE.Mesh(new THREE.SphereGeometry(1, 12, 8), this.manual.has(l) ? this.placedMaterial : this.material);
@@ -80,18 +84,12 @@ export class MarkerPlacer {
   private follow() {
     const m = this.model();
     if (!m || !this.spheres.length) return;
-    const v = Uint32Array.from(this.points.flatMap((p) => p.vertices));
-    const b = Float32Array.from(this.points.flatMap((p) => p.bary));
-    const at = m.core.points(v, b);
+    this.binding ??= bindingOf(this.points);
+    const at = m.core.points(this.binding.vertices, this.binding.bary);
     this.spheres.forEach((s, k) => {
       s.position.copy(m.root.localToWorld(tmp.set(at[k * 3], at[k * 3 + 1], at[k * 3 + 2])));
       s.scale.setScalar(this.view.rigRadius * (this.dragging?.index === k ? 0.016 : 0.011));
     });
-  }
-
-  private ndc(e: PointerEvent): THREE.Vector2 {
-    const r = this.view.canvas.getBoundingClientRect();
-    return new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1);
   }
 
   /** The marker drawn nearest the pointer, within 12 px. */
@@ -107,20 +105,15 @@ export class MarkerPlacer {
   }
 
   /** The face's surface point under the pointer (its first mesh, the skin, which markers sit on). */
-  private surfaceAt(ndc: THREE.Vector2): { point: SurfacePoint; world: THREE.Vector3 } | null {
+  private surfaceAt(ndc: THREE.Vector2): SurfacePoint | null {
     const m = this.model();
     const skin = m?.bindings[0];
     if (!m || !skin) return null;
     this.raycaster.setFromCamera(ndc, this.view.camera);
     const hit = this.raycaster.intersectObject(skin.mesh, false).find((h) => h.face);
     if (!hit || !hit.face) return null;
-    const P = m.core.evaluated();
-    const vi: [number, number, number] = [skin.offset + hit.face.a, skin.offset + hit.face.b, skin.offset + hit.face.c];
-    const local = m.root.worldToLocal(hit.point.clone());
-    const tri = vi.map((i) => new THREE.Vector3(P[i * 3], P[i * 3 + 1], P[i * 3 + 2]));
-    const w = new THREE.Vector3();
-    if (!new THREE.Triangle(tri[0], tri[1], tri[2]).getBarycoord(local, w)) return null;
-    return { point: { vertices: vi, bary: [w.x, w.y, w.z] }, world: hit.point };
+    const { vertices, bary, ok } = surfacePointAt(m, skin.offset, hit.face, hit.point);
+    return ok ? { vertices, bary } : null;
   }
 
   private down(e: PointerEvent) {
@@ -129,8 +122,7 @@ export class MarkerPlacer {
     if (i < 0) return; // not on a marker: the pins and the orbit controls get the gesture
     e.preventDefault();
     e.stopImmediatePropagation();
-    this.view.controls.enabled = false;
-    try { this.view.canvas.setPointerCapture(e.pointerId); } catch { /* no active pointer */ }
+    this.view.holdPointer(e);
     this.dragging = { index: i, point: null };
     this.spheres[i].material = this.activeMaterial;
     this.onPick(this.labels[i]);
@@ -141,10 +133,11 @@ export class MarkerPlacer {
     const d = this.dragging;
     if (!d) return;
     e.stopImmediatePropagation();
-    const at = this.surfaceAt(this.ndc(e));
+    const at = this.surfaceAt(this.view.ndc(e));
     if (!at) return; // off the face: the marker stays where it was last on it
-    d.point = at.point;
-    this.points[d.index] = at.point;
+    d.point = at;
+    this.points[d.index] = at;
+    this.binding = null;
     this.view.requestRender();
   }
 
@@ -153,8 +146,7 @@ export class MarkerPlacer {
     if (!d) return;
     e.stopImmediatePropagation();
     this.dragging = null;
-    this.view.controls.enabled = true;
-    try { if (this.view.canvas.hasPointerCapture(e.pointerId)) this.view.canvas.releasePointerCapture(e.pointerId); } catch { /* already released */ }
+    this.view.releasePointer(e);
     const label = this.labels[d.index];
     if (d.point) {
       this.manual.add(label);

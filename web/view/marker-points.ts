@@ -9,7 +9,21 @@
  * dots.show(faceMesh, take, player.time);
  */
 import * as THREE from 'three';
-import type { Take } from '../record/take';
+import { frameAt, type Take } from '../record/take';
+
+/** `n` points drawn over everything, positions to fill in. */
+function pointsOf(n: number, material: THREE.PointsMaterial, name: string, order: number): THREE.Points {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(new Float32Array(n * 3), 3));
+  const p = new THREE.Points(g, material);
+  p.renderOrder = order;
+  p.frustumCulled = false;
+  p.name = name;
+  return p;
+}
+
+/** Whether `p` exists, hangs on `parent` and holds `n` points. */
+const fits = (p: THREE.Points | null, parent: THREE.Object3D, n: number): p is THREE.Points => !!p && p.parent === parent && (p.geometry.attributes.position as THREE.BufferAttribute).count === n;
 
 export class MarkerPoints {
   private points: THREE.Points | null = null;
@@ -25,20 +39,12 @@ export class MarkerPoints {
     const mk = take?.markers;
     if (!mesh || !take || !mk || !take.times.length) { this.hide(); return; }
     const M = mk.labels.length;
-    if (!this.points || this.points.parent !== mesh || (this.points.geometry.attributes.position as THREE.BufferAttribute).count !== M) {
+    if (!fits(this.points, mesh, M)) {
       this.hide();
-      const g = new THREE.BufferGeometry();
-      g.setAttribute('position', new THREE.Float32BufferAttribute(new Float32Array(M * 3), 3));
-      this.points = new THREE.Points(g, this.material);
-      this.points.renderOrder = 15;
-      this.points.frustumCulled = false;
-      this.points.name = 'markers';
+      this.points = pointsOf(M, this.material, 'markers', 15);
       mesh.add(this.points);
     }
-    // the frame at or before `time`
-    let lo = 0, hi = take.times.length - 1;
-    while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (take.times[mid] <= time) lo = mid; else hi = mid - 1; }
-    const f = lo;
+    const f = frameAt(take, time);
     const attr = this.points.geometry.attributes.position as THREE.BufferAttribute;
     const out = attr.array as Float32Array;
     let n = 0;
@@ -60,14 +66,9 @@ export class MarkerPoints {
   showFit(at: Float32Array | null, root?: THREE.Object3D) {
     if (!this.points || !at) { this.hideFit(); return; }
     const n = at.length / 3;
-    if (!this.fit || this.fit.parent !== this.points.parent || (this.fit.geometry.attributes.position as THREE.BufferAttribute).count !== n) {
+    if (!fits(this.fit, this.points.parent!, n)) {
       this.hideFit();
-      const g = new THREE.BufferGeometry();
-      g.setAttribute('position', new THREE.Float32BufferAttribute(new Float32Array(n * 3), 3));
-      this.fit = new THREE.Points(g, this.fitMaterial);
-      this.fit.renderOrder = 16;
-      this.fit.frustumCulled = false;
-      this.fit.name = 'marker-fit';
+      this.fit = pointsOf(n, this.fitMaterial, 'marker-fit', 16);
       this.points.parent!.add(this.fit);
     }
     const attr = this.fit.geometry.attributes.position as THREE.BufferAttribute;

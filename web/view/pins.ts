@@ -26,6 +26,21 @@ export interface Pin {
 
 const tmp = new THREE.Vector3();
 
+/**
+ * A ray hit on a mesh of the rig (its binding's `offset`, the hit `face` and world `point`) as a
+ * surface point: the triangle's vertices in the core's numbering and the hit's barycentric weights
+ * in the triangle as the core draws it now (morphed, root space); `ok` false for a degenerate one.
+ */
+export function surfacePointAt(m: RigModel, offset: number, face: THREE.Face, point: THREE.Vector3): { vertices: [number, number, number]; bary: [number, number, number]; ok: boolean } {
+  const P = m.core.evaluated();
+  const vertices: [number, number, number] = [offset + face.a, offset + face.b, offset + face.c];
+  const local = m.root.worldToLocal(point.clone());
+  const tri = vertices.map((i) => new THREE.Vector3(P[i * 3], P[i * 3 + 1], P[i * 3 + 2]));
+  const w = new THREE.Vector3();
+  const ok = !!new THREE.Triangle(tri[0], tri[1], tri[2]).getBarycoord(local, w);
+  return { vertices, bary: [w.x, w.y, w.z], ok };
+}
+
 export class PinTool {
   readonly pins: Pin[] = [];
   mirror = false;
@@ -43,11 +58,6 @@ export class PinTool {
     el.addEventListener('pointerup', (e) => this.up(e));
     el.addEventListener('pointercancel', (e) => this.up(e));
     view.beforeRender(() => this.follow());
-  }
-
-  private ndc(e: PointerEvent): THREE.Vector2 {
-    const r = this.view.canvas.getBoundingClientRect();
-    return new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1);
   }
 
   /** Rig-root space ↔ world. */
@@ -118,18 +128,11 @@ export class PinTool {
   }
 
   private makePin(offset: number, mesh: THREE.Mesh, face: THREE.Face, point: THREE.Vector3): Pin {
-    const m = this.model()!;
-    // barycentric coordinates of the hit in the triangle of the (morphed) surface, in root space
-    const P = m.core.evaluated();
-    const vi: [number, number, number] = [offset + face.a, offset + face.b, offset + face.c];
-    const local = m.root.worldToLocal(point.clone());
-    const tri = vi.map((i) => new THREE.Vector3(P[i * 3], P[i * 3 + 1], P[i * 3 + 2]));
-    const bary = new THREE.Vector3();
-    new THREE.Triangle(tri[0], tri[1], tri[2]).getBarycoord(local, bary);
+    const { vertices: vi, bary } = surfacePointAt(this.model()!, offset, face, point);
     const sphere = new THREE.Mesh(new THREE.SphereGeometry(1, 16, 12), this.material);
     sphere.renderOrder = 10;
     this.view.overlay.add(sphere);
-    const pin: Pin = { vertices: vi, bary: [bary.x, bary.y, bary.z], sphere, hold: new THREE.Vector3() };
+    const pin: Pin = { vertices: vi, bary, sphere, hold: new THREE.Vector3() };
     this.pins.push(pin);
     this.view.requestRender();
     return pin;
@@ -152,7 +155,7 @@ export class PinTool {
 
   private down(e: PointerEvent) {
     if (e.button !== 0 || !this.model()) return;
-    const ndc = this.ndc(e);
+    const ndc = this.view.ndc(e);
     let pin = this.hitPin(ndc);
     if (pin && e.shiftKey) {
       this.remove(pin);
@@ -163,9 +166,7 @@ export class PinTool {
     if (!pin) return; // a miss: the orbit controls get the gesture
     e.preventDefault();
     e.stopImmediatePropagation();
-    this.view.controls.enabled = false;
-    // synthetic or already-ended pointers cannot be captured; the drag works without it
-    try { this.view.canvas.setPointerCapture(e.pointerId); } catch { /* no active pointer */ }
+    this.view.holdPointer(e);
     this.startDrag(pin, ndc);
   }
 
@@ -193,7 +194,7 @@ export class PinTool {
 
   private move(e: PointerEvent) {
     if (!this.dragging) return;
-    this.dragTo(this.ndc(e));
+    this.dragTo(this.view.ndc(e));
   }
 
   /** Moves the dragged pin under `ndc` and solves. */
@@ -232,8 +233,7 @@ export class PinTool {
     pin.sphere.material = this.material;
     if (pin.twin) pin.twin.sphere.material = this.material;
     this.dragging = null;
-    this.view.controls.enabled = true;
-    try { if (this.view.canvas.hasPointerCapture(e.pointerId)) this.view.canvas.releasePointerCapture(e.pointerId); } catch { /* already released */ }
+    this.view.releasePointer(e);
     this.view.requestRender();
   }
 }

@@ -128,6 +128,24 @@ export class Viewport {
   }
 
   /** Renders now (for tests and screenshots). */
+  /** A pointer's position in the canvas's normalised device coordinates (x right, y up, −1…1). */
+  ndc(e: { clientX: number; clientY: number }): THREE.Vector2 {
+    const r = this.canvas.getBoundingClientRect();
+    return new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1);
+  }
+
+  /** A tool takes the pointer for a drag: the orbit controls pause and the pointer is captured (synthetic pointers cannot be; the drag works without). */
+  holdPointer(e: PointerEvent) {
+    this.controls.enabled = false;
+    try { this.canvas.setPointerCapture(e.pointerId); } catch { /* no active pointer */ }
+  }
+
+  /** …and gives it back when the drag ends. */
+  releasePointer(e: PointerEvent) {
+    this.controls.enabled = true;
+    try { if (this.canvas.hasPointerCapture(e.pointerId)) this.canvas.releasePointerCapture(e.pointerId); } catch { /* already released */ }
+  }
+
   renderNow() {
     for (const fn of this.onFrame) fn();
     this.renderer.render(this.scene, this.camera);
