@@ -181,7 +181,9 @@ if (only === 'ablation') await withBenchPage('none', async (_ctx, page) => {
   const glb = readFileSync(join(DATA, 'rigs/readyplayerme/rpm_avatar_arkit52_visemes.glb')).toString('base64');
   const rom = readFileSync(join(DATA, 'mocap/alex_rom_3.csv'), 'utf8'), talk = readFileSync(join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv'), 'utf8');
   await page.route((url) => url.origin !== new URL(page.url()).origin, (route) => route.abort());
-  for (const r of await page.evaluate(([g, a, b]) => window.runAvatarAblation(g, a, b), [glb, rom, talk])) {
+  // BLENDFACE_ABLATION=layer,layer… runs only those (default every layer)
+  const layers = (process.env.BLENDFACE_ABLATION ?? '').split(',').filter(Boolean);
+  for (const r of await page.evaluate(([g, a, b, l]) => window.runAvatarAblation(g, a, b, l), [glb, rom, talk, layers])) {
     emit(`quality.ablation_${r.layer}_avatar_mae_mean`, r.cal, `weight MAE over 51 targets, calibrated (uncalibrated ${r.uncal.toFixed(3)}; headline 8 ${r.headline.toFixed(3)}; head ${r.head.toFixed(2)}°; uncalibrated neutral max ${r.neutralMax.toFixed(2)})`);
   }
 });

@@ -43,7 +43,7 @@ export interface ClosedLoopOptions {
   /** Render settings to try (diagnostics; defaults: FaceRender's). */
   render?: FaceRenderOptions;
   /** The landmark network (default the tracker's: attention). */
-  model?: 'attention' | 'mesh';
+  model?: import('../../web/track/landmark-client').LandmarkModel;
   /** Fit terms to try (defaults: the tracker's own). */
   fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number; depthWeight?: number; poseDepth?: number; networkResponse?: null; responseColumns?: null; errorModes?: { shapes: number[][]; l2: number[] } | null };
   /**

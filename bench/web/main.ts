@@ -222,7 +222,7 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   return { lines: r.lines, judge: r.judge, personalise: r.personalise, visemes: r.visemes, report: r.rig.report, kept: r.rig.kept.reduce((a, b) => a + b, 0) };
 };
 // the simplification ablation on the out-of-rig judge: each layer of the tracker off in turn, no peer
-(window as unknown as { runAvatarAblation: unknown }).runAvatarAblation = async (glb: string, rom: string, talk: string) => {
+(window as unknown as { runAvatarAblation: unknown }).runAvatarAblation = async (glb: string, rom: string, talk: string, only: string[] = []) => {
   const { avatarJudge } = await import('./avatar-judge');
   const { parseLiveLinkCsv } = await import('../../web/io/llf-csv');
   await initCore();
@@ -233,9 +233,13 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     ['no_response_columns', { responseColumns: null }],
     ['no_error_modes', { errorModes: null }],
     ['no_mirrored_reading', { mirrorPass: 'off' }],
+    // the Face Landmarker's networks: v2 landmarks as the input, the blendshape scores as evidence
+    ['v2_landmarks', { model: 'v2' }],
+    ['blendshape_evidence', { blendshapeEvidence: 1 }],
+    ['v2_and_evidence', { model: 'v2', blendshapeEvidence: 1 }],
   ];
   const out: { layer: string; cal: number; uncal: number; headline: number; head: number; neutralMax: number }[] = [];
-  for (const [layer, tracker] of layers) {
+  for (const [layer, tracker] of layers.filter(([l]) => !only.length || only.includes(l))) {
     const r = await avatarJudge(base64ToBytes(glb), takes, { tracker, peer: false });
     out.push({ layer, cal: r.calibrated.maeMean, uncal: r.uncalibrated.maeMean, headline: r.calibrated.headlineMean, head: r.calibrated.headDeg, neutralMax: r.uncalibrated.neutralMax });
   }

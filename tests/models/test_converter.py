@@ -162,3 +162,53 @@ def test_dense_heads_run_as_gemm_with_the_same_results(name):
     assert set(a) == set(b)
     for k in a:
         assert np.abs(a[k] - b[k]).max() <= 1e-4, k
+
+
+# --- MediaPipe's Face Landmarker networks (face_landmarker.task): v2 landmarks and blendshapes
+
+def v2_landmarks(x):
+    ref = run_tflite(ROOT / ".cache" / "models" / "face_landmarks_detector.tflite", x)
+    got = run_onnx(MODELS / "face_landmarks_detector.onnx", x)
+    return ref, got
+
+
+def test_v2_landmarks_match_tflite_on_a_real_photo():
+    x = photo(256, 0.0, 1.0, (150, 30, 330, 210))
+    ref, got = v2_landmarks(x)
+    assert set(ref) == set(got)
+    for k in ref:
+        assert ref[k].shape == got[k].shape, k
+        diff = np.abs(ref[k].astype(np.float64) - got[k]).max()
+        print(f"face_landmarks_detector:{k} max |diff| = {diff:.2e} (range {np.abs(ref[k]).max():.1f})")
+        assert diff <= 1e-3, f"{k}: {diff}"
+    lm = got["Identity"].reshape(478, 3)
+    assert 1 / (1 + np.exp(-got["Identity_1"].item())) > 0.9, "the photo shows a face"
+    assert lm[:, 0].min() > 0 and lm[:, 0].max() < 256 and lm[:, 1].min() > 0 and lm[:, 1].max() < 256
+    # the irises (468–477) sit between their eye's corners (33/133 and 263/362)
+    for centre, a, b in ((468, 33, 133), (473, 263, 362)):
+        lo, hi = sorted((lm[a, 0], lm[b, 0]))
+        assert lo < lm[centre, 0] < hi
+
+
+def test_blendshapes_match_tflite_and_read_the_points_they_name():
+    import json
+    meta = json.loads((MODELS / "face_blendshapes.json").read_text())
+    assert meta["labels"][0] == "_neutral" and len(meta["labels"]) == 52 and "jawOpen" in meta["labels"]
+    assert len(meta["points"]) == 146 and meta["points"] == sorted(set(meta["points"])) and meta["points"][-1] == 477
+    _, got = v2_landmarks(photo(256, 0.0, 1.0, (150, 30, 330, 210)))
+    lm = got["Identity"].reshape(478, 3)
+    pts = lm[meta["points"], :2][None].astype(np.float32)
+    ref = run_tflite(ROOT / ".cache" / "models" / "face_blendshapes.tflite", pts)
+    s = __import__("onnxruntime").InferenceSession(str(MODELS / "face_blendshapes.onnx"), providers=["CPUExecutionProvider"])
+    out = s.run(None, {"input": pts})[0]
+    (k, r), = ref.items()
+    assert r.shape == out.shape == (52,)
+    diff = np.abs(r - out).max()
+    print(f"face_blendshapes max |diff| = {diff:.2e}")
+    assert diff <= 1e-3
+    scores = dict(zip(meta["labels"], out))
+    # a closed-mouthed smiling astronaut: the scores are probabilities, the mouth is not wide open
+    assert np.all((out >= 0) & (out <= 1)) and scores["jawOpen"] < 0.3 and scores["mouthSmileLeft"] > 0.2
+    # the network is invariant to where the points are and how large (it normalises them itself)
+    moved = run_tflite(ROOT / ".cache" / "models" / "face_blendshapes.tflite", (pts * 2.5 + 40).astype(np.float32))
+    assert np.abs(list(moved.values())[0] - r).max() < 1e-3

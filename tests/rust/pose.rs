@@ -266,3 +266,30 @@ fn neutral_calibration_ignores_a_blink_or_a_word_during_it() {
         assert!((fit.w[k] - w_true[k]).abs() < 0.02, "w[{k}] = {} vs {}", fit.w[k], w_true[k]);
     }
 }
+
+#[test]
+fn evidence_pulls_a_target_towards_its_value_by_its_strength_and_leaves_the_others() {
+    // the face at w = 0.6 on target 0; evidence says 0.2 for it: at strength 1 (as much as its
+    // landmarks) the fit meets halfway, at strength 0 it ignores it; target 1 has none throughout
+    let mut r = Rng::new(41);
+    let (n_lm, n_t) = (80, 3);
+    let (neutral, basis) = synthetic_face(&mut r, n_lm, n_t, 0.5);
+    let opt = FitOptions { l2: 1e-8, l1: 0.0, temporal: 0.0, alternations: 6, depth_weight: 1.0, pose_depth: 1.0 };
+    let mut fit = plain_fitter(&neutral, &basis, n_lm, n_t, 30, opt);
+    let w_true = [0.6, 0.3, 0.0];
+    let obs = observe(&neutral, &basis, &w_true, &rot(&mut r), 2.0, [1.0, 2.0, 3.0], || 0.0);
+    let settle = |fit: &mut LandmarkFitter| { for _ in 0..4 { fit.fit(&obs); } fit.w.clone() };
+    let plain = settle(&mut fit);
+    assert!((plain[0] - 0.6).abs() < 1e-3, "{plain:?}");
+    fit.set_evidence(&[0.2, 0.9, 0.0], &[1.0, 0.0, f32::NAN]);
+    let pulled = settle(&mut fit);
+    // targets 0 and 1 share landmarks, so the halfway point is only near 0.4
+    assert!((pulled[0] - 0.4).abs() < 0.08, "target 0 meets the evidence halfway: {pulled:?}");
+    assert!(pulled[0] < 0.5, "{pulled:?}");
+    fit.set_evidence(&[0.2, 0.9, 0.0], &[100.0, 0.0, 0.0]);
+    let strong = settle(&mut fit);
+    assert!((strong[0] - 0.2).abs() < 0.02, "strong evidence wins: {strong:?}");
+    fit.set_evidence(&[], &[]);
+    let back = settle(&mut fit);
+    assert!((back[0] - 0.6).abs() < 1e-3 && (back[1] - 0.3).abs() < 1e-3, "no evidence, the landmarks alone: {back:?}");
+}

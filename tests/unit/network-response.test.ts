@@ -24,7 +24,7 @@ describe('responseGains', () => {
       return d;
     });
     const g = responseGains(deltas, truth, basis, [0, 1, 2], { prior: 1e-4 });
-    expect(g.length).toBe(468 * 3);
+    expect(g!.length).toBe(468 * 3);
     for (const i of [0, 17, 150, 299]) {
       expect(g[i * 3]).toBeCloseTo(gxy(i), 2);
       expect(g[i * 3 + 1]).toBe(g[i * 3]);
@@ -54,14 +54,14 @@ describe('withNetworkResponse', () => {
   });
 
   it('the learnt response is there for both landmark networks: the chin moves about half as far as it should', () => {
-    for (const g of [NETWORK_RESPONSE.attention, NETWORK_RESPONSE.mesh]) {
+    for (const g of [NETWORK_RESPONSE.attention!, NETWORK_RESPONSE.mesh!]) {
       expect(g.length).toBe(468 * 3);
       expect(g.every(Number.isFinite)).toBe(true);
       expect(g[152 * 3]).toBeGreaterThan(0.2);
       expect(g[152 * 3]).toBeLessThan(0.6);
     }
     // the attention model's refined eyes follow the lids nearly all the way
-    expect(NETWORK_RESPONSE.attention[159 * 3]).toBeGreaterThan(0.7);
+    expect(NETWORK_RESPONSE.attention![159 * 3]).toBeGreaterThan(0.7);
   });
 });
 
@@ -113,7 +113,7 @@ describe('withResponseColumns', () => {
   it('the learnt jawOpen shapes: the chin drops, and the upper face lifts a little as the network reports it', () => {
     const UPPER = [159, 386, 105, 334, 6]; // lids, brows, nose bridge
     for (const m of ['attention', 'mesh'] as const) {
-      const c = RESPONSE_COLUMNS[m].jawOpen;
+      const c = RESPONSE_COLUMNS[m]!.jawOpen;
       expect(c.length).toBe(470 * 3);
       expect(c.every(Number.isFinite)).toBe(true);
       expect(c[152 * 3 + 1]).toBeLessThan(-0.2); // the chin, rig y up

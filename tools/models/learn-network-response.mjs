@@ -2,7 +2,8 @@
 // reports (see web/track/network-response.ts), and web/track/error-modes.json: the network's
 // usual errors (see web/track/error-modes.ts), for both landmark models, on the closed-loop
 // harness (bench/web/learn/) textured with four frames of the webcam clip (not the astronaut photo the harness is
-// judged on). Run: node tools/models/learn-network-response.mjs (builds, then about 4 minutes).
+// judged on). Run: node tools/models/learn-network-response.mjs [model…] (builds, then about 2
+// minutes per model; default attention, v2 and mesh; models not named keep what they had).
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -24,13 +25,19 @@ const photos = AT_SECONDS.map((t) => {
   return `data:image/png;base64,${readFileSync(png).toString('base64')}`;
 });
 const server = await startPreview(root);
+const MODELS = process.argv.slice(2).length ? process.argv.slice(2) : ['attention', 'v2', 'mesh'];
+const before = { response: JSON.parse(readFileSync(join(root, 'web/track/network-response.json'), 'utf8')), modes: JSON.parse(readFileSync(join(root, 'web/track/error-modes.json'), 'utf8')) };
 const COLUMNS = ['jawOpen'], STRENGTH = 0.15, KEEP_UNDER = ['cheekPuff'];
 const MODES = 40, MODE_STRENGTH = 200, MODES_SKIP_UNDER = ['eyeBlinkLeft', 'eyeBlinkRight', 'cheekPuff'];
 const modes = { about: `learnt by tools/models/learn-network-response.mjs with network-response.json, from the same frames: ${MODES} modes, prior strength ${MODE_STRENGTH}, none where ${MODES_SKIP_UNDER.join(', ')} move the face; per model: rows per mode, each mode's largest magnitude (scale), its L2 weight, and the modes as int8 (value/scale × 127), base64` };
 const out = { about: `learnt by tools/models/learn-network-response.mjs: ${CLIP} at ${AT_SECONDS.join(' s, ')} s, ${FRAMES} frames each, prior ${PRIOR}; 3 per landmark (x, y share one, then depth); columns: whole tracking shapes of ${COLUMNS.join(', ')} (3 per landmark), prior strength ${STRENGTH}, the scaled rig shape kept where ${KEEP_UNDER.join(', ')} moves the face`, columns: {} };
 const { page, close } = await openBenchPage('learnResponse', { base: server.url, args: ['--no-sandbox'] });
 try {
-  for (const model of ['attention', 'mesh']) {
+  for (const model of ['attention', 'v2', 'mesh']) {
+    if (!MODELS.includes(model)) {
+      if (before.response[model]) { out[model] = before.response[model]; out.columns[model] = before.response.columns[model]; modes[model] = before.modes[model]; }
+      continue;
+    }
     const t0 = Date.now();
     const r = await page.evaluate(([u, o]) => window.learnResponse(u, o), [photos, { model, frames: FRAMES, prior: PRIOR, columns: COLUMNS, columnStrength: STRENGTH, keepUnder: KEEP_UNDER, errorModes: MODES, errorModeStrength: MODE_STRENGTH, errorModesSkipUnder: MODES_SKIP_UNDER }]);
     out[model] = r.gains.map((g) => Math.round(g * 1000) / 1000);

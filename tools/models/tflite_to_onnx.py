@@ -2,11 +2,13 @@
 Converts MediaPipe's face models (.tflite) to ONNX for onnxruntime-web.
 
 Handles exactly the ops those models use: DEQUANTIZE (fp16 weights, folded into float32
-constants), CONV_2D, DEPTHWISE_CONV_2D, PRELU, ADD, MUL, RELU, MAX_POOL_2D, PAD, RESHAPE,
-STRIDED_SLICE (the identity one the attention model has) and CONCATENATION, plus the three
+constants), CONV_2D, DEPTHWISE_CONV_2D, PRELU, ADD, SUB, MUL, DIV, SQUARED_DIFFERENCE, RELU,
+LOGISTIC, NEG, SQRT, RSQRT, MEAN, SUM, TRANSPOSE, MAX_POOL_2D, PAD, RESHAPE, STRIDED_SLICE and
+CONCATENATION, plus the three
 MediaPipe custom ops of face_landmark_with_attention (version 2 semantics, written out in ONNX
 ops; see `custom_ops.py`). The ONNX graph keeps the TFLite input layout (NHWC) and output shapes;
-inside, 4-D tensors are NCHW. TF "SAME" padding is asymmetric (the extra pixel goes at the end),
+inside, image tensors are NCHW. A network whose input is not an image (the blendshape network reads
+146 points) keeps every tensor as TFLite lays it out; its 1×1 convolutions become MatMul. TF "SAME" padding is asymmetric (the extra pixel goes at the end),
 so every padding is written out explicitly. Twin heads (the attention model's two eyes) are then
 run as one on grouped convolutions (`merge_branches.py`): the same arithmetic, half the nodes;
 dense heads (a kernel over the whole map) become Gemm, whose weights are packed once (`dense_heads.py`).
@@ -58,7 +60,8 @@ class Converter:
         return f"t{i}_" + self.tensor(i).Name().decode().replace("/", "_").replace(":", "_")
 
     def shape(self, i):
-        return [int(x) for x in self.tensor(i).ShapeAsNumpy()]
+        t = self.tensor(i)
+        return [int(x) for x in t.ShapeAsNumpy()] if t.ShapeLength() else []
 
     def const(self, i):
         if i in self.consts:
@@ -115,8 +118,12 @@ class Converter:
         inp = g.Inputs(0)
         shape = self.shape(inp)
         graph_in = helper.make_tensor_value_info("input", TensorProto.FLOAT, shape)
-        self.node("Transpose", ["input"], [self.name(inp)], perm=[0, 3, 1, 2])
-        self.layout[inp] = "nchw"
+        if len(shape) == 4:
+            self.node("Transpose", ["input"], [self.name(inp)], perm=[0, 3, 1, 2])
+            self.layout[inp] = "nchw"
+        else:  # a point list (the blendshape network's input): every tensor stays as TFLite lays it out
+            self.node("Identity", ["input"], [self.name(inp)])
+            self.layout[inp] = "plain"
         for k in range(g.OperatorsLength()):
             op = g.Operators(k)
             code = self.m.OperatorCodes(op.OpcodeIndex())
@@ -161,6 +168,8 @@ class Converter:
         w = self.const(ins[1])  # O KH KW I
         b = self.const(ins[2]) if len(ins) > 2 and ins[2] >= 0 else np.zeros(w.shape[0], np.float32)
         kh, kw = w.shape[1], w.shape[2]
+        if self.layout.get(ins[0]) == "plain":
+            return self.pointwise_conv(op, o, ins, outs, w, b)
         pads = self.conv_pads(ins[0], kh, kw, o)
         out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction())
         self.node("Conv", [self.name(ins[0]), self.init("w", w.transpose(0, 3, 1, 2).astype(np.float32)), self.init("b", b.astype(np.float32))], [out],
@@ -168,6 +177,18 @@ class Converter:
         if act:
             self.node(act[0], act[1], act[2], **act[3])
         self.layout[outs[0]] = "nchw"
+
+    def pointwise_conv(self, op, o, ins, outs, w, b):
+        """A 1×1 convolution on a tensor kept in TFLite's layout: a product over the last axis."""
+        if w.shape[1:3] != (1, 1) or o.StrideH() != 1 or o.StrideW() != 1:
+            raise NotImplementedError("only 1×1, stride-1 convolutions outside image layout")
+        mm = self.fresh(self.name(outs[0]) + "_mm")
+        self.node("MatMul", [self.name(ins[0]), self.init("w", w.reshape(w.shape[0], -1).T.astype(np.float32))], [mm])
+        out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction())
+        self.node("Add", [mm, self.init("b", b.astype(np.float32))], [out])
+        if act:
+            self.node(act[0], act[1], act[2], **act[3])
+        self.layout[outs[0]] = "plain"
 
     def op_DEPTHWISE_CONV_2D(self, op, ins, outs):
         o = options(op, tflite.DepthwiseConv2DOptions)
@@ -195,26 +216,89 @@ class Converter:
 
     def elementwise(self, onnx_op, opts_cls, op, ins, outs, default_layout):
         """ADD / MUL: constant operands become initialisers (NCHW when 4-D), fused activation after."""
-        o = options(op, opts_cls)
+        o = options(op, opts_cls) if opts_cls else None
+        computed = [i for i in ins if i in self.layout]
+        nchw = any(self.layout[i] == "nchw" for i in computed)
         names = []
         for i in ins:
             c = self.const(i) if i not in self.layout else None
             if c is not None:
                 c = c.astype(np.float32)
-                names.append(self.init(onnx_op.lower() + "c", c.transpose(0, 3, 1, 2) if c.ndim == 4 else c))
+                names.append(self.init(onnx_op.lower() + "c", c.transpose(0, 3, 1, 2) if c.ndim == 4 and nchw else c))
+            elif nchw and self.layout.get(i) != "nchw" and len(self.shape(i)) == 4:
+                raise NotImplementedError(f"{onnx_op} of an NCHW and a plain 4-D tensor")
             else:
                 names.append(self.name(i))
-        out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction())
+        out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction() if o else tflite.ActivationFunctionType.NONE)
         self.node(onnx_op, names, [out])
         if act:
             self.node(act[0], act[1], act[2], **act[3])
-        self.layout[outs[0]] = self.layout.get(ins[0], default_layout)
+        self.layout[outs[0]] = "nchw" if nchw else ("plain" if computed else default_layout)
 
     def op_ADD(self, op, ins, outs):
         self.elementwise("Add", tflite.AddOptions, op, ins, outs, "nchw")
 
     def op_MUL(self, op, ins, outs):
         self.elementwise("Mul", tflite.MulOptions, op, ins, outs, "plain")
+
+    def op_SUB(self, op, ins, outs):
+        self.elementwise("Sub", tflite.SubOptions, op, ins, outs, "plain")
+
+    def op_DIV(self, op, ins, outs):
+        self.elementwise("Div", tflite.DivOptions, op, ins, outs, "plain")
+
+    def op_SQUARED_DIFFERENCE(self, op, ins, outs):
+        final = outs[0]
+        diff = self.fresh(self.name(final) + "_diff")
+        self.elementwise("Sub", None, op, ins, [final], "plain")
+        self.nodes[-1].output[0] = diff
+        self.node("Mul", [diff, diff], [self.name(final)])
+
+    def unary(self, onnx_op, ins, outs):
+        self.node(onnx_op, [self.name(ins[0])], [self.name(outs[0])])
+        self.layout[outs[0]] = self.layout.get(ins[0], "plain")
+
+    def op_LOGISTIC(self, op, ins, outs):
+        self.unary("Sigmoid", ins, outs)
+
+    def op_NEG(self, op, ins, outs):
+        self.unary("Neg", ins, outs)
+
+    def op_SQRT(self, op, ins, outs):
+        self.unary("Sqrt", ins, outs)
+
+    def op_RSQRT(self, op, ins, outs):
+        root = self.fresh(self.name(outs[0]) + "_sqrt")
+        self.node("Sqrt", [self.name(ins[0])], [root])
+        self.node("Reciprocal", [root], [self.name(outs[0])])
+        self.layout[outs[0]] = self.layout.get(ins[0], "plain")
+
+    def plain_input(self, i, what):
+        if self.layout.get(i) == "nchw":
+            raise NotImplementedError(f"{what} of an image-layout tensor")
+        return self.name(i)
+
+    def reduce(self, onnx_op, op, ins, outs):
+        o = options(op, tflite.ReducerOptions)
+        rank = len(self.shape(ins[0]))
+        axes = [int(a) % rank for a in np.atleast_1d(self.const(ins[1]))]
+        x = self.plain_input(ins[0], onnx_op)
+        if onnx_op == "ReduceSum":  # axes are an input from opset 13
+            self.node(onnx_op, [x, self.init("axes", np.array(axes, np.int64))], [self.name(outs[0])], keepdims=int(o.KeepDims()))
+        else:
+            self.node(onnx_op, [x], [self.name(outs[0])], axes=axes, keepdims=int(o.KeepDims()))
+        self.layout[outs[0]] = "plain"
+
+    def op_MEAN(self, op, ins, outs):
+        self.reduce("ReduceMean", op, ins, outs)
+
+    def op_SUM(self, op, ins, outs):
+        self.reduce("ReduceSum", op, ins, outs)
+
+    def op_TRANSPOSE(self, op, ins, outs):
+        perm = [int(a) for a in self.const(ins[1])]
+        self.node("Transpose", [self.plain_input(ins[0], "TRANSPOSE")], [self.name(outs[0])], perm=perm)
+        self.layout[outs[0]] = "plain"
 
     def op_MAX_POOL_2D(self, op, ins, outs):
         o = options(op, tflite.Pool2DOptions)
@@ -243,9 +327,23 @@ class Converter:
     def op_STRIDED_SLICE(self, op, ins, outs):
         begin, end, strides = (self.const(i) for i in ins[1:4])
         shape = self.shape(ins[0])
-        if not (np.all(begin == 0) and np.all(end == shape) and np.all(strides == 1)):
-            raise NotImplementedError("STRIDED_SLICE other than the identity")
-        self.node("Identity", [self.nhwc(ins[0])], [self.name(outs[0])])
+        o = options(op, tflite.StridedSliceOptions)
+        if o.EllipsisMask() or o.NewAxisMask():
+            raise NotImplementedError("STRIDED_SLICE with ellipsis or new axes")
+        # masked ends run to the axis' end; a shrunk axis is one index wide, then dropped
+        lo = [0 if o.BeginMask() >> a & 1 else int(begin[a]) for a in range(len(shape))]
+        hi = [shape[a] if o.EndMask() >> a & 1 else (lo[a] + 1 if o.ShrinkAxisMask() >> a & 1 else int(end[a])) for a in range(len(shape))]
+        x = self.nhwc(ins[0])
+        if lo == [0] * len(shape) and hi == shape and np.all(strides == 1):
+            if self.shape(outs[0]) == shape:
+                self.node("Identity", [x], [self.name(outs[0])])
+            else:
+                self.node("Reshape", [x, self.init("shape", np.array(self.shape(outs[0]), np.int64))], [self.name(outs[0])])
+        else:
+            sliced = self.fresh(self.name(outs[0]) + "_slice")
+            self.node("Slice", [x, self.init("starts", np.array(lo, np.int64)), self.init("ends", np.array(hi, np.int64)),
+                                self.init("axes", np.arange(len(shape), dtype=np.int64)), self.init("steps", np.array(strides, np.int64))], [sliced])
+            self.node("Reshape", [sliced, self.init("shape", np.array(self.shape(outs[0]), np.int64))], [self.name(outs[0])])
         self.layout[outs[0]] = "plain"
 
     def custom_options(self, op):
@@ -267,10 +365,10 @@ class Converter:
     def op_CONCATENATION(self, op, ins, outs):
         o = options(op, tflite.ConcatenationOptions)
         axis = o.Axis()
-        if any(self.layout.get(i) == "nchw" for i in ins):
-            names = [self.nhwc(i) for i in ins]
-        else:
-            names = [self.name(i) for i in ins]
+        def operand(i):
+            c = self.const(i) if i not in self.layout else None
+            return self.init("concat", c.astype(np.float32)) if c is not None else self.nhwc(i)
+        names = [operand(i) for i in ins]
         self.node("Concat", names, [self.name(outs[0])], axis=axis)
         self.layout[outs[0]] = "plain"
 

@@ -619,6 +619,10 @@ impl FaceFitCore {
     pub fn set_l2(&mut self, l2: &[f32]) {
         self.fit.set_l2(l2);
     }
+    /// Evidence for the next fits: per target a value and its strength relative to the landmarks'.
+    pub fn set_evidence(&mut self, values: &[f32], strengths: &[f32]) {
+        self.fit.set_evidence(values, strengths);
+    }
     /// Target `k`'s landmark shape replaced by a personal one (3 per landmark, rig frame).
     pub fn set_target_shape(&mut self, k: usize, shape: &[f32]) {
         self.fit.set_target_shape(k, Some(shape));

@@ -62,6 +62,12 @@ export class FaceFit {
   setL1(l1: Float32Array) { this.raw.set_l1(l1); }
   /** Per-target L2 penalties (one per target), replacing the uniform `l2` (a negative entry leaves that target's as it was). */
   setL2(l2: Float32Array) { this.raw.set_l2(l2); }
+  /**
+   * Evidence about the weights from outside the landmarks (e.g. a blendshape network's scores), for
+   * the next fits: target k is pulled towards `values[k]` with `strengths[k]` times the landmarks' own
+   * weight on it (0: no evidence). Keeps until set again.
+   */
+  setEvidence(values: Float32Array, strengths: Float32Array) { this.raw.set_evidence(values, strengths); }
   /** Records a frame of the relaxed face for the personal neutral (frames with NaNs are skipped). */
   calibrate(obs: Float32Array) { this.raw.calibrate(obs); }
   /** Makes the recorded frames the personal neutral: the half nearest the median face averaged (all of them up to three). Returns how many. */

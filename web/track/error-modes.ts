@@ -14,6 +14,7 @@
  * const fitBasis = withErrorModes(tracker.basis, ERROR_MODES.attention); // what the fit solves
  */
 import type { FaceFitBasis } from '../core';
+import type { LandmarkModel } from './landmark-client';
 import learnt from './error-modes.json';
 import { base64ToBytes } from '../io/base64';
 
@@ -41,8 +42,9 @@ export function decodeErrorModes(s: StoredErrorModes | undefined): ErrorModes | 
 }
 
 /** The learnt error modes per landmark network (`bench/web/learn/`, run by `tools/models/learn-network-response.mjs`). */
-export const ERROR_MODES: Record<'attention' | 'mesh', ErrorModes | null> = {
+export const ERROR_MODES: Partial<Record<LandmarkModel, ErrorModes | null>> = {
   attention: decodeErrorModes((learnt as { attention?: StoredErrorModes }).attention),
+  v2: decodeErrorModes((learnt as { v2?: StoredErrorModes }).v2),
   mesh: decodeErrorModes((learnt as { mesh?: StoredErrorModes }).mesh),
 };
 

@@ -10,6 +10,9 @@
  */
 import type { Roi } from './roi';
 
+/** The landmark networks: MediaPipe's attention model (v1, 478 points with irises), the Face Landmarker's v2 network (478), the plain v1 mesh (468). */
+export type LandmarkModel = 'attention' | 'v2' | 'mesh';
+
 /** One frame's result from the worker. */
 export interface LandmarkResult {
   type: string;
@@ -18,6 +21,8 @@ export interface LandmarkResult {
   presence: number;
   /** Image pixels, 3 per landmark (x right, y down, z relative depth), or null with no face. */
   landmarks: Float32Array | null;
+  /** The blendshape network's 52 scores (in `LandmarkClient.labels` order), when it runs and a face was found. */
+  scores?: Float32Array | null;
   width: number;
   height: number;
   /** When the frame was captured (ms, the page's clock). */
@@ -27,7 +32,9 @@ export interface LandmarkResult {
 }
 
 export interface LandmarkClientOptions {
-  model: 'attention' | 'mesh';
+  model: LandmarkModel;
+  /** Also run the blendshape network on each frame's landmarks (results' `scores`). */
+  blendshapes?: boolean;
   /** Each landmark's mirror twin for the mirrored reading (mirror-reading.ts), or null. */
   twins: Int32Array | null;
   mirror: 'off' | 'both' | 'alternate';
@@ -40,6 +47,8 @@ export class LandmarkClient {
   private ready: Promise<number> | null = null;
   private nextId = 0;
   private pending = new Map<number, (d: unknown) => void>();
+  /** The blendshape network's labels ('_neutral' and 51 ARKit names), once the worker is ready (empty without it). */
+  labels: string[] = [];
 
   constructor(private readonly o: LandmarkClientOptions) {}
 
@@ -51,13 +60,13 @@ export class LandmarkClient {
     this.ready = new Promise((resolve, reject) => {
       worker.onmessage = (e) => {
         const d = e.data;
-        if (d.type === 'ready') { loaded = true; resolve(d.threads); }
+        if (d.type === 'ready') { loaded = true; this.labels = d.labels ?? []; resolve(d.threads); }
         else if (d.type === 'error' && !loaded) reject(new Error(d.message));
         else if (this.pending.has(d.id)) { this.pending.get(d.id)!(d.type === 'error' ? null : d); this.pending.delete(d.id); }
         else this.onLive(d);
       };
     });
-    worker.postMessage({ type: 'init', base: new URL(import.meta.env.BASE_URL, location.href).href, threads, model: this.o.model, twins: this.o.twins, mirror: this.o.mirror });
+    worker.postMessage({ type: 'init', base: new URL(import.meta.env.BASE_URL, location.href).href, threads, model: this.o.model, blendshapes: this.o.blendshapes ?? false, twins: this.o.twins, mirror: this.o.mirror });
     return this.ready;
   }
 

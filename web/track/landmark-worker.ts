@@ -2,16 +2,18 @@
  * The tracker's worker: face detection and the face-landmark network in onnxruntime-web (Wasm SIMD,
  * two threads when the page is cross-origin isolated, models and runtime from our own origin): by
  * default MediaPipe's attention model (468 mesh points with refined lips and eyes, plus 2 × 5 iris
- * points: 478), or the plain 468-point mesh model.
+ * points: 478), the Face Landmarker's v2 network ('v2': the same 478 points from a 256×256 crop), or
+ * the plain 468-point mesh model. With `blendshapes`, the Face Landmarker's blendshape network reads
+ * 146 of the 478 points and scores the 52 ARKit targets (MediaPipe's labels, '_neutral' first).
  * Per frame: track the ROI from the previous landmarks, or detect when no face is tracked; crop
- * (rotated, ×1.5) to 192×192; infer; map the landmarks back to image pixels; declare the face lost
- * when the presence score drops below 0.5.
+ * (rotated, ×1.5) to the network's size; infer; map the landmarks back to image pixels; declare the
+ * face lost when the presence score drops below 0.5.
  *
- * Messages in:  { type: 'init', base, threads?, model?: 'attention' | 'mesh', mirror?, twins? (each landmark's mirror twin, irises included) } · { type: 'frame', id, bitmap, time } · { type: 'reset' }
+ * Messages in:  { type: 'init', base, threads?, model?: 'attention' | 'v2' | 'mesh', blendshapes?, mirror?, twins? (each landmark's mirror twin, irises included) } · { type: 'frame', id, bitmap, time } · { type: 'reset' }
  *               · { type: 'probe', id, bitmap, roi?, direct? } (one image on its own: detects unless given
  *               a ROI, never touches the tracked ROI; read both ways unless mirroring is off or `direct`)
  * Messages out: { type: 'ready', threads } · { type: 'result', id, time, found, presence,
- *               landmarks (Float32Array, image px), roi, timings } · { type: 'probe', id, found,
+ *               landmarks (Float32Array, image px), scores (Float32Array(52) or null), roi, timings } · { type: 'probe', id, found,
  *               landmarks, roi (from the landmarks) } · { type: 'error', message }
  */
 import * as ort from 'onnxruntime-web/wasm';
@@ -21,17 +23,23 @@ import { cropToImage, roiFromDetection, roiFromLandmarks, type Roi } from './roi
 
 let detector: ort.InferenceSession | null = null;
 let landmarker: ort.InferenceSession | null = null;
+let blendshaper: ort.InferenceSession | null = null;
+/** The blendshape network's input: which landmarks it reads (from its .json). */
+let blendshapePoints: number[] = [];
+let v2 = false;
 let roi: Roi | null = null;
 /** The attention model's refined outputs (from its .json): which mesh landmarks each refines; null: the plain mesh model. */
 let refinements: Record<string, { points: number; refines: number[] | null; eye: number[] | null }> | null = null;
 /** 468 mesh landmarks + 2 × 5 iris points (MediaPipe's 478), or 468 with the plain model. */
 const LANDMARKS = 478;
-const LM = 192, DET = 128;
-const crop = new OffscreenCanvas(LM, LM);
-const cropCtx = crop.getContext('2d', { willReadFrequently: true })!;
+const DET = 128;
+/** The landmark network's input side: 192 (v1 networks) or 256 (v2). */
+let LM = 192;
+let crop = new OffscreenCanvas(LM, LM);
+let cropCtx = crop.getContext('2d', { willReadFrequently: true })!;
 const det = new OffscreenCanvas(DET, DET);
 const detCtx = det.getContext('2d', { willReadFrequently: true })!;
-const lmInput = new Float32Array(LM * LM * 3);
+let lmInput = new Float32Array(LM * LM * 3);
 const raw = new Float32Array(LANDMARKS * 3);
 const mirroredRaw = new Float32Array(LANDMARKS * 3);
 /** Reading the crop mirrored too (mirror-reading.ts): each landmark's twin, and how ('alternate': every other frame, averaged). */
@@ -76,6 +84,10 @@ async function detect(bitmap: ImageBitmap): Promise<Roi | null> {
 async function infer(into: Float32Array): Promise<number> {
   const out = await landmarker!.run({ input: new ort.Tensor('float32', lmInput, [1, LM, LM, 3]) });
   let logit: number;
+  if (v2) {
+    into.set(out.Identity.data as Float32Array);
+    return (out.Identity_1.data as Float32Array)[0];
+  }
   // crop pixels: the mesh (x, y, z), refined in place where the attention model refines it, then the irises
   if (refinements) {
     into.set(out.output_mesh_identity.data as Float32Array);
@@ -125,7 +137,7 @@ async function landmarks(bitmap: ImageBitmap, r: Roi, way: 'direct' | 'mirrored'
   }
   const inferMs = performance.now() - t0;
   const presence = 1 / (1 + Math.exp(-logit));
-  const n = refinements ? LANDMARKS : 468;
+  const n = refinements || v2 ? LANDMARKS : 468;
   const lm = new Float32Array(n * 3);
   const zs = r.size / LM;
   for (let i = 0; i < n; i++) {
@@ -137,6 +149,17 @@ async function landmarks(bitmap: ImageBitmap, r: Roi, way: 'direct' | 'mirrored'
   return { lm, presence, inferMs };
 }
 
+const bsInput = new Float32Array(146 * 2);
+/** The blendshape network's 52 scores for 478 landmarks (image px), or null without the network (or with fewer points). */
+async function scoresOf(lm: Float32Array): Promise<Float32Array | null> {
+  if (!blendshaper || lm.length < LANDMARKS * 3) return null;
+  // the network normalises the points itself (centre and scale), so image pixels will do
+  blendshapePoints.forEach((i, k) => { bsInput[k * 2] = lm[i * 3]; bsInput[k * 2 + 1] = lm[i * 3 + 1]; });
+  const out = await blendshaper.run({ input: new ort.Tensor('float32', bsInput, [1, blendshapePoints.length, 2]) });
+  const scores = Float32Array.from(Object.values(out)[0].data as Float32Array);
+  return scores.every(Number.isFinite) ? scores : null;
+}
+
 self.onmessage = async (ev: MessageEvent) => {
   const msg = ev.data;
   try {
@@ -146,23 +169,33 @@ self.onmessage = async (ev: MessageEvent) => {
       // threads need cross-origin isolation, so one without it
       ort.env.wasm.numThreads = msg.threads ?? (self.crossOriginIsolated ? Math.min(2, navigator.hardwareConcurrency || 1) : 1);
       const opts: ort.InferenceSession.SessionOptions = { executionProviders: ['wasm'], graphOptimizationLevel: 'all' };
-      // the attention model (refined lips and eyes, irises) unless asked for the plain mesh model
-      const model = msg.model === 'mesh' ? 'face_landmark' : 'face_landmark_with_attention';
-      [detector, landmarker] = await Promise.all([
-        ort.InferenceSession.create(`${msg.base}generated/models/face_detection_short_range.onnx`, opts),
-        ort.InferenceSession.create(`${msg.base}generated/models/${model}.onnx`, opts),
+      // the attention model (refined lips and eyes, irises) unless asked for v2 or the plain mesh model
+      const model = msg.model === 'mesh' ? 'face_landmark' : msg.model === 'v2' ? 'face_landmarks_detector' : 'face_landmark_with_attention';
+      v2 = msg.model === 'v2';
+      LM = v2 ? 256 : 192;
+      crop = new OffscreenCanvas(LM, LM);
+      cropCtx = crop.getContext('2d', { willReadFrequently: true })!;
+      lmInput = new Float32Array(LM * LM * 3);
+      const models = `${msg.base}generated/models/`;
+      [detector, landmarker, blendshaper] = await Promise.all([
+        ort.InferenceSession.create(`${models}face_detection_short_range.onnx`, opts),
+        ort.InferenceSession.create(`${models}${model}.onnx`, opts),
+        msg.blendshapes ? ort.InferenceSession.create(`${models}face_blendshapes.onnx`, opts) : null,
       ]);
       mirror = msg.mirror ?? 'off';
       twins = msg.twins ?? null;
-      refinements = model === 'face_landmark' ? null : (await (await fetch(`${msg.base}generated/models/${model}.json`)).json()).refinements;
-      self.postMessage({ type: 'ready', threads: ort.env.wasm.numThreads });
+      refinements = model === 'face_landmark_with_attention' ? (await (await fetch(`${models}${model}.json`)).json()).refinements : null;
+      const meta = msg.blendshapes ? await (await fetch(`${models}face_blendshapes.json`)).json() : { points: [], labels: [] };
+      blendshapePoints = meta.points;
+      self.postMessage({ type: 'ready', threads: ort.env.wasm.numThreads, labels: meta.labels });
     } else if (msg.type === 'probe') {
       const bitmap: ImageBitmap = msg.bitmap;
       const r: Roi | null = msg.roi ?? (await detect(bitmap));
       const result = r ? await landmarks(bitmap, r, mirror === 'off' || msg.direct ? 'direct' : 'both') : null;
       bitmap.close();
       const found = accepted(result);
-      (self as unknown as Worker).postMessage({ type: 'probe', id: msg.id, found, landmarks: found ? result.lm : null, roi: found ? roiFromLandmarks(result.lm, 1.5) : null }, found ? [result.lm.buffer] : []);
+      const scores = found ? await scoresOf(result.lm) : null;
+      (self as unknown as Worker).postMessage({ type: 'probe', id: msg.id, found, landmarks: found ? result.lm : null, scores, roi: found ? roiFromLandmarks(result.lm, 1.5) : null }, found ? [result.lm.buffer] : []);
     } else if (msg.type === 'reset') {
       roi = null;
       alternate.reset();
@@ -183,13 +216,16 @@ self.onmessage = async (ev: MessageEvent) => {
         }
       }
       const ok = accepted(result) ? result : null, found = ok !== null;
+      const t1 = performance.now();
+      const scores = ok ? await scoresOf(ok.lm) : null;
+      const blendshapeMs = performance.now() - t1;
       if (mirror === 'alternate') { if (ok && !detected) alternate.push(ok.lm, way === 'mirrored'); else alternate.reset(); }
       const usedRoi = roi;
       roi = ok ? roiFromLandmarks(ok.lm, 1.5) : null;
       const w = bitmap.width, h = bitmap.height;
       bitmap.close();
       const reply = { type: 'result', id: msg.id, time: msg.time, found, presence: result?.presence ?? 0, width: w, height: h,
-        landmarks: ok?.lm ?? null, roi: usedRoi, timings: { stepMs: performance.now() - t0, inferMs: result?.inferMs ?? 0, detected } };
+        landmarks: ok?.lm ?? null, scores, roi: usedRoi, timings: { stepMs: performance.now() - t0, inferMs: result?.inferMs ?? 0, blendshapeMs, detected } };
       (self as unknown as Worker).postMessage(reply, ok ? [ok.lm.buffer] : []);
     }
   } catch (e) {

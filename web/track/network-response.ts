@@ -13,10 +13,11 @@
  * const fitted = withNetworkResponse(basis, NETWORK_RESPONSE.attention); // the tracker's basis
  */
 import type { FaceFitBasis } from '../core';
+import type { LandmarkModel } from './landmark-client';
 import learnt from './network-response.json';
 
 /** The learnt gains per landmark network: 3 per landmark of the 468 (x and y share one, then depth). */
-export const NETWORK_RESPONSE: Record<'attention' | 'mesh', readonly number[]> = { attention: learnt.attention, mesh: learnt.mesh };
+export const NETWORK_RESPONSE: Partial<Record<LandmarkModel, readonly number[]>> = { attention: learnt.attention, v2: (learnt as { v2?: number[] }).v2, mesh: learnt.mesh };
 
 /**
  * Whole tracking shapes learnt per landmark network, for the targets whose motion the network
@@ -24,7 +25,7 @@ export const NETWORK_RESPONSE: Record<'attention' | 'mesh', readonly number[]> =
  * the network also lifts the upper face, which the rig's shape read as eyeSquint, eyeWide and
  * brow targets. 3 per landmark of the tracking basis (the 468, then the 2 pupils).
  */
-export const RESPONSE_COLUMNS: Record<'attention' | 'mesh', Readonly<Record<string, readonly number[]>>> = learnt.columns;
+export const RESPONSE_COLUMNS: Partial<Record<LandmarkModel, Readonly<Record<string, readonly number[]>>>> = learnt.columns;
 
 /**
  * `shapes` (per target, `rows` each) with every row r scaled by `gains[r]` (rows past the gains,

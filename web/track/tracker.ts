@@ -16,7 +16,7 @@ import { mapColumns } from '../record/take';
 import { FIT_LANDMARKS } from './face-basis';
 import { IRIS_TWINS, landmarkTwins } from './mirror-reading';
 import { closeCamera, eachVideoFrame, openCamera } from './camera';
-import { LandmarkClient, type LandmarkResult } from './landmark-client';
+import { LandmarkClient, type LandmarkModel, type LandmarkResult } from './landmark-client';
 import { toObservations } from './observations';
 import { HeadFilter } from './head-filter';
 import { Calibration, type ExpressionLearning } from './calibration';
@@ -53,6 +53,11 @@ export interface TrackerOptions extends TrackingFitOptions {
    * unless 'off' (or asked for direct).
    */
   mirrorPass?: 'off' | 'both' | 'alternate';
+  /**
+   * The blendshape network's scores as evidence in the fit: each target is pulled towards its score
+   * with this strength relative to its landmarks' (0: the network does not run).
+   */
+  blendshapeEvidence?: number;
 }
 
 export class Tracker {
@@ -67,7 +72,9 @@ export class Tracker {
   stats = { startedAt: 0, firstFaceAt: 0, firstFaceFrame: -1, frames: 0, found: 0 };
   /** The last 200 landmark-network inference times (ms), for benchmarks. */
   lastInferTimes: number[] = [];
-  readonly model: 'attention' | 'mesh';
+  readonly model: LandmarkModel;
+  /** The blendshape network's last scores by ARKit name (empty when it does not run or no face was found). */
+  scores: Record<string, number> = {};
   /** The tracking basis: the targets' shapes as the network reports them. */
   readonly basis: FaceFitBasis;
   /** The fit's weight of each row (3 per landmark of FIT_LANDMARKS). */
@@ -84,16 +91,22 @@ export class Tracker {
   private cols: Int32Array = new Int32Array(0);
   private out = new Float32Array(0);
   private obs = new Float32Array(FIT_LANDMARKS * 3);
+  private readonly evidence: number;
+  /** Per target of the basis: its index in the blendshape network's labels (−1: none), made once the labels are known. */
+  private scoreIndex: Int32Array | null = null;
+  private evidenceValues = new Float32Array(0);
+  private evidenceStrengths = new Float32Array(0);
 
   constructor(private pose: Pose, basis: FaceFitBasis, procrustes: { id: number; weight: number }[], options: TrackerOptions = {}) {
     this.model = options.model ?? 'attention';
     const mirror = options.mirrorPass ?? 'alternate';
-    const twins = mirror === 'off' ? null : Int32Array.from([...landmarkTwins(basis.neutral.subarray(0, 468 * 3)), ...(this.model === 'attention' ? IRIS_TWINS : [])]);
+    const twins = mirror === 'off' ? null : Int32Array.from([...landmarkTwins(basis.neutral.subarray(0, 468 * 3)), ...(this.model !== 'mesh' ? IRIS_TWINS : [])]);
+    this.evidence = options.blendshapeEvidence ?? 0;
     this.t = trackingFit(basis, procrustes, options);
     this.basis = this.t.basis;
     this.rowWeights = this.t.rowWeights;
     this.cal = new Calibration(this.t, this.head);
-    this.client = new LandmarkClient({ model: this.model, twins, mirror });
+    this.client = new LandmarkClient({ model: this.model, twins, mirror, blendshapes: this.evidence > 0 });
     this.client.onLive = (d) => this.result(d); // the live loop's frames (an error frame counts as no face)
     this.remap();
   }
@@ -243,7 +256,7 @@ export class Tracker {
     const fps = this.times.length > 1 ? ((this.times.length - 1) * 1000) / (now - this.times[0]) : 0;
     let fitMs = 0;
     this.cal.frameStarted(frameTimeMs);
-    if (m.type === 'result' && m.found && m.landmarks) fitMs = this.fitLandmarks(m.landmarks, m.width, m.height, frameTimeMs);
+    if (m.type === 'result' && m.found && m.landmarks) fitMs = this.fitLandmarks(m.landmarks, m.width, m.height, frameTimeMs, m.scores ?? null);
     else this.t.fit.resetPose(); // the head may be anywhere when the face comes back
     this.cal.frameEnded(frameTimeMs);
     this.stats.frames++;
@@ -260,8 +273,9 @@ export class Tracker {
    * image pixels (x right, y down, z away from the camera in x's scale, relative to the face) from
    * a `width`×`height` image (perspective undone with `focalPx`, observations.ts); returns the fit's ms.
    */
-  fitLandmarks(lm: Float32Array, width: number, height: number, frameTimeMs = performance.now()): number {
+  fitLandmarks(lm: Float32Array, width: number, height: number, frameTimeMs = performance.now(), scores: Float32Array | null = null): number {
     toObservations(lm, width, height, this.focalPx, this.obs);
+    if (this.evidence > 0) this.setEvidence(scores);
     this.onObservation?.(this.obs);
     const t0 = performance.now();
     this.cal.beforeFit(this.obs, frameTimeMs);
@@ -271,6 +285,26 @@ export class Tracker {
       this.apply(frameTimeMs / 1000);
     }
     return performance.now() - t0;
+  }
+
+  /** The blendshape network's scores (or none this frame) as the fit's evidence. */
+  private setEvidence(scores: Float32Array | null) {
+    const labels = this.client.labels;
+    if (!this.scoreIndex && labels.length) {
+      this.scoreIndex = Int32Array.from(this.basis.names, (n) => labels.indexOf(n));
+      this.evidenceValues = new Float32Array(this.basis.names.length);
+      this.evidenceStrengths = new Float32Array(this.basis.names.length);
+    }
+    const idx = this.scoreIndex;
+    if (!idx) return;
+    this.scores = {};
+    for (let k = 0; k < idx.length; k++) {
+      const s = scores && idx[k] >= 0 ? scores[idx[k]] : NaN;
+      this.evidenceValues[k] = Number.isFinite(s) ? s : 0;
+      this.evidenceStrengths[k] = Number.isFinite(s) ? this.evidence : 0;
+      if (Number.isFinite(s)) this.scores[this.basis.names[k]] = s;
+    }
+    this.t.fit.setEvidence(this.evidenceValues, this.evidenceStrengths);
   }
 
   /** The fitted weights and head rotation onto the pose (targets the rig lacks or leaves undriven keep theirs). */

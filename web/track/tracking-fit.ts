@@ -8,6 +8,7 @@
  * t.fit.fit(observations); t.withoutErrors(t.fit.delta());
  */
 import { FaceFit, type FaceFitBasis } from '../core';
+import type { LandmarkModel } from './landmark-client';
 import { landmarkWeights, withoutGaze } from './face-basis';
 import { ERROR_MODES, withErrorModes, type ErrorModes } from './error-modes';
 import { NETWORK_RESPONSE, RESPONSE_COLUMNS, withNetworkResponse, withResponseColumns } from './network-response';
@@ -20,8 +21,8 @@ import { NETWORK_RESPONSE, RESPONSE_COLUMNS, withNetworkResponse, withResponseCo
 export const TRACK_L1 = 0.3;
 
 export interface TrackingFitOptions {
-  /** The landmark network: 'attention' (default: refined lips and eyes, irises for gaze) or the plain 468-point 'mesh' (no gaze). */
-  model?: 'attention' | 'mesh';
+  /** The landmark network: 'attention' (default: refined lips and eyes, irises for gaze), the Face Landmarker's 'v2' (irises too) or the plain 468-point 'mesh' (no gaze). */
+  model?: LandmarkModel;
   /** Fit terms (defaults: FaceFit's, but `l1`) and the weight of the expressive contours (default 10). */
   l2?: number;
   /** Sparsity of the expression targets (default TRACK_L1). Gaze (eyeLook*), read from the irises, keeps FaceFit's light default. */
@@ -54,17 +55,17 @@ export interface TrackingFit {
 
 /** Builds the tracker's fit for `basis` (the rig's landmark shapes) with `procrustes` as the head pose's rigid points. */
 export function trackingFit(basis: FaceFitBasis, procrustes: { id: number; weight: number }[], options: TrackingFitOptions = {}): TrackingFit {
-  const iris = (options.model ?? 'attention') === 'attention';
-  const model = iris ? 'attention' : 'mesh';
+  const model = options.model ?? 'attention';
+  const iris = model !== 'mesh';
   if (!iris) basis = withoutGaze(basis);
-  const response = options.networkResponse === undefined ? NETWORK_RESPONSE[model] : options.networkResponse;
+  const response = options.networkResponse === undefined ? NETWORK_RESPONSE[model] ?? null : options.networkResponse;
   if (response) basis = withNetworkResponse(basis, response);
-  const columns = options.responseColumns === undefined ? (response ? RESPONSE_COLUMNS[model] : null) : options.responseColumns;
+  const columns = options.responseColumns === undefined ? (response ? RESPONSE_COLUMNS[model] ?? null : null) : options.responseColumns;
   if (columns) basis = withResponseColumns(basis, columns);
   const rowWeights = landmarkWeights(options.contourWeight, { iris, depth: options.depthWeight });
   const l1 = options.l1 ?? TRACK_L1;
   // the fit solves for the targets (their indices kept) and then the error modes, if any
-  const stored = options.errorModes === undefined ? (response ? ERROR_MODES[model] : null) : options.errorModes;
+  const stored = options.errorModes === undefined ? (response ? ERROR_MODES[model] ?? null : null) : options.errorModes;
   const modes = stored?.shapes.length ? stored : null;
   const fitBasis = modes ? withErrorModes(basis, modes) : basis;
   const n = basis.names.length;

@@ -27,7 +27,7 @@ export interface LearnResponseOptions extends ResponseGainOptions {
    */
   keepUnder?: string[];
   /** The landmark network (default attention). */
-  model?: 'attention' | 'mesh';
+  model?: import('../../../web/track/landmark-client').LandmarkModel;
   /**
    * Error modes (./error-modes.ts): how many (default 40), the prior's strength (default 200), and the
    * targets whose landmarks they leave out (wherever these move the face over a tenth of their

@@ -68,6 +68,10 @@ pub struct LandmarkFitter {
     posed: bool,
     /// The last frame's landmarks in the rig's frame, less the (personal) neutral: what the weights explain.
     pub delta: Vec<f32>,
+    /// Evidence about the weights from elsewhere (a blendshape network's scores): per target the
+    /// value and its strength relative to the landmarks' own on that target (0: none).
+    evidence: Vec<f64>,
+    evidence_w: Vec<f64>,
 }
 
 impl LandmarkFitter {
@@ -130,6 +134,20 @@ impl LandmarkFitter {
             pose: Similarity::IDENTITY,
             posed: false,
             delta: vec![0.0; rows],
+            evidence: vec![0.0; n_targets],
+            evidence_w: vec![0.0; n_targets],
+        }
+    }
+
+    /// Evidence for the next fits: target k is pulled towards `values[k]` by `strengths[k]` times
+    /// the landmarks' own weight on it (the Gram diagonal: 1 weighs the evidence as much as the
+    /// landmarks do). Non-finite or negative strengths count as 0; shorter slices leave the rest without.
+    pub fn set_evidence(&mut self, values: &[f32], strengths: &[f32]) {
+        for k in 0..self.n_t {
+            let (v, s) = (values.get(k).copied().unwrap_or(0.0), strengths.get(k).copied().unwrap_or(0.0));
+            let ok = v.is_finite() && s.is_finite() && s > 0.0;
+            self.evidence[k] = if ok { v as f64 } else { 0.0 };
+            self.evidence_w[k] = if ok { s as f64 * self.gram0[k * (k + 1) / 2 + k] } else { 0.0 };
         }
     }
 
@@ -213,6 +231,14 @@ impl LandmarkFitter {
                     for (o, &b) in self.atb.iter_mut().zip(row) {
                         *o += b as f64 * e;
                     }
+                }
+            }
+            for k in 0..n {
+                let p = self.evidence_w[k];
+                if p > 0.0 {
+                    self.gram[k * n + k] += p;
+                    self.atb[k] += p * self.evidence[k];
+                    btb += p * self.evidence[k] * self.evidence[k];
                 }
             }
             self.solver.set_normal_equations(&self.gram, &self.atb, btb);
