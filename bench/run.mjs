@@ -184,7 +184,7 @@ if (only === 'ablation') await withBenchPage('none', async (_ctx, page) => {
   // BLENDFACE_ABLATION=layer,layer… runs only those (default every layer)
   const layers = (process.env.BLENDFACE_ABLATION ?? '').split(',').filter(Boolean);
   for (const r of await page.evaluate(([g, a, b, l]) => window.runAvatarAblation(g, a, b, l), [glb, rom, talk, layers])) {
-    emit(`quality.ablation_${r.layer}_avatar_mae_mean`, r.cal, `weight MAE over 51 targets, calibrated (uncalibrated ${r.uncal.toFixed(3)}; headline 8 ${r.headline.toFixed(3)}; head ${r.head.toFixed(2)}°; uncalibrated neutral max ${r.neutralMax.toFixed(2)})`);
+    emit(`quality.ablation_${r.layer}_avatar_mae_mean`, r.cal, `weight MAE over 51 targets, calibrated (uncalibrated ${r.uncal.toFixed(3)}; headline 8 ${r.headline.toFixed(3)}; head ${r.head.toFixed(2)}°; uncalibrated neutral max ${r.neutralMax.toFixed(2)} (${r.neutralWorst}); the blendshape network's own scores ${r.network.toFixed(3)})`);
   }
 });
 if (only === 'edit') await withBenchPage('edit', async (ctx, page, server) => {

@@ -19,6 +19,7 @@ import { TakesPanel } from './ui/takes-panel';
 import { Timeline } from './ui/timeline';
 import { CameraPanel } from './ui/camera-panel';
 import { CameraError, GUIDED_EXPRESSIONS, Tracker } from './track/tracker';
+import { DEFAULT_LANDMARK_MODEL, type LandmarkModel } from './track/landmark-client';
 import { faceBasisFromGltf } from './track/face-basis';
 import { RigModel } from './rig/rig-model';
 import { Pose } from './state/pose';
@@ -895,18 +896,20 @@ window.addEventListener('keydown', (e) => {
 // --- webcam puppeteering
 let tracker: Tracker | null = null;
 let camera: CameraPanel | null = null;
-const MODEL_KEY = 'blendface.trackerModel';
+const MODEL_KEY = 'blendface.landmarkModel';
+const MODELS: readonly LandmarkModel[] = ['v2', 'attention', 'mesh'];
 async function setUpTracker(gltf: GLTF) {
   const procrustes = await (await fetch(`${import.meta.env.BASE_URL}generated/procrustes-basis.json`)).json();
   const basis = faceBasisFromGltf(gltf);
-  const make = (model: 'attention' | 'mesh') => {
+  const make = (model: LandmarkModel) => {
     const t = new Tracker(pose, basis, procrustes, { model });
     t.onFrame = (f) => camera?.draw(f);
     // the models load while the studio is idle, so the first face is found quickly
     t.warmUp().catch((e) => messages.error(`The face models did not load (${(e as Error).message}). Run "npm run build".`));
     return t;
   };
-  const saved = localStorage.getItem(MODEL_KEY) === 'mesh' ? 'mesh' : 'attention';
+  const stored = localStorage.getItem(MODEL_KEY) as LandmarkModel | null;
+  const saved: LandmarkModel = stored && MODELS.includes(stored) ? stored : DEFAULT_LANDMARK_MODEL;
   tracker = make(saved);
   const video = tracker.video;
   camera = new CameraPanel($('view'), video, {
@@ -951,7 +954,11 @@ async function setUpTracker(gltf: GLTF) {
       if (wasOn) {
         try { await tracker.start(); } catch (e) { messages.error(e instanceof CameraError ? e.message : `Tracking could not start: ${(e as Error).message}`); camera!.setOn(false); }
       }
-      messages.info(model === 'mesh' ? 'Fast landmark model: no gaze, plainer lips and eyes.' : 'Detailed landmark model: refined lips and eyes, gaze from the irises.');
+      messages.info({
+        v2: 'Face Landmarker v2: 478 points with the irises, and its blendshape scores in the fit.',
+        attention: 'Attention mesh (v1): refined lips and eyes, gaze from the irises, and the blendshape scores in the fit.',
+        mesh: 'Fast landmark model: no gaze, plainer lips and eyes.',
+      }[model]);
     },
   }, saved);
   camera.setUnmatched(tracker.unmatched());

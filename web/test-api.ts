@@ -67,7 +67,7 @@ export interface Studio {
   readonly tracker: import('./track/tracker').Tracker | null;
 }
 
-interface TrackedFrame { found: boolean; w: Record<string, number>; pose?: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number; n: number; irises: number[] | null; lids: { left: number; right: number } | null }
+interface TrackedFrame { found: boolean; w: Record<string, number>; pose?: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number; n: number; irises: number[] | null; lids: { left: number; right: number } | null; calibrated: boolean; autoNeutral: boolean }
 
 /** What the tests read of a tracked frame: weights, the landmarks' box, nose tip, irises, lid gaps. */
 function describeFrame(f: import('./track/tracker').TrackFrame, w: Record<string, number>): TrackedFrame {
@@ -80,7 +80,7 @@ function describeFrame(f: import('./track/tracker').TrackFrame, w: Record<string
   }
   // iris centres (attention model only)
   const irises = lm && lm.length > IRIS_CENTRES[1] * 3 ? IRIS_CENTRES.flatMap((i) => [lm[i * 3], lm[i * 3 + 1]]) : null;
-  return { found: f.found, w, nose: lm ? [lm[3], lm[4]] : null, bbox, width: f.width, height: f.height, n: lm ? lm.length / 3 : 0, irises, lids: lm ? lidGaps(lm) : null };
+  return { found: f.found, w, nose: lm ? [lm[3], lm[4]] : null, bbox, width: f.width, height: f.height, n: lm ? lm.length / 3 : 0, irises, lids: lm ? lidGaps(lm) : null, calibrated: f.calibrated, autoNeutral: f.autoNeutral };
 }
 
 export function exposeTestApi(s: Studio) {
@@ -415,6 +415,7 @@ export function exposeTestApi(s: Studio) {
     trackerPersonal: () => s.tracker?.personalTargets ?? [],
     trackerShapeGains: () => Object.fromEntries(s.tracker?.shapeGains ?? []),
     trackerModel: () => s.tracker?.model ?? null,
+    trackerScores: () => ({ ...(s.tracker?.scores ?? {}) }),
     timelineInsert: (t: number) => s.timeline.insertAt(t),
     timelineDelete: () => s.timeline.deleteSelected(),
     timelineSelectKey: (i: number) => { s.timeline.selectedKey = i; },

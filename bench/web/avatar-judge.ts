@@ -18,6 +18,7 @@ import { benchTracker } from './bench-tracker';
 import type { TrackerOptions } from '../../web/track/tracker';
 import { QUALITY_TARGETS } from './closed-loop';
 import { faceLandmarker } from './mediapipe-landmarker';
+import { correlation } from '../../tests/support/stats.mjs';
 
 export type Lighting = 'studio' | 'window';
 
@@ -32,6 +33,9 @@ export interface AvatarScore {
   /** On the neutral frames (every true weight 0): the largest mean reading of any target. */
   neutralMax: number;
   neutralWorst: string;
+  /** The same on the first, still neutral frames (where the automatic neutral is made), for the uncalibrated pass. */
+  leadNeutralMax?: number;
+  leadNeutralWorst?: string;
   frames: number;
 }
 
@@ -39,6 +43,9 @@ export interface AvatarJudge {
   /** MediaPipe's Face Landmarker on the same frames, as shipped, and with its reading of the first neutral frames subtracted. */
   mediapipe: AvatarScore;
   mediapipeNeutral: AvatarScore;
+  /** The blendshape network as Blendface runs it (its scores alone, uncalibrated; all zero when the tracker does not run it), and the median r of its scores with MediaPipe's. */
+  network: AvatarScore;
+  networkVsMediapipe: number;
   uncalibrated: AvatarScore;
   /** After *Calibrate neutral* on the first still, neutral frames. */
   calibrated: AvatarScore;
@@ -129,6 +136,18 @@ async function stage(glb: Uint8Array, size: [number, number]) {
 }
 
 /** Scores readings (frames × names) against the truth (same layout). */
+/** The median over targets of the Pearson r between two readings of the same frames (targets where both vary). */
+function medianAgreement(names: string[], a: Float32Array, b: Float32Array): number {
+  const n = names.length, F = a.length / n, rs: number[] = [];
+  for (let k = 0; k < n; k++) {
+    const x = Array.from({ length: F }, (_, f) => a[f * n + k]), y = Array.from({ length: F }, (_, f) => b[f * n + k]);
+    const sd = (v: number[]) => { const m = v.reduce((s, q) => s + q, 0) / v.length; return Math.sqrt(v.reduce((s, q) => s + (q - m) ** 2, 0) / v.length); };
+    if (sd(x) > 1e-3 && sd(y) > 1e-3) rs.push(correlation(x, y));
+  }
+  rs.sort((p, q) => p - q);
+  return rs.length ? rs[rs.length >> 1] : NaN;
+}
+
 function score(names: string[], truth: Float32Array, got: Float32Array, headErr: number[], neutral: boolean[]): AvatarScore {
   const n = names.length, F = truth.length / n;
   const perTarget: AvatarScore['perTarget'] = {};
@@ -158,17 +177,20 @@ function score(names: string[], truth: Float32Array, got: Float32Array, headErr:
 
 /**
  * Runs the judge: `takes` are the curves (each with its lighting), rendered in turn after 30 still,
- * neutral frames (the uncalibrated neutral figure is read on them; the calibrated pass calibrates
- * on their first 20).
+ * neutral frames (the calibrated pass calibrates on their first 20); before each take but the first,
+ * 30 more neutral frames with the head moving, under that take's light: the uncalibrated neutral
+ * figure is read on those (a neutral face the tracker has not just seen still).
  */
 export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: Lighting }[], o: AvatarJudgeOptions = {}): Promise<AvatarJudge> {
   const size = o.size ?? [640, 480], step = o.step ?? 3, most = o.maxFrames ?? 300;
   const st = await stage(glb, size);
   // the frames: 30 neutral and still, then each take's, with the head moving
-  const frames: { w: Record<string, number>; yaw: number; pitch: number; roll: number; shift: number; light: Lighting; t: number; neutral: boolean; take: number; s: number }[] = [];
+  const frames: { w: Record<string, number>; yaw: number; pitch: number; roll: number; shift: number; light: Lighting; t: number; neutral: boolean; held?: boolean; take: number; s: number }[] = [];
   let t = 0;
+  const motion = (s: number) => ({ yaw: 30 * deg * Math.sin(s / 2.3), pitch: 15 * deg * Math.sin(s / 1.7 + 1), roll: 6 * deg * Math.sin(s / 3.1 + 2), shift: 0.15 * Math.sin(s / 2.9) });
   for (let f = 0; f < 30; f++) frames.push({ w: {}, yaw: 0, pitch: 0, roll: 0, shift: 0, light: 'studio', t: (t += 1000 / 30), neutral: true, take: -1, s: 0 });
   for (const [ti, { take, light }] of takes.entries()) {
+    if (ti > 0) for (let f = 0; f < 30; f++) frames.push({ w: {}, ...motion(f / 10), light, t: (t += 1000 / 30), neutral: true, held: true, take: -1, s: 0 });
     const cols = mapColumns(take.names, st.names);
     const m = take.names.length;
     let used = 0;
@@ -176,7 +198,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       const w: Record<string, number> = {};
       st.names.forEach((name, k) => { if (cols[k] >= 0) w[name] = take.weights[f * m + cols[k]]; });
       const s = take.times[f];
-      frames.push({ w, yaw: 30 * deg * Math.sin(s / 2.3), pitch: 15 * deg * Math.sin(s / 1.7 + 1), roll: 6 * deg * Math.sin(s / 3.1 + 2), shift: 0.15 * Math.sin(s / 2.9), light, t: (t += (1000 * step) / 30), neutral: false, take: ti, s });
+      frames.push({ w, ...motion(s), light, t: (t += (1000 * step) / 30), neutral: false, take: ti, s });
     }
   }
   const names = st.names.filter((nm) => /^[a-z]+[A-Z]/.test(nm) && !/^viseme/.test(nm));
@@ -187,6 +209,8 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     const { tracker, pose } = await benchTracker(o.tracker);
     tracker.focalPx = null;
     const got = new Float32Array(truth.length);
+    // the blendshape network's own scores, when the tracker runs it
+    const scores = new Float32Array(truth.length);
     const headErr: number[] = [];
     let found = 0, rest: THREE.Quaternion | null = null;
     const done = calibrate ? tracker.calibrate(20) : null;
@@ -199,12 +223,12 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       if (!r.found) continue;
       found++;
       const w = tracker.weightsByName();
-      names.forEach((nm, k) => { got[f * names.length + k] = w[nm] ?? 0; });
+      names.forEach((nm, k) => { got[f * names.length + k] = w[nm] ?? 0; scores[f * names.length + k] = tracker.scores[nm] ?? 0; });
       const q = new THREE.Quaternion().fromArray(pose.rotation);
       if (!rest && f >= 20) rest = q.clone();
       if (rest && !fr.neutral) headErr.push(q.clone().multiply(rest.clone().invert()).angleTo(qTrue) / deg);
     }
-    return { got, headErr, found };
+    return { got, scores, headErr, found };
   };
   // the peer: MediaPipe's Face Landmarker on the same frames, scored by the same code
   const peerPass = async () => {
@@ -235,7 +259,9 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     const raw = await pass(false);
     const cal = await pass(true);
     const mp = o.peer === false ? { got: new Float32Array(truth.length), neutralSub: new Float32Array(truth.length), headErr: [] as number[] } : await peerPass();
-    const neutral = frames.map((fr) => fr.neutral);
+    // the neutral figures: on the moving neutral frames between the takes (on the still ones first, if there is one take)
+    const neutral = frames.some((fr) => fr.held) ? frames.map((fr) => !!fr.held) : frames.map((fr) => fr.neutral);
+    const still = frames.map((fr) => fr.neutral && !fr.held);
     // the calibrated pass is scored after its calibration frames; the others on every frame
     const scored = frames.map((fr) => !fr.neutral);
     const pick = (x: Float32Array) => Float32Array.from(frames.flatMap((_, f) => (scored[f] ? Array.from(x.subarray(f * names.length, (f + 1) * names.length)) : [])));
@@ -260,8 +286,15 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       });
     });
     ({ neutralMax: uncal.neutralMax, neutralWorst: uncal.neutralWorst } = score(names, truth, raw.got, [], neutral));
+    const lead = score(names, truth, raw.got, [], still);
+    uncal.leadNeutralMax = lead.neutralMax;
+    uncal.leadNeutralWorst = lead.neutralWorst;
     return {
       mediapipe: score(names, tScored, pick(mp.got), mp.headErr, []),
+      // the blendshape network as Blendface runs it (ONNX, its own crops), uncalibrated, and how its
+      // scores follow MediaPipe's on the same frames (median r over the targets either moves)
+      network: { ...score(names, tScored, pick(raw.scores), raw.headErr, []), ...(({ neutralMax, neutralWorst }) => ({ neutralMax, neutralWorst }))(score(names, truth, raw.scores, [], neutral)) },
+      networkVsMediapipe: o.peer === false ? NaN : medianAgreement(names, pick(raw.scores), pick(mp.got)),
       mediapipeNeutral: score(names, tScored, pick(mp.neutralSub), mp.headErr, []),
       uncalibrated: uncal,
       calibrated: score(names, tScored, pick(cal.got), cal.headErr, []),

@@ -229,19 +229,20 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   const takes = [{ take: parseLiveLinkCsv(rom, 'alex_rom_3.csv').take, light: 'studio' as const }, { take: parseLiveLinkCsv(talk, 'MySlate_3.csv').take, light: 'window' as const }];
   const layers: [string, import('../../web/track/tracker').TrackerOptions][] = [
     ['full', {}],
+    ['no_blendshape_evidence', { blendshapeEvidence: 0 }],
+    ['no_auto_neutral', { autoNeutral: false }],
+    ['attention_landmarks', { model: 'attention' }],
     ['no_network_response', { networkResponse: null }],
     ['no_response_columns', { responseColumns: null }],
     ['no_error_modes', { errorModes: null }],
     ['no_mirrored_reading', { mirrorPass: 'off' }],
-    // the Face Landmarker's networks: v2 landmarks as the input, the blendshape scores as evidence
-    ['v2_landmarks', { model: 'v2' }],
-    ['blendshape_evidence', { blendshapeEvidence: 1 }],
-    ['v2_and_evidence', { model: 'v2', blendshapeEvidence: 1 }],
   ];
-  const out: { layer: string; cal: number; uncal: number; headline: number; head: number; neutralMax: number }[] = [];
+  const out: { layer: string; cal: number; uncal: number; headline: number; head: number; neutralMax: number; neutralWorst: string; network: number }[] = [];
+  // the evidence's strength swept by name: evidence_<strength>
+  for (const l of only) { const m = /^evidence_([\d.]+)$/.exec(l); if (m) layers.push([l, { blendshapeEvidence: Number(m[1]) }]); }
   for (const [layer, tracker] of layers.filter(([l]) => !only.length || only.includes(l))) {
     const r = await avatarJudge(base64ToBytes(glb), takes, { tracker, peer: false });
-    out.push({ layer, cal: r.calibrated.maeMean, uncal: r.uncalibrated.maeMean, headline: r.calibrated.headlineMean, head: r.calibrated.headDeg, neutralMax: r.uncalibrated.neutralMax });
+    out.push({ layer, cal: r.calibrated.maeMean, uncal: r.uncalibrated.maeMean, headline: r.calibrated.headlineMean, head: r.calibrated.headDeg, neutralMax: r.uncalibrated.neutralMax, neutralWorst: r.uncalibrated.neutralWorst, network: r.network.maeMean });
   }
   return out;
 };
@@ -263,7 +264,8 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     ['quality.avatar_zero_mae_mean', r.zero.maeMean, 'weight MAE of the all-zero tracker on the same frames'],
     ['quality.avatar_headline_mae_mean', r.calibrated.headlineMean, `the eight headline targets, calibrated (uncalibrated ${r.uncalibrated.headlineMean.toFixed(3)}, all-zero ${r.zero.headlineMean.toFixed(3)})`],
     ['quality.avatar_head_deg', r.calibrated.headDeg, `degrees, rest-relative (uncalibrated ${r.uncalibrated.headDeg.toFixed(2)}; facing the camera ${r.zero.headDeg.toFixed(2)})`],
-    ['quality.avatar_uncalibrated_neutral_max', r.uncalibrated.neutralMax, `the largest mean reading of any target on 30 neutral frames, uncalibrated (${r.uncalibrated.neutralWorst})`],
+    ['quality.avatar_uncalibrated_neutral_max', r.uncalibrated.neutralMax, `the largest mean reading of any target on 30 neutral frames with the head moving between the takes, uncalibrated (${r.uncalibrated.neutralWorst}; on the 30 still neutral frames at the start ${r.uncalibrated.leadNeutralMax?.toFixed(2)}, ${r.uncalibrated.leadNeutralWorst}; the blendshape network's own scores: ${r.network.neutralMax.toFixed(2)}, ${r.network.neutralWorst})`],
+    ['quality.avatar_network_mae_mean', r.network.maeMean, `the blendshape network's scores alone as Blendface runs it (ONNX, its own crops; uncalibrated), median r with MediaPipe's scores on the same frames ${r.networkVsMediapipe.toFixed(2)}`],
     ['retarget.clean_mae', r.cleaned.maeMean, `weight MAE over 51 targets: the calibrated readings above after Clean with database (each take against the other's true curves; headline 8: ${r.cleaned.headlineMean.toFixed(3)}; all-zero ${r.zero.maeMean.toFixed(3)})`],
     ['retarget.clean_vs_raw', r.cleaned.maeMean / r.calibrated.maeMean, `x (cleaned ÷ the same readings uncleaned, ${r.calibrated.maeMean.toFixed(3)}; headline 8: ${(r.cleaned.headlineMean / r.calibrated.headlineMean).toFixed(2)})`],
     ['retarget.clean_smooth_mae', r.smoothed.maeMean, `the baseline without a database: the same readings averaged over the same ±0.2 s window (headline 8: ${r.smoothed.headlineMean.toFixed(3)})`],

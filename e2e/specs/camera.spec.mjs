@@ -54,8 +54,13 @@ test('over the clip: landmarks stay on the face, weights are finite, jaw and bli
     if (i > 0) assert.ok(Math.hypot(f.nose[0] - found[i - 1].nose[0], f.nose[1] - found[i - 1].nose[1]) < 0.1 * f.width, 'no jump off the face');
     for (const [name, v] of Object.entries(f.w)) assert.ok(Number.isFinite(v), `${name} = ${v}`);
   }
-  // the detailed model: 478 landmarks, each iris centre inside its eye's landmark box
-  assert.equal(await s.page.evaluate(() => window.blendface.trackerModel()), 'attention');
+  // the default model (the Face Landmarker's v2): 478 landmarks, each iris centre inside its eye's
+  // landmark box, and the blendshape network's 51 ARKit scores beside them
+  assert.equal(await s.page.evaluate(() => window.blendface.trackerModel()), 'v2');
+  const scores = await s.page.evaluate(() => window.blendface.trackerScores());
+  assert.equal(Object.keys(scores).length, 51, Object.keys(scores).join());
+  assert.ok(!('tongueOut' in scores) && 'jawOpen' in scores && 'eyeBlinkLeft' in scores);
+  for (const [n, v] of Object.entries(scores)) assert.ok(v >= 0 && v <= 1, `${n} = ${v}`);
   for (const f of found) {
     assert.equal(f.n, 478);
     const [ax, ay, bx, by] = f.irises;
@@ -95,7 +100,7 @@ test('pause holds the pose, resume goes on', async () => {
   assert.match(await s.page.locator('#camera-readout').textContent(), /fps · latency \d+ ms/);
 });
 
-test('the fast landmark model tracks too, with gaze held at 0; back to the detailed one', async () => {
+test('the fast landmark model tracks too, with gaze held at 0 and no blendshape scores; the v1 attention model; back to v2', async () => {
   await s.page.selectOption('#camera-model', 'mesh');
   await s.page.waitForFunction(() => window.blendface.trackerModel() === 'mesh' && window.blendface.trackerStats().found > 3, null, { timeout: 20_000 });
   const frames = (await s.page.evaluate(() => window.blendface.collectTracking(3000, 8))).filter((f) => f.found);
@@ -106,12 +111,21 @@ test('the fast landmark model tracks too, with gaze held at 0; back to the detai
   }
   const moving = Object.keys(frames[0].w).filter((n) => { const v = frames.map((f) => f.w[n]); return Math.max(...v) - Math.min(...v) > 0.05; });
   assert.ok(moving.length > 0, 'still tracking expressions');
+  assert.deepEqual(await s.page.evaluate(() => window.blendface.trackerScores()), {}, 'the 468-point model cannot feed the blendshape network');
   await s.page.selectOption('#camera-model', 'attention');
   await s.page.waitForFunction(() => window.blendface.trackerModel() === 'attention' && window.blendface.trackerStats().found > 3, null, { timeout: 20_000 });
+  const v1 = (await s.page.evaluate(() => window.blendface.collectTracking(2000, 4))).filter((f) => f.found);
+  assert.ok(v1.length >= 2 && v1.every((f) => f.n === 478), 'the attention model: 478 points');
+  assert.equal(Object.keys(await s.page.evaluate(() => window.blendface.trackerScores())).length, 51, 'its points feed the blendshape network too');
+  await s.page.selectOption('#camera-model', 'v2');
+  await s.page.waitForFunction(() => window.blendface.trackerModel() === 'v2' && window.blendface.trackerStats().found > 3, null, { timeout: 20_000 });
 });
 
-test('Calibrate neutral takes the resting face as the zero: the readout says so, and offsets shrink', async () => {
-  assert.match(await s.page.locator('#camera-readout').textContent(), /Not calibrated/);
+test('a neutral is found automatically from the first relaxed frames; Calibrate neutral replaces it, and the readout says which', async () => {
+  // the camera has been tracking the clip's relaxed face since the first test
+  await s.page.waitForFunction(() => /Neutral found automatically/.test(document.querySelector('#camera-readout').textContent), null, { timeout: 30_000 });
+  const auto = (await s.page.evaluate(() => window.blendface.collectTracking(2000, 4))).filter((f) => f.found);
+  assert.ok(auto.length > 0 && auto.every((f) => f.calibrated && f.autoNeutral), 'the automatic neutral is in use');
   const means = (frames) => { const f = frames.filter((x) => x.found); return Object.fromEntries(Object.keys(f[0].w).map((n) => [n, f.reduce((t, x) => t + x.w[n], 0) / f.length])); };
   const mean = (frames) => Object.values(means(frames)).reduce((a, b) => a + b, 0);
   const before = mean(await s.page.evaluate(() => window.blendface.collectTracking(3000, 8)));
@@ -120,9 +134,11 @@ test('Calibrate neutral takes the resting face as the zero: the readout says so,
   const afterFrames = await s.page.evaluate(() => window.blendface.collectTracking(6000, 12));
   const after = mean(afterFrames);
   const range = (n) => { const v = afterFrames.filter((f) => f.found).map((f) => f.w[n]); return Math.max(...v) - Math.min(...v); };
-  console.log(`sum of mean weights: ${before.toFixed(2)} before, ${after.toFixed(2)} after calibrating; blink ranges after: ${range('eyeBlinkLeft').toFixed(2)} ${range('eyeBlinkRight').toFixed(2)}`);
-  assert.ok(after < before, `${after} vs ${before}`);
-  await s.page.waitForFunction(() => !/Not calibrated/.test(document.querySelector('#camera-readout').textContent));
+  console.log(`sum of mean weights: ${before.toFixed(2)} with the automatic neutral, ${after.toFixed(2)} after Calibrate neutral; blink ranges after: ${range('eyeBlinkLeft').toFixed(2)} ${range('eyeBlinkRight').toFixed(2)}`);
+  // both are neutrals of the same relaxed face: the pressed one reads it no busier than the automatic one did
+  assert.ok(after < before + 0.3, `${after} vs ${before}`);
+  assert.ok(afterFrames.filter((f) => f.found).every((f) => f.calibrated && !f.autoNeutral), 'the pressed neutral replaced the automatic one');
+  await s.page.waitForFunction(() => { const t = document.querySelector('#camera-readout').textContent; return !/Not calibrated/.test(t) && !/Neutral found automatically/.test(t); });
 });
 
 test('Calibrate expressions: guided by a message, refused when the mouth stays shut, learnt when it opens wide', async () => {

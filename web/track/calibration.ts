@@ -21,6 +21,15 @@ import type { TrackingFit } from './tracking-fit';
  */
 export const MIN_SHAPE_GAIN = 0.25;
 
+/**
+ * The automatic neutral: until *Calibrate neutral* is pressed, the frames whose blendshape scores
+ * all read a relaxed face (each expression score, gaze aside, at most AUTO_NEUTRAL_MAX_SCORE) make a
+ * provisional personal neutral, as *Calibrate neutral* makes one: from the first such frame, made
+ * again from all of them at each count of AUTO_NEUTRAL_STEPS, the last being final.
+ */
+export const AUTO_NEUTRAL_STEPS: readonly number[] = [1, 3, 8, 20];
+export const AUTO_NEUTRAL_MAX_SCORE = 0.3;
+
 /** The fewest frames a neutral calibration with a time limit records (`Calibration.neutral`). */
 export const MIN_CALIBRATION_FRAMES = 8;
 
@@ -40,7 +49,7 @@ export const GUIDED_EXPRESSIONS: readonly { label: string; prompt: string; targe
   { label: 'mouth open', prompt: 'Open your mouth as wide as you comfortably can, and hold it…', targets: ['jawOpen'], learn: 'shape' },
 ];
 
-interface NeutralRecording { frames: number; durationMs: number; startMs: number; seen: number; done: (r: { frames: number; recorded: number }) => void }
+interface NeutralRecording { frames: number; durationMs: number; startMs: number; seen: number; scores: Float32Array[]; done: (r: { frames: number; recorded: number }) => void }
 interface ExpressionRecording { ks: number[]; learn: ExpressionLearning; until: number; durationMs: number; frames: Float32Array[]; done: (r: { frames: number; learnt: string[]; weak: string[] }) => void }
 
 export class Calibration {
@@ -48,10 +57,25 @@ export class Calibration {
   readonly shapeGains = new Map<string, number>();
   private neutralRec: NeutralRecording | null = null;
   private capture: ExpressionRecording | null = null;
+  /** The blendshape network's reading of the relaxed face (per score, the median over the neutral's frames), or null. */
+  scoreNeutral: Float32Array | null = null;
+  /** The automatic neutral's frames so far (null: not collecting: it is made, or a calibration took over, or it is off). */
+  private auto: { obs: Float32Array[]; scores: Float32Array[]; relaxed: (s: Float32Array) => boolean } | null = null;
+  /** Whether the neutral in use is the automatic one (no *Calibrate neutral* yet). */
+  automatic = false;
 
-  constructor(private readonly t: TrackingFit, private readonly head: HeadFilter) {}
+  /**
+   * `expressionScores`: which of the blendshape network's scores are expressions (not gaze, not
+   * '_neutral'), asked for when the first scores arrive; null: no automatic neutral.
+   */
+  constructor(private readonly t: TrackingFit, private readonly head: HeadFilter, expressionScores: (() => Int32Array) | null = null) {
+    if (expressionScores) {
+      let idx: Int32Array | null = null;
+      this.auto = { obs: [], scores: [], relaxed: (s) => (idx ??= expressionScores()).length > 0 && idx.every((i) => s[i] <= AUTO_NEUTRAL_MAX_SCORE) };
+    }
+  }
 
-  /** Whether a neutral calibration is in use. */
+  /** Whether a neutral calibration (pressed, or the automatic one) is in use. */
   get calibrated(): boolean { return this.head.rest !== null; }
   /** Whether a calibration (neutral or an expression) is recording. */
   get recording(): boolean { return this.neutralRec !== null || this.capture !== null; }
@@ -63,7 +87,9 @@ export class Calibration {
    * Resolves with how many frames were averaged and how many were recorded.
    */
   neutral(frames: number, durationMs: number): Promise<{ frames: number; recorded: number }> {
-    return new Promise((done) => (this.neutralRec = { frames, durationMs, startMs: -1, seen: 0, done }));
+    // a pressed calibration replaces the automatic one
+    this.auto = null;
+    return new Promise((done) => (this.neutralRec = { frames, durationMs, startMs: -1, seen: 0, scores: [], done }));
   }
 
   /**
@@ -82,12 +108,17 @@ export class Calibration {
     if (c && c.until < 0) c.until = frameTimeMs + c.durationMs;
   }
 
-  /** Before a face's observations are fitted: the neutral recording takes them, and ends when it has enough. */
-  beforeFit(obs: Float32Array, frameTimeMs: number): void {
+  /**
+   * Before a face's observations are fitted: the neutral recording takes them (and the blendshape
+   * network's scores, if it runs), and ends when it has enough.
+   */
+  beforeFit(obs: Float32Array, frameTimeMs: number, scores: Float32Array | null = null): void {
     const c = this.neutralRec;
-    if (!c) return;
+    if (!c) { this.autoNeutral(obs, scores); return; }
     const fit = this.t.fit;
+    this.automatic = false;
     fit.calibrate(obs);
+    if (scores) c.scores.push(scores.slice());
     if (c.startMs < 0) c.startMs = frameTimeMs;
     c.seen++;
     if (c.seen >= c.frames || (c.seen >= MIN_CALIBRATION_FRAMES && frameTimeMs - c.startMs >= c.durationMs)) {
@@ -95,8 +126,26 @@ export class Calibration {
       const n = fit.finishCalibration();
       fit.fit(obs);
       this.head.rest = fit.rotation.slice();
+      this.scoreNeutral = c.scores.length ? medians(c.scores) : null;
       c.done({ frames: n, recorded: c.seen });
     }
+  }
+
+  /** The automatic neutral: a relaxed frame (by its scores) is kept; at each step's count the kept frames make the neutral. */
+  private autoNeutral(obs: Float32Array, scores: Float32Array | null): void {
+    const a = this.auto;
+    if (!a || !scores || !a.relaxed(scores)) return;
+    a.obs.push(obs.slice());
+    a.scores.push(scores.slice());
+    if (!AUTO_NEUTRAL_STEPS.includes(a.obs.length)) return;
+    if (a.obs.length === AUTO_NEUTRAL_STEPS[AUTO_NEUTRAL_STEPS.length - 1]) this.auto = null;
+    const fit = this.t.fit;
+    for (const o of a.obs) fit.calibrate(o);
+    fit.finishCalibration();
+    fit.fit(obs);
+    this.head.rest = fit.rotation.slice();
+    this.scoreNeutral = medians(a.scores);
+    this.automatic = true;
   }
 
   /** After a successful fit: an expression capture (after a neutral) records the targets' motion. */
@@ -129,4 +178,16 @@ export class Calibration {
     });
     c.done({ frames, learnt, weak });
   }
+}
+
+/** Per column, the median of the rows. */
+function medians(rows: Float32Array[]): Float32Array {
+  const out = new Float32Array(rows[0].length);
+  const col = new Float32Array(rows.length);
+  for (let k = 0; k < out.length; k++) {
+    rows.forEach((r, f) => { col[f] = r[k]; });
+    col.sort();
+    out[k] = rows.length % 2 ? col[rows.length >> 1] : 0.5 * (col[rows.length / 2 - 1] + col[rows.length / 2]);
+  }
+  return out;
 }

@@ -4,7 +4,7 @@
  * `onLive`; `frame` and `probe` resolve with their own result.
  *
  * @example
- * const client = new LandmarkClient({ model: 'attention', twins, mirror: 'alternate' });
+ * const client = new LandmarkClient({ model: 'v2', blendshapes: true, twins, mirror: 'alternate' });
  * await client.warmUp();
  * const r = await client.frame(await createImageBitmap(img), performance.now());
  */
@@ -12,6 +12,9 @@ import type { Roi } from './roi';
 
 /** The landmark networks: MediaPipe's attention model (v1, 478 points with irises), the Face Landmarker's v2 network (478), the plain v1 mesh (468). */
 export type LandmarkModel = 'attention' | 'v2' | 'mesh';
+
+/** The tracker's landmark network unless told otherwise. */
+export const DEFAULT_LANDMARK_MODEL: LandmarkModel = 'v2';
 
 /** One frame's result from the worker. */
 export interface LandmarkResult {

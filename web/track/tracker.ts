@@ -16,7 +16,7 @@ import { mapColumns } from '../record/take';
 import { FIT_LANDMARKS } from './face-basis';
 import { IRIS_TWINS, landmarkTwins } from './mirror-reading';
 import { closeCamera, eachVideoFrame, openCamera } from './camera';
-import { LandmarkClient, type LandmarkModel, type LandmarkResult } from './landmark-client';
+import { DEFAULT_LANDMARK_MODEL, LandmarkClient, type LandmarkModel, type LandmarkResult } from './landmark-client';
 import { toObservations } from './observations';
 import { HeadFilter } from './head-filter';
 import { Calibration, type ExpressionLearning } from './calibration';
@@ -37,8 +37,10 @@ export interface TrackFrame {
   latencyMs: number;
   stepMs: number;
   fitMs: number;
-  /** Whether a neutral calibration is in use. */
+  /** Whether a neutral calibration is in use (pressed, or made automatically: `autoNeutral`). */
   calibrated: boolean;
+  /** The neutral in use was made automatically from the first relaxed frames (no *Calibrate neutral* yet). */
+  autoNeutral: boolean;
   /** How many targets follow the face's own captured shapes or gains (Calibrate expressions). */
   personal: number;
   /** A calibration (neutral or an expression) is recording. */
@@ -55,10 +57,19 @@ export interface TrackerOptions extends TrackingFitOptions {
   mirrorPass?: 'off' | 'both' | 'alternate';
   /**
    * The blendshape network's scores as evidence in the fit: each target is pulled towards its score
-   * with this strength relative to its landmarks' (0: the network does not run).
+   * with this strength relative to its landmarks' (default BLENDSHAPE_EVIDENCE with a 478-point
+   * model; 0: the network does not run; the 468-point mesh model cannot feed it).
    */
   blendshapeEvidence?: number;
+  /**
+   * Make a provisional neutral from the first relaxed frames, as the blendshape network reads them
+   * (default true when it runs; calibration.ts). *Calibrate neutral* replaces it.
+   */
+  autoNeutral?: boolean;
 }
+
+/** How strongly the blendshape network's scores count in the fit by default, relative to the landmarks (docs/tracking.md). */
+export const BLENDSHAPE_EVIDENCE = 4;
 
 export class Tracker {
   paused = false;
@@ -98,14 +109,15 @@ export class Tracker {
   private evidenceStrengths = new Float32Array(0);
 
   constructor(private pose: Pose, basis: FaceFitBasis, procrustes: { id: number; weight: number }[], options: TrackerOptions = {}) {
-    this.model = options.model ?? 'attention';
+    this.model = options.model ?? DEFAULT_LANDMARK_MODEL;
+    options = { ...options, model: this.model };
     const mirror = options.mirrorPass ?? 'alternate';
     const twins = mirror === 'off' ? null : Int32Array.from([...landmarkTwins(basis.neutral.subarray(0, 468 * 3)), ...(this.model !== 'mesh' ? IRIS_TWINS : [])]);
-    this.evidence = options.blendshapeEvidence ?? 0;
+    this.evidence = this.model === 'mesh' ? 0 : options.blendshapeEvidence ?? BLENDSHAPE_EVIDENCE;
     this.t = trackingFit(basis, procrustes, options);
     this.basis = this.t.basis;
     this.rowWeights = this.t.rowWeights;
-    this.cal = new Calibration(this.t, this.head);
+    this.cal = new Calibration(this.t, this.head, this.evidence > 0 && options.autoNeutral !== false ? () => this.expressionScores() : null);
     this.client = new LandmarkClient({ model: this.model, twins, mirror, blendshapes: this.evidence > 0 });
     this.client.onLive = (d) => this.result(d); // the live loop's frames (an error frame counts as no face)
     this.remap();
@@ -263,7 +275,7 @@ export class Tracker {
     const inferMs = m.timings?.inferMs;
     if (inferMs) { this.lastInferTimes.push(inferMs); if (this.lastInferTimes.length > 200) this.lastInferTimes.shift(); }
     if (m.found) { this.stats.found++; if (!this.stats.firstFaceAt) { this.stats.firstFaceAt = now; this.stats.firstFaceFrame = this.stats.frames - 1; } }
-    const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs, calibrated: this.cal.calibrated, personal: this.cal.shapeGains.size, capturing: this.cal.recording };
+    const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs, calibrated: this.cal.calibrated, autoNeutral: this.cal.automatic, personal: this.cal.shapeGains.size, capturing: this.cal.recording };
     this.onFrame(frame);
     return frame;
   }
@@ -275,10 +287,10 @@ export class Tracker {
    */
   fitLandmarks(lm: Float32Array, width: number, height: number, frameTimeMs = performance.now(), scores: Float32Array | null = null): number {
     toObservations(lm, width, height, this.focalPx, this.obs);
-    if (this.evidence > 0) this.setEvidence(scores);
     this.onObservation?.(this.obs);
     const t0 = performance.now();
-    this.cal.beforeFit(this.obs, frameTimeMs);
+    this.cal.beforeFit(this.obs, frameTimeMs, scores);
+    if (this.evidence > 0) this.setEvidence(scores);
     const status = this.t.fit.fit(this.obs);
     if (status === 0 || (status & ~1) === 0) {
       this.cal.fitted();
@@ -287,7 +299,12 @@ export class Tracker {
     return performance.now() - t0;
   }
 
-  /** The blendshape network's scores (or none this frame) as the fit's evidence. */
+  /** Which of the blendshape network's scores are expressions (not '_neutral', not gaze). */
+  private expressionScores(): Int32Array {
+    return Int32Array.from(this.client.labels.flatMap((n, i) => (n === '_neutral' || n.startsWith('eyeLook') ? [] : [i])));
+  }
+
+  /** The blendshape network's scores (or none this frame) as the fit's evidence, less its reading of the calibrated neutral. */
   private setEvidence(scores: Float32Array | null) {
     const labels = this.client.labels;
     if (!this.scoreIndex && labels.length) {
@@ -298,8 +315,10 @@ export class Tracker {
     const idx = this.scoreIndex;
     if (!idx) return;
     this.scores = {};
+    const rest = this.cal.scoreNeutral;
     for (let k = 0; k < idx.length; k++) {
-      const s = scores && idx[k] >= 0 ? scores[idx[k]] : NaN;
+      const i = idx[k];
+      const s = scores && i >= 0 ? Math.max(0, scores[i] - (rest ? rest[i] : 0)) : NaN;
       this.evidenceValues[k] = Number.isFinite(s) ? s : 0;
       this.evidenceStrengths[k] = Number.isFinite(s) ? this.evidence : 0;
       if (Number.isFinite(s)) this.scores[this.basis.names[k]] = s;

@@ -4,11 +4,11 @@
  * columns (error-modes.ts), the row weights, and the per-target L1 and L2.
  *
  * @example
- * const t = trackingFit(basis, procrustes, { model: 'attention' });
+ * const t = trackingFit(basis, procrustes, { model: 'v2' });
  * t.fit.fit(observations); t.withoutErrors(t.fit.delta());
  */
 import { FaceFit, type FaceFitBasis } from '../core';
-import type { LandmarkModel } from './landmark-client';
+import { DEFAULT_LANDMARK_MODEL, type LandmarkModel } from './landmark-client';
 import { landmarkWeights, withoutGaze } from './face-basis';
 import { ERROR_MODES, withErrorModes, type ErrorModes } from './error-modes';
 import { NETWORK_RESPONSE, RESPONSE_COLUMNS, withNetworkResponse, withResponseColumns } from './network-response';
@@ -21,7 +21,7 @@ import { NETWORK_RESPONSE, RESPONSE_COLUMNS, withNetworkResponse, withResponseCo
 export const TRACK_L1 = 0.3;
 
 export interface TrackingFitOptions {
-  /** The landmark network: 'attention' (default: refined lips and eyes, irises for gaze), the Face Landmarker's 'v2' (irises too) or the plain 468-point 'mesh' (no gaze). */
+  /** The landmark network: the Face Landmarker's 'v2' (default: 478 points with irises for gaze), MediaPipe's v1 'attention' model (refined lips and eyes, irises) or the plain 468-point 'mesh' (no gaze). */
   model?: LandmarkModel;
   /** Fit terms (defaults: FaceFit's, but `l1`) and the weight of the expressive contours (default 10). */
   l2?: number;
@@ -55,7 +55,7 @@ export interface TrackingFit {
 
 /** Builds the tracker's fit for `basis` (the rig's landmark shapes) with `procrustes` as the head pose's rigid points. */
 export function trackingFit(basis: FaceFitBasis, procrustes: { id: number; weight: number }[], options: TrackingFitOptions = {}): TrackingFit {
-  const model = options.model ?? 'attention';
+  const model = options.model ?? DEFAULT_LANDMARK_MODEL;
   const iris = model !== 'mesh';
   if (!iris) basis = withoutGaze(basis);
   const response = options.networkResponse === undefined ? NETWORK_RESPONSE[model] ?? null : options.networkResponse;

@@ -1,9 +1,10 @@
 /**
- * The camera panel: start/stop the webcam, pause, calibrate neutral and then expressions, the landmark model (detailed:
- * refined lips and eyes, irises for gaze; or fast), a mirrored preview with the landmarks (irises
+ * The camera panel: start/stop the webcam, pause, calibrate neutral and then expressions, the landmark model (the
+ * Face Landmarker's v2, the v1 attention mesh, or the fast plain mesh without gaze), a mirrored preview with the landmarks (irises
  * in blue) drawn over it, fps and latency, and the loaded rig's targets the tracker cannot drive.
  */
 import type { TrackFrame } from '../track/tracker';
+import type { LandmarkModel } from '../track/landmark-client';
 
 export interface CameraActions {
   start(): Promise<void>;
@@ -13,7 +14,7 @@ export interface CameraActions {
   /** The guided expression calibration (after neutral): the mouth wide open. */
   calibrateExpressions(): void;
   /** Switch the landmark model (the tracker restarts if it was running). */
-  setModel(m: 'attention' | 'mesh'): Promise<void>;
+  setModel(m: LandmarkModel): Promise<void>;
 }
 
 export class CameraPanel {
@@ -29,7 +30,7 @@ export class CameraPanel {
   private on = false;
   private paused = false;
 
-  constructor(container: HTMLElement, private video: HTMLVideoElement, private a: CameraActions, model: 'attention' | 'mesh' = 'attention') {
+  constructor(container: HTMLElement, private video: HTMLVideoElement, private a: CameraActions, model: LandmarkModel = 'v2') {
     this.root.className = 'camera-panel';
     this.root.id = 'camera-panel';
     this.preview.width = 240; this.preview.height = 180;
@@ -58,7 +59,7 @@ export class CameraPanel {
     this.exprBtn.addEventListener('click', () => a.calibrateExpressions());
     this.modelSel.id = 'camera-model';
     this.modelSel.title = 'Which face-landmark network tracks you';
-    for (const [v, label] of [['attention', 'Detailed: lips, eyes, gaze'], ['mesh', 'Fast: no gaze']]) {
+    for (const [v, label] of [['v2', 'Detailed: Face Landmarker v2'], ['attention', 'Attention mesh (v1)'], ['mesh', 'Fast: no gaze']]) {
       const o = document.createElement('option');
       o.value = v; o.textContent = label;
       this.modelSel.append(o);
@@ -66,7 +67,7 @@ export class CameraPanel {
     this.modelSel.value = model;
     this.modelSel.addEventListener('change', async () => {
       this.modelSel.disabled = true;
-      try { await a.setModel(this.modelSel.value as 'attention' | 'mesh'); } finally { this.modelSel.disabled = false; }
+      try { await a.setModel(this.modelSel.value as LandmarkModel); } finally { this.modelSel.disabled = false; }
     });
     const row = document.createElement('div');
     row.className = 'camera-buttons';
@@ -127,6 +128,7 @@ export class CameraPanel {
       : 'No face in view — look at the camera. The rig holds its last pose.';
     this.exprBtn.disabled = !f.calibrated;
     const tip = !f.found || f.capturing ? '' : !f.calibrated ? 'Not calibrated: relax your face, look at the camera and press Calibrate neutral.'
+      : f.autoNeutral ? 'Neutral found automatically from your first relaxed frames. For your own, relax, look at the camera and press Calibrate neutral.'
       : f.personal === 0 ? 'Tip: Calibrate expressions, so your jaw opens the rig\'s mouth fully.' : '';
     if (tip) {
       const hint = document.createElement('div');
