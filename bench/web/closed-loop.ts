@@ -11,6 +11,7 @@
 import * as THREE from 'three';
 import { loadGltfUrl } from '../../web/io/load-gltf';
 import { GUIDED_EXPRESSIONS } from '../../web/track/tracker';
+import type { LandmarkModel } from '../../web/track/landmark-client';
 import { benchTracker } from './bench-tracker';
 import { faceLandmarker } from './mediapipe-landmarker';
 import { FaceRender, type FaceRenderOptions } from './face-render';
@@ -43,9 +44,9 @@ export interface ClosedLoopOptions {
   /** Render settings to try (diagnostics; defaults: FaceRender's). */
   render?: FaceRenderOptions;
   /** The landmark network (default the tracker's: attention). */
-  model?: import('../../web/track/landmark-client').LandmarkModel;
+  model?: LandmarkModel;
   /** Fit terms to try (defaults: the tracker's own). */
-  fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number; depthWeight?: number; poseDepth?: number; networkResponse?: null; responseColumns?: null; errorModes?: { shapes: number[][]; l2: number[] } | null };
+  fit?: { l2?: number; l1?: number; temporal?: number; contourWeight?: number; depthWeight?: number; poseDepth?: number; networkResponse?: null; responseColumns?: null; errorModes?: { shapes: number[][]; l2: number[] } | null; model?: LandmarkModel; blendshapeEvidence?: number };
   /**
    * Gaze instead: the rendered face shows the rig's eyeballs, which look around (both eyes
    * together, up to `gazeMax`, default 0.8) while the head turns; errors are of GAZE_TARGETS.
@@ -135,7 +136,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const { gltf } = await loadGltfUrl(`${base}canonical-face.glb`);
   // the true landmarks (oracle, or the true x, y) are fitted with the rig's own shapes: the network's response is the network's
   const truthXY = opt.oracle || opt.hybrid === 'z';
-  const { tracker, pose: trackPose } = await benchTracker({ ...(truthXY ? { networkResponse: null } : {}), ...opt.fit, model: opt.model }, gltf);
+  const { tracker, pose: trackPose } = await benchTracker({ ...(truthXY ? { networkResponse: null } : {}), ...opt.fit, model: opt.model ?? opt.fit?.model }, gltf);
 
   // the rendered face: the built-in rig skinned with the photo (its landmarks become the UVs)
   const img = new Image();

@@ -262,6 +262,8 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     ['quality.avatar_vs_mediapipe', r.calibrated.maeMean / r.mediapipeNeutral.maeMean, 'x (Blendface calibrated ÷ MediaPipe with its neutral subtracted; lower is better)'],
     ['quality.avatar_uncalibrated_mae_mean', r.uncalibrated.maeMean, 'weight MAE over 51 targets, no calibration'],
     ['quality.avatar_zero_mae_mean', r.zero.maeMean, 'weight MAE of the all-zero tracker on the same frames'],
+    ['quality.avatar_zero_headline_mae_mean', r.zero.headlineMean, 'the eight headline targets, the all-zero tracker'],
+    ['quality.avatar_uncalibrated_headline_mae_mean', r.uncalibrated.headlineMean, 'the eight headline targets, no calibration'],
     ['quality.avatar_headline_mae_mean', r.calibrated.headlineMean, `the eight headline targets, calibrated (uncalibrated ${r.uncalibrated.headlineMean.toFixed(3)}, all-zero ${r.zero.headlineMean.toFixed(3)})`],
     ['quality.avatar_head_deg', r.calibrated.headDeg, `degrees, rest-relative (uncalibrated ${r.uncalibrated.headDeg.toFixed(2)}; facing the camera ${r.zero.headDeg.toFixed(2)})`],
     ['quality.avatar_uncalibrated_neutral_max', r.uncalibrated.neutralMax, `the largest mean reading of any target on 30 neutral frames with the head moving between the takes, uncalibrated (${r.uncalibrated.neutralWorst}; on the 30 still neutral frames at the start ${r.uncalibrated.leadNeutralMax?.toFixed(2)}, ${r.uncalibrated.leadNeutralWorst}; the blendshape network's own scores: ${r.network.neutralMax.toFixed(2)}, ${r.network.neutralWorst})`],

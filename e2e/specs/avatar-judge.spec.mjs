@@ -24,6 +24,15 @@ test('the avatar judge runs both trackers on the same frames, scores them beside
   assert.ok(v['quality.avatar_mp_mae_mean'] > 0 && v['quality.avatar_mp_mae_mean'] < 0.5);
   // both follow the head far better than facing the camera would (23°)
   assert.ok(v['quality.avatar_head_deg'] < 10, `head ${v['quality.avatar_head_deg']}°`);
+  // the shipped tracker off its own face: the eight headline targets well read, calibrated or not
+  // (a do-nothing tracker fails these), and about as well as MediaPipe over all 51 (seen on these
+  // frames: 0.109 calibrated, 0.114 uncalibrated, MediaPipe 0.119)
+  const zero8 = v['quality.avatar_zero_headline_mae_mean'];
+  assert.ok(v['quality.avatar_headline_mae_mean'] <= 0.9 * zero8, `headline ${v['quality.avatar_headline_mae_mean']} vs doing nothing ${zero8}`);
+  assert.ok(v['quality.avatar_uncalibrated_headline_mae_mean'] <= 0.9 * zero8, `uncalibrated headline ${v['quality.avatar_uncalibrated_headline_mae_mean']} vs doing nothing ${zero8}`);
+  for (const id of ['quality.avatar_mae_mean', 'quality.avatar_uncalibrated_mae_mean']) assert.ok(v[id] <= 1.1 * v['quality.avatar_mp_mae_mean'], `${id} ${v[id]} vs MediaPipe ${v['quality.avatar_mp_mae_mean']}`);
+  // and its blendshape network reads what MediaPipe's does on the same frames (labels and points right)
+  assert.ok(v['quality.avatar_network_mae_mean'] < 1.15 * v['quality.avatar_mp_mae_mean'], `network ${v['quality.avatar_network_mae_mean']}`);
   assert.deepEqual(s.offOrigin(), [], 'a request left for another host');
   assert.deepEqual(s.errors, []);
 });

@@ -10,13 +10,21 @@ import { join } from 'node:path';
 import { openStudio, correlation } from '../harness.mjs';
 import { CLIP, photoDataUrl } from '../../tests/support/fixtures.mjs';
 
+// These tests pin the landmark fit's layers (network response, error modes, personal shapes,
+// calibration) on the network they were built and tuned with (the attention model), with the
+// blendshape scores out of the fit: on this face, the built-in one, the blendshape network reads
+// poorly (held-out MAE 0.179, as MediaPipe's own), so with the scores in, the shipped default scores
+// 0.179 here against 0.121 for the landmarks alone, while off this face it is far better (0.109 vs
+// 0.185 on the avatar judge; docs/tracking.md). The shipped default is gated in avatar-judge.spec.mjs.
+const LANDMARK_FIT = { model: 'attention', blendshapeEvidence: 0 };
+
 let s;
 before(async () => { s = await openStudio({ query: 'bench.html?suite=none', page: 'bench' }); });
 after(async () => { await s?.close(); });
 
 test('the tracker recovers head pose and weights from rendered frames of a photo-textured face', async () => {
   const photo = photoDataUrl();
-  const lines = await s.page.evaluate((u) => window.runQuality(u, 72), photo);
+  const lines = await s.page.evaluate(([u, f]) => window.runQuality(u, 72, f), [photo, LANDMARK_FIT]);
   const r = Object.fromEntries(lines.map(([id, v]) => [id, v]));
   console.log(lines.map(([id, v]) => `${id}=${v.toFixed(3)}`).join(' '));
   assert.equal(r['quality.tracked_fraction'], 1);
@@ -46,8 +54,8 @@ test('the tracker recovers head pose and weights from rendered frames of a photo
 test('after the guided expression calibration (the mouth wide open) the jaw reads better and the rest no worse', async () => {
   // 240 frames: shorter runs have too few blinks and jaw openings to compare
   const photo = photoDataUrl();
-  const plain = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0 }), photo);
-  const personal = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0, expressions: true }), photo);
+  const plain = await s.page.evaluate(([u, f]) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0, fit: f }), [photo, LANDMARK_FIT]);
+  const personal = await s.page.evaluate(([u, f]) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0, expressions: true, fit: f }), [photo, LANDMARK_FIT]);
   const blinks = (r) => (r.mae.eyeBlinkLeft + r.mae.eyeBlinkRight) / 2;
   console.log(`jaw ${plain.mae.jawOpen.toFixed(3)} plain, ${personal.mae.jawOpen.toFixed(3)} after; blinks ${blinks(plain).toFixed(3)} → ${blinks(personal).toFixed(3)}; all eight: ${plain.maeMean.toFixed(3)} → ${personal.maeMean.toFixed(3)}`);
   // seen 0.069 → 0.062 (seeds 3, 7, 11: 0.061 → 0.055): the face's own jaw shape
@@ -63,7 +71,7 @@ test('a wide open mouth reads as jawOpen, not as squinting, widened or upturned 
   // shape, seen 0.55 / 0.28 and 0.35 / under 0.2, and eyeLookUp 0.34 / under 0.2 (0.57 / 0.47
   // while the learnt shape left the pupils where the rig has them)
   const photo = photoDataUrl();
-  const r = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 0, jitterFrames: 0, snapshots: [{ weights: {} }, { weights: { jawOpen: 1 } }], snapshotTop: 52 }), photo);
+  const r = await s.page.evaluate(([u, f]) => window.runClosedLoop(u, { frames: 0, jitterFrames: 0, snapshots: [{ weights: {} }, { weights: { jawOpen: 1 } }], snapshotTop: 52, fit: f }), [photo, LANDMARK_FIT]);
   const got = r.snapshots[1].got, w = (n) => got[n] ?? 0;
   console.log('jawOpen 1 reads', Object.entries(got).map(([n, v]) => `${n} ${v.toFixed(2)}`).join(', '));
   assert.ok(w('jawOpen') > 0.8, `jawOpen ${w('jawOpen')}`);
@@ -76,8 +84,8 @@ test('a blink during Calibrate neutral is left out of the neutral: the eyes read
   // 5 of the 20 calibration frames with both eyes shut; averaging every frame made the open eye
   // the neutral's half-shut one (blinks 0.096/0.100 → 0.173/0.153 on seeds 3, 7, 11)
   const photo = photoDataUrl();
-  const clean = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 120, jitterFrames: 0 }), photo);
-  const blinked = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 120, jitterFrames: 0, blinkWhileCalibrating: true }), photo);
+  const clean = await s.page.evaluate(([u, f]) => window.runClosedLoop(u, { frames: 120, jitterFrames: 0, fit: f }), [photo, LANDMARK_FIT]);
+  const blinked = await s.page.evaluate(([u, f]) => window.runClosedLoop(u, { frames: 120, jitterFrames: 0, blinkWhileCalibrating: true, fit: f }), [photo, LANDMARK_FIT]);
   const blinks = (r) => (r.mae.eyeBlinkLeft + r.mae.eyeBlinkRight) / 2;
   console.log(`blinks ${blinks(clean).toFixed(3)} clean, ${blinks(blinked).toFixed(3)} with a blink while calibrating; all eight ${clean.maeMean.toFixed(3)} → ${blinked.maeMean.toFixed(3)}`);
   assert.ok(blinks(blinked) < 1.1 * blinks(clean) + 0.01, 'the blink is not in the neutral');
@@ -87,13 +95,13 @@ test('a blink during Calibrate neutral is left out of the neutral: the eyes read
 test('with the true landmarks (the rendered vertices, projected) the fit itself is near exact, head turned ±30°', async () => {
   // separates the fit (perspective, pose, solver) from what the network sees
   const photo = photoDataUrl();
-  const r = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 72, oracle: true }), photo);
+  const r = await s.page.evaluate(([u, f]) => window.runClosedLoop(u, { frames: 72, oracle: true, fit: f }), [photo, LANDMARK_FIT]);
   console.log(`oracle: mae_mean ${r.maeMean.toFixed(4)}, head ${r.headDeg.toFixed(2)}°`, JSON.stringify(r.mae));
   assert.ok(r.maeMean < 0.03, `mean MAE ${r.maeMean}`);
   for (const [n, v] of Object.entries(r.mae)) assert.ok(v < 0.05, `${n} ${v}`);
   assert.ok(r.headDeg < 1.5, `head ${r.headDeg}°`);
   // the weak-perspective view the fit used before would not pass: the same frames, a far-off focal length
-  const weak = await s.page.evaluate((u) => window.runClosedLoop(u, { frames: 72, oracle: true, knownFocal: false, focalPx: 1e6 }), photo);
+  const weak = await s.page.evaluate(([u, f]) => window.runClosedLoop(u, { frames: 72, oracle: true, knownFocal: false, focalPx: 1e6, fit: f }), [photo, LANDMARK_FIT]);
   console.log(`oracle, perspective not undone: mae_mean ${weak.maeMean.toFixed(4)}`);
   assert.ok(weak.maeMean > 2 * r.maeMean, 'undoing perspective matters');
 });
@@ -103,7 +111,7 @@ test('the committed network response (web/track/network-response.json) is what l
   const png = join(mkdtempSync(join(tmpdir(), 'blendface-face-')), 'at2s.png');
   execFileSync('ffmpeg', ['-loglevel', 'error', '-ss', '2', '-i', CLIP, '-frames:v', '1', png]);
   const face = `data:image/png;base64,${readFileSync(png).toString('base64')}`;
-  const { gains, columns, errorModes } = await s.page.evaluate((u) => window.learnResponse([u], { frames: 300 }), face);
+  const { gains, columns, errorModes } = await s.page.evaluate((u) => window.learnResponse([u], { frames: 300, model: 'attention' }), face);
   const json = JSON.parse(readFileSync(new URL('../../web/track/network-response.json', import.meta.url), 'utf8'));
   const committed = json.attention;
   const xy = (g) => g.filter((_, r) => r % 3 === 0);
@@ -145,7 +153,7 @@ function orthonormal(vs) {
 
 test('fitted beside the targets, the network\'s error modes lower the weight error and the false activations', async () => {
   const photo = photoDataUrl();
-  const run = (fit) => s.page.evaluate(([u, f]) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0, fit: f }).then((r) => ({ mean: r.maeMean, spurious: r.spurious, mae: r.mae })), [photo, fit]);
+  const run = (fit) => s.page.evaluate(([u, f]) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0, fit: f }).then((r) => ({ mean: r.maeMean, spurious: r.spurious, mae: r.mae })), [photo, { ...LANDMARK_FIT, ...fit }]);
   const without = await run({ errorModes: null }), withModes = await run({});
   console.log(`error modes: mean ${without.mean.toFixed(3)} → ${withModes.mean.toFixed(3)}, weight on targets not in play ${without.spurious.toFixed(2)} → ${withModes.spurious.toFixed(2)}`);
   // seen 0.144 → 0.130 and 3.6 → 1.6 (seed 7)

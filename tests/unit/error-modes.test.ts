@@ -63,8 +63,8 @@ describe('stored error modes', () => {
     expect(decodeErrorModes(undefined)).toBeNull();
   });
 
-  it('are learnt for every network, and leave the eyes and cheeks to the blinks and the puff', () => {
-    for (const model of ['attention', 'v2', 'mesh'] as const) {
+  it('are learnt for both v1 networks, and leave the eyes and cheeks to the blinks and the puff', () => {
+    for (const model of ['attention', 'mesh'] as const) {
       const m = ERROR_MODES[model]!;
       expect(m.shapes.length).toBe(40);
       expect(m.shapes.every((s) => s.length === 470 * 3)).toBe(true);

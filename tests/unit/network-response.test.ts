@@ -53,12 +53,12 @@ describe('withNetworkResponse', () => {
     for (const r of [468 * 3, 469 * 3 + 2]) expect(m.basis[ROWS + r]).toBe(basis[ROWS + r]);
   });
 
-  it('the learnt response is there for every landmark network: the chin moves a half to two thirds as far as it should', () => {
-    for (const g of [NETWORK_RESPONSE.attention!, NETWORK_RESPONSE.v2!, NETWORK_RESPONSE.mesh!]) {
+  it('the learnt response is there for both v1 landmark networks (v2 has none: it earns nothing beside the blendshape scores): the chin moves about half as far as it should', () => {
+    for (const g of [NETWORK_RESPONSE.attention!, NETWORK_RESPONSE.mesh!]) {
       expect(g.length).toBe(468 * 3);
       expect(g.every(Number.isFinite)).toBe(true);
       expect(g[152 * 3]).toBeGreaterThan(0.2);
-      expect(g[152 * 3]).toBeLessThan(0.75);
+      expect(g[152 * 3]).toBeLessThan(0.6);
     }
     // the attention model's refined eyes follow the lids nearly all the way
     expect(NETWORK_RESPONSE.attention![159 * 3]).toBeGreaterThan(0.7);
@@ -112,7 +112,7 @@ describe('withResponseColumns', () => {
 
   it('the learnt jawOpen shapes: the chin drops, and the upper face lifts a little as the network reports it', () => {
     const UPPER = [159, 386, 105, 334, 6]; // lids, brows, nose bridge
-    for (const m of ['attention', 'v2', 'mesh'] as const) {
+    for (const m of ['attention', 'mesh'] as const) {
       const c = RESPONSE_COLUMNS[m]!.jawOpen;
       expect(c.length).toBe(470 * 3);
       expect(c.every(Number.isFinite)).toBe(true);

@@ -3,7 +3,7 @@
 // usual errors (see web/track/error-modes.ts), for both landmark models, on the closed-loop
 // harness (bench/web/learn/) textured with four frames of the webcam clip (not the astronaut photo the harness is
 // judged on). Run: node tools/models/learn-network-response.mjs [model…] (builds, then about 2
-// minutes per model; default attention, v2 and mesh; models not named keep what they had).
+// minutes per model; default attention and mesh, v2 when named: it ships without; models not named keep what they had).
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -25,7 +25,7 @@ const photos = AT_SECONDS.map((t) => {
   return `data:image/png;base64,${readFileSync(png).toString('base64')}`;
 });
 const server = await startPreview(root);
-const MODELS = process.argv.slice(2).length ? process.argv.slice(2) : ['attention', 'v2', 'mesh'];
+const MODELS = process.argv.slice(2).length ? process.argv.slice(2) : ['attention', 'mesh'];
 const before = { response: JSON.parse(readFileSync(join(root, 'web/track/network-response.json'), 'utf8')), modes: JSON.parse(readFileSync(join(root, 'web/track/error-modes.json'), 'utf8')) };
 const COLUMNS = ['jawOpen'], STRENGTH = 0.15, KEEP_UNDER = ['cheekPuff'];
 const MODES = 40, MODE_STRENGTH = 200, MODES_SKIP_UNDER = ['eyeBlinkLeft', 'eyeBlinkRight', 'cheekPuff'];
