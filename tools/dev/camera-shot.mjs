@@ -12,6 +12,7 @@ await page.evaluate(() => window.blendface.trackerReady());
 await page.click('#camera-start');
 await page.waitForTimeout(4000);
 await page.screenshot({ path: '/tmp/cam1.png' });
+await page.locator('#camera-panel').screenshot({ path: '/tmp/campanel1.png' });
 await page.selectOption('#camera-model', 'mesh');
 await page.waitForTimeout(4000);
 console.log(await page.locator('#camera-readout').textContent(), await page.evaluate(() => window.blendface.message()));

@@ -63,6 +63,7 @@ export class Calibration {
   private auto: { obs: Float32Array[]; scores: Float32Array[]; relaxed: (s: Float32Array) => boolean } | null = null;
   /** Whether the neutral in use is the automatic one (no *Calibrate neutral* yet). */
   automatic = false;
+  private made = false;
 
   /**
    * `expressionScores`: which of the blendshape network's scores are expressions (not gaze, not
@@ -75,8 +76,11 @@ export class Calibration {
     }
   }
 
-  /** Whether a neutral calibration (pressed, or the automatic one) is in use. */
-  get calibrated(): boolean { return this.head.rest !== null; }
+  /**
+   * Whether a neutral calibration (pressed, or the automatic one) is in use. Only a pressed one sets
+   * the head's rest pose: the automatic one's frames may come with the head turned.
+   */
+  get calibrated(): boolean { return this.made; }
   /** Whether a calibration (neutral or an expression) is recording. */
   get recording(): boolean { return this.neutralRec !== null || this.capture !== null; }
 
@@ -126,6 +130,7 @@ export class Calibration {
       const n = fit.finishCalibration();
       fit.fit(obs);
       this.head.rest = fit.rotation.slice();
+      this.made = true;
       this.scoreNeutral = c.scores.length ? medians(c.scores) : null;
       c.done({ frames: n, recorded: c.seen });
     }
@@ -142,8 +147,7 @@ export class Calibration {
     const fit = this.t.fit;
     for (const o of a.obs) fit.calibrate(o);
     fit.finishCalibration();
-    fit.fit(obs);
-    this.head.rest = fit.rotation.slice();
+    this.made = true;
     this.scoreNeutral = medians(a.scores);
     this.automatic = true;
   }
