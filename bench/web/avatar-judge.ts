@@ -223,7 +223,8 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       if (!r.found) continue;
       found++;
       const w = tracker.weightsByName();
-      names.forEach((nm, k) => { got[f * names.length + k] = w[nm] ?? 0; scores[f * names.length + k] = tracker.scores[nm] ?? 0; });
+      const sc = tracker.scores;
+      names.forEach((nm, k) => { got[f * names.length + k] = w[nm] ?? 0; scores[f * names.length + k] = sc[nm] ?? 0; });
       const q = new THREE.Quaternion().fromArray(pose.rotation);
       if (!rest && f >= 20) rest = q.clone();
       if (rest && !fr.neutral) headErr.push(q.clone().multiply(rest.clone().invert()).angleTo(qTrue) / deg);

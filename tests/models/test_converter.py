@@ -38,6 +38,7 @@ def photo(size, lo, hi, box=None):
 @pytest.mark.parametrize("name,size,lo,hi,box", [
     ("face_landmark", 192, 0.0, 1.0, (150, 30, 330, 210)),   # a crop around the face
     ("face_detection_short_range", 128, -1.0, 1.0, None),
+    ("face_landmarks_detector", 256, 0.0, 1.0, (150, 30, 330, 210)),  # the Face Landmarker's v2
 ])
 def test_onnx_matches_tflite_on_a_real_photo(name, size, lo, hi, box):
     x = photo(size, lo, hi, box)
@@ -166,21 +167,13 @@ def test_dense_heads_run_as_gemm_with_the_same_results(name):
 
 # --- MediaPipe's Face Landmarker networks (face_landmarker.task): v2 landmarks and blendshapes
 
-def v2_landmarks(x):
-    ref = run_tflite(ROOT / ".cache" / "models" / "face_landmarks_detector.tflite", x)
-    got = run_onnx(MODELS / "face_landmarks_detector.onnx", x)
-    return ref, got
+def v2_landmarks():
+    """The v2 network's outputs (ONNX) on the photo's face crop."""
+    return run_onnx(MODELS / "face_landmarks_detector.onnx", photo(256, 0.0, 1.0, (150, 30, 330, 210)))
 
 
-def test_v2_landmarks_match_tflite_on_a_real_photo():
-    x = photo(256, 0.0, 1.0, (150, 30, 330, 210))
-    ref, got = v2_landmarks(x)
-    assert set(ref) == set(got)
-    for k in ref:
-        assert ref[k].shape == got[k].shape, k
-        diff = np.abs(ref[k].astype(np.float64) - got[k]).max()
-        print(f"face_landmarks_detector:{k} max |diff| = {diff:.2e} (range {np.abs(ref[k]).max():.1f})")
-        assert diff <= 1e-3, f"{k}: {diff}"
+def test_v2_landmarks_find_the_face_and_its_irises():
+    got = v2_landmarks()
     lm = got["Identity"].reshape(478, 3)
     assert 1 / (1 + np.exp(-got["Identity_1"].item())) > 0.9, "the photo shows a face"
     assert lm[:, 0].min() > 0 and lm[:, 0].max() < 256 and lm[:, 1].min() > 0 and lm[:, 1].max() < 256
@@ -195,12 +188,10 @@ def test_blendshapes_match_tflite_and_read_the_points_they_name():
     meta = json.loads((MODELS / "face_blendshapes.json").read_text())
     assert meta["labels"][0] == "_neutral" and len(meta["labels"]) == 52 and "jawOpen" in meta["labels"]
     assert len(meta["points"]) == 146 and meta["points"] == sorted(set(meta["points"])) and meta["points"][-1] == 477
-    _, got = v2_landmarks(photo(256, 0.0, 1.0, (150, 30, 330, 210)))
-    lm = got["Identity"].reshape(478, 3)
+    lm = v2_landmarks()["Identity"].reshape(478, 3)
     pts = lm[meta["points"], :2][None].astype(np.float32)
     ref = run_tflite(ROOT / ".cache" / "models" / "face_blendshapes.tflite", pts)
-    s = __import__("onnxruntime").InferenceSession(str(MODELS / "face_blendshapes.onnx"), providers=["CPUExecutionProvider"])
-    out = s.run(None, {"input": pts})[0]
+    (out,) = run_onnx(MODELS / "face_blendshapes.onnx", pts).values()
     (k, r), = ref.items()
     assert r.shape == out.shape == (52,)
     diff = np.abs(r - out).max()

@@ -214,8 +214,9 @@ class Converter:
         self.node("Relu", [self.name(ins[0])], [self.name(outs[0])])
         self.layout[outs[0]] = self.layout.get(ins[0], "nchw")
 
-    def elementwise(self, onnx_op, opts_cls, op, ins, outs, default_layout):
-        """ADD / MUL: constant operands become initialisers (NCHW when 4-D), fused activation after."""
+    def elementwise(self, onnx_op, opts_cls, op, ins, outs, default_layout, into=None):
+        """ADD / MUL / SUB / DIV: constant operands become initialisers (NCHW beside an NCHW tensor),
+        fused activation after; `into`: write the result under this name instead of the output's."""
         o = options(op, opts_cls) if opts_cls else None
         computed = [i for i in ins if i in self.layout]
         nchw = any(self.layout[i] == "nchw" for i in computed)
@@ -229,7 +230,7 @@ class Converter:
                 raise NotImplementedError(f"{onnx_op} of an NCHW and a plain 4-D tensor")
             else:
                 names.append(self.name(i))
-        out, act = self.activation(self.name(outs[0]), o.FusedActivationFunction() if o else tflite.ActivationFunctionType.NONE)
+        out, act = self.activation(into or self.name(outs[0]), o.FusedActivationFunction() if o else tflite.ActivationFunctionType.NONE)
         self.node(onnx_op, names, [out])
         if act:
             self.node(act[0], act[1], act[2], **act[3])
@@ -248,11 +249,9 @@ class Converter:
         self.elementwise("Div", tflite.DivOptions, op, ins, outs, "plain")
 
     def op_SQUARED_DIFFERENCE(self, op, ins, outs):
-        final = outs[0]
-        diff = self.fresh(self.name(final) + "_diff")
-        self.elementwise("Sub", None, op, ins, [final], "plain")
-        self.nodes[-1].output[0] = diff
-        self.node("Mul", [diff, diff], [self.name(final)])
+        diff = self.fresh(self.name(outs[0]) + "_diff")
+        self.elementwise("Sub", None, op, ins, outs, "plain", into=diff)
+        self.node("Mul", [diff, diff], [self.name(outs[0])])
 
     def unary(self, onnx_op, ins, outs):
         self.node(onnx_op, [self.name(ins[0])], [self.name(outs[0])])

@@ -120,7 +120,6 @@ export class Calibration {
     const c = this.neutralRec;
     if (!c) { this.autoNeutral(obs, scores); return; }
     const fit = this.t.fit;
-    this.automatic = false;
     fit.calibrate(obs);
     if (scores) c.scores.push(scores.slice());
     if (c.startMs < 0) c.startMs = frameTimeMs;
@@ -131,6 +130,7 @@ export class Calibration {
       fit.fit(obs);
       this.head.rest = fit.rotation.slice();
       this.made = true;
+      this.automatic = false;
       this.scoreNeutral = c.scores.length ? medians(c.scores) : null;
       c.done({ frames: n, recorded: c.seen });
     }

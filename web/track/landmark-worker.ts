@@ -194,8 +194,7 @@ self.onmessage = async (ev: MessageEvent) => {
       const result = r ? await landmarks(bitmap, r, mirror === 'off' || msg.direct ? 'direct' : 'both') : null;
       bitmap.close();
       const found = accepted(result);
-      const scores = found ? await scoresOf(result.lm) : null;
-      (self as unknown as Worker).postMessage({ type: 'probe', id: msg.id, found, landmarks: found ? result.lm : null, scores, roi: found ? roiFromLandmarks(result.lm, 1.5) : null }, found ? [result.lm.buffer] : []);
+      (self as unknown as Worker).postMessage({ type: 'probe', id: msg.id, found, landmarks: found ? result.lm : null, roi: found ? roiFromLandmarks(result.lm, 1.5) : null }, found ? [result.lm.buffer] : []);
     } else if (msg.type === 'reset') {
       roi = null;
       alternate.reset();
@@ -216,16 +215,14 @@ self.onmessage = async (ev: MessageEvent) => {
         }
       }
       const ok = accepted(result) ? result : null, found = ok !== null;
-      const t1 = performance.now();
       const scores = ok ? await scoresOf(ok.lm) : null;
-      const blendshapeMs = performance.now() - t1;
       if (mirror === 'alternate') { if (ok && !detected) alternate.push(ok.lm, way === 'mirrored'); else alternate.reset(); }
       const usedRoi = roi;
       roi = ok ? roiFromLandmarks(ok.lm, 1.5) : null;
       const w = bitmap.width, h = bitmap.height;
       bitmap.close();
       const reply = { type: 'result', id: msg.id, time: msg.time, found, presence: result?.presence ?? 0, width: w, height: h,
-        landmarks: ok?.lm ?? null, scores, roi: usedRoi, timings: { stepMs: performance.now() - t0, inferMs: result?.inferMs ?? 0, blendshapeMs, detected } };
+        landmarks: ok?.lm ?? null, scores, roi: usedRoi, timings: { stepMs: performance.now() - t0, inferMs: result?.inferMs ?? 0, detected } };
       (self as unknown as Worker).postMessage(reply, ok ? [ok.lm.buffer] : []);
     }
   } catch (e) {

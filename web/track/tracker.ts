@@ -84,8 +84,6 @@ export class Tracker {
   /** The last 200 landmark-network inference times (ms), for benchmarks. */
   lastInferTimes: number[] = [];
   readonly model: LandmarkModel;
-  /** The blendshape network's last scores by ARKit name (empty when it does not run or no face was found). */
-  scores: Record<string, number> = {};
   /** The tracking basis: the targets' shapes as the network reports them. */
   readonly basis: FaceFitBasis;
   /** The fit's weight of each row (3 per landmark of FIT_LANDMARKS). */
@@ -314,14 +312,12 @@ export class Tracker {
     }
     const idx = this.scoreIndex;
     if (!idx) return;
-    this.scores = {};
     const rest = this.cal.scoreNeutral;
     for (let k = 0; k < idx.length; k++) {
       const i = idx[k];
       const s = scores && i >= 0 ? Math.max(0, scores[i] - (rest ? rest[i] : 0)) : NaN;
       this.evidenceValues[k] = Number.isFinite(s) ? s : 0;
       this.evidenceStrengths[k] = Number.isFinite(s) ? this.evidence : 0;
-      if (Number.isFinite(s)) this.scores[this.basis.names[k]] = s;
     }
     this.t.fit.setEvidence(this.evidenceValues, this.evidenceStrengths);
   }
@@ -337,6 +333,13 @@ export class Tracker {
 
   /** The last frame's landmarks in the tracking rig's frame less its neutral (diagnostics). */
   residualDelta(): Float32Array { return this.t.fit.delta(); }
+
+  /** The blendshape network's last scores by ARKit name, as the fit took them (empty when it does not run or no face was found). */
+  get scores(): Record<string, number> {
+    const out: Record<string, number> = {};
+    this.evidenceStrengths.forEach((p, k) => { if (p > 0) out[this.basis.names[k]] = this.evidenceValues[k]; });
+    return out;
+  }
 
   /** The fitted ARKit weights by name (for tests and readouts). */
   weightsByName(): Record<string, number> {
