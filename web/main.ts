@@ -931,19 +931,28 @@ async function setUpTracker(gltf: GLTF) {
     },
     calibrateExpressions: async () => {
       const t = tracker!;
-      // by step: what was learnt, and what moved too little (a step's weak targets named when only some were)
-      const learnt: string[] = [], weak: string[] = [];
-      for (const step of GUIDED_EXPRESSIONS) {
-        if (!t.active) { messages.error('The camera stopped: Calibrate expressions did not finish (the rig\'s own shapes are kept for what was not captured).'); return; }
-        messages.info(step.prompt);
-        const r = await t.calibrateExpression(step.targets, 3500, step.learn);
-        if (!r.weak.length) learnt.push(step.label);
-        else if (!r.learnt.length) weak.push(step.label);
-        else { weak.push(`${step.label} (${r.weak.join(', ')})`); learnt.push(`${step.label} (${r.learnt.join(', ')})`); }
+      // by step: what was learnt, what moved too little (a step's weak targets named when only some were), what was skipped
+      const learnt: string[] = [], weak: string[] = [], skipped: string[] = [];
+      camera!.setGuided(true);
+      try {
+        for (const [i, step] of GUIDED_EXPRESSIONS.entries()) {
+          if (!t.active) { messages.error('The camera stopped: Calibrate expressions did not finish (the rig\'s own shapes are kept for what was not captured).'); return; }
+          messages.info(`Step ${i + 1} of ${GUIDED_EXPRESSIONS.length}, ${step.label}: ${step.prompt} (Skip step if you would rather not.)`);
+          const r = await t.calibrateExpression(step.targets, 3500, step.learn);
+          if (!r.learnt.length && !r.weak.length) skipped.push(step.label);
+          else if (!r.weak.length) learnt.push(step.label);
+          else if (!r.learnt.length) weak.push(step.label);
+          else { weak.push(`${step.label} (${r.weak.join(', ')})`); learnt.push(`${step.label} (${r.learnt.join(', ')})`); }
+        }
+      } finally {
+        camera!.setGuided(false);
       }
-      if (weak.length) messages.error(`Too little movement for: ${weak.join('; ')}.${learnt.length ? ` Learnt: ${learnt.join('; ')}.` : ''} Press Calibrate expressions to try again, making each expression fully.`);
-      else messages.info(`Expressions calibrated: ${learnt.join(', ')}. The rig now follows your own motion there.`);
+      const skippedText = skipped.length ? ` Skipped: ${skipped.join(', ')}.` : '';
+      if (weak.length) messages.error(`Too little movement for: ${weak.join('; ')}.${learnt.length ? ` Learnt: ${learnt.join('; ')}.` : ''}${skippedText} Press Calibrate expressions to try again, making each expression fully.`);
+      else if (learnt.length) messages.info(`Expressions calibrated: ${learnt.join(', ')}.${skippedText} The rig now follows how your own face makes them.`);
+      else messages.info(`Every step was skipped: nothing was learnt.`);
     },
+    skipExpression: () => tracker!.skipExpression(),
     setModel: async (model) => {
       const wasOn = tracker!.active;
       tracker!.dispose();

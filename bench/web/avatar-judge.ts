@@ -15,7 +15,7 @@ import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { cleanWithDatabase, motionDatabase } from '../../web/record/clean-with-database';
 import { createTake, mapColumns, sampleTake, type Take } from '../../web/record/take';
 import { benchTracker } from './bench-tracker';
-import type { TrackerOptions } from '../../web/track/tracker';
+import { GUIDED_EXPRESSIONS, type Tracker, type TrackerOptions } from '../../web/track/tracker';
 import { QUALITY_TARGETS } from './closed-loop';
 import { faceLandmarker } from './mediapipe-landmarker';
 import { correlation } from '../../tests/support/stats.mjs';
@@ -49,6 +49,13 @@ export interface AvatarJudge {
   uncalibrated: AvatarScore;
   /** After *Calibrate neutral* on the first still, neutral frames. */
   calibrated: AvatarScore;
+  /**
+   * After *Calibrate neutral* and then *Calibrate expressions*, the avatar performing each guided
+   * step (its targets at 1, held for a second) before the takes; null when not run.
+   */
+  personal: AvatarScore | null;
+  /** What each guided step learnt on the avatar (targets), and what it refused as too weak. */
+  steps: { label: string; learnt: string[]; weak: string[]; measured: Record<string, { shape: number; score: number }> }[];
   zero: AvatarScore;
   /**
    * Chai et al.'s *Clean with database* on the calibrated readings: each take's readings cleaned
@@ -73,6 +80,12 @@ export interface AvatarJudgeOptions {
   tracker?: TrackerOptions;
   /** Run MediaPipe beside it (default true; off for ablations, whose baseline is the full tracker). */
   peer?: boolean;
+  /** Run the pass with the guided expression calibration too (default true). */
+  expressions?: boolean;
+  /** The tracker's options for the pass with the expression steps (default `tracker`). */
+  personalTracker?: TrackerOptions;
+  /** How the guided steps but the jaw's learn from the landmarks (default: as the studio asks, GUIDED_EXPRESSIONS). */
+  stepLearning?: import('../../web/track/tracker').ExpressionLearning;
 }
 
 const deg = Math.PI / 180;
@@ -205,8 +218,28 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
   const truth = new Float32Array(frames.length * names.length);
   frames.forEach((fr, f) => names.forEach((nm, k) => { truth[f * names.length + k] = fr.w[nm] ?? 0; }));
   const snapshots: string[] = [];
-  const pass = async (calibrate: boolean) => {
-    const { tracker, pose } = await benchTracker(o.tracker);
+  const steps: AvatarJudge['steps'] = [];
+  // the guided expression calibration, performed by the avatar facing the camera: each step's
+  // targets ramped to 1 over four frames, held until the step is learnt, then four relaxed frames;
+  // returns the frame time it took
+  const perform = async (tracker: Tracker, t0: number) => {
+    let t = t0;
+    const show = async (w: Record<string, number>, s: number) => { st.render(w, 0.15 * motion(s).yaw, 0.15 * motion(s).pitch, 0, 0, 'studio'); await tracker.trackImage(st.canvas, (t += 1000 / 30)); };
+    for (const step of GUIDED_EXPRESSIONS) {
+      const at = (a: number) => Object.fromEntries(step.targets.map((n) => [n, a]));
+      for (let i = 1; i <= 4; i++) await show(at(i / 4), t / 1000);
+      let settled = false;
+      const learnt = tracker.calibrateExpression(step.targets, 1000, o.stepLearning && step.learn !== 'shape' ? o.stepLearning : step.learn).then((r) => { settled = true; return r; });
+      for (let i = 0; i < 90 && !settled; i++) await show(at(1), t / 1000);
+      tracker.skipExpression();
+      const r = await learnt;
+      steps.push({ label: step.label, learnt: r.learnt, weak: r.weak, measured: r.measured ?? {} });
+      for (let i = 0; i < 4; i++) await show({}, t / 1000);
+    }
+    return t - t0;
+  };
+  const pass = async (calibrate: boolean, personal = false, options = o.tracker) => {
+    const { tracker, pose } = await benchTracker(options);
     tracker.focalPx = null;
     const got = new Float32Array(truth.length);
     // the blendshape network's own scores, when the tracker runs it
@@ -214,11 +247,14 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     const headErr: number[] = [];
     let found = 0, rest: THREE.Quaternion | null = null;
     const done = calibrate ? tracker.calibrate(20) : null;
+    // frame time the expression steps took (after the still neutral frames)
+    let dt = 0;
     for (let f = 0; f < frames.length; f++) {
       const fr = frames[f];
+      if (personal && f > 0 && frames[f - 1].neutral && !frames[f - 1].held && !(fr.neutral && !fr.held)) dt += await perform(tracker, frames[f - 1].t + dt);
       const qTrue = st.render(fr.w, fr.yaw, fr.pitch, fr.roll, fr.shift, fr.light);
       if (!calibrate && o.snapshots?.includes(f)) snapshots.push(st.canvas.toDataURL('image/png'));
-      const r = await tracker.trackImage(st.canvas, fr.t);
+      const r = await tracker.trackImage(st.canvas, fr.t + dt);
       if (calibrate && f === 20) await done;
       if (!r.found) continue;
       found++;
@@ -259,6 +295,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
   try {
     const raw = await pass(false);
     const cal = await pass(true);
+    const own = o.expressions === false ? null : await pass(true, true, o.personalTracker);
     const mp = o.peer === false ? { got: new Float32Array(truth.length), neutralSub: new Float32Array(truth.length), headErr: [] as number[] } : await peerPass();
     // the neutral figures: on the moving neutral frames between the takes (on the still ones first, if there is one take)
     const neutral = frames.some((fr) => fr.held) ? frames.map((fr) => !!fr.held) : frames.map((fr) => fr.neutral);
@@ -299,6 +336,8 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       mediapipeNeutral: score(names, tScored, pick(mp.neutralSub), mp.headErr, []),
       uncalibrated: uncal,
       calibrated: score(names, tScored, pick(cal.got), cal.headErr, []),
+      personal: own ? score(names, tScored, pick(own.got), own.headErr, []) : null,
+      steps,
       zero: score(names, tScored, new Float32Array(tScored.length), zeroHead, []),
       cleaned: score(names, tScored, pick(cleaned), cal.headErr, []),
       smoothed: score(names, tScored, pick(smoothed), cal.headErr, []),
@@ -306,6 +345,58 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       snapshots,
     };
   } finally {
+    st.dispose();
+  }
+}
+
+/**
+ * What the trackers read of single poses of the avatar, facing the camera (a diagnostic: which of
+ * the artist's targets a network can see at all): after a neutral calibration on 20 relaxed
+ * frames, each pose is held for 8 frames; per pose, the render (PNG data URL), how much it changes
+ * the picture (mean absolute change of the pixels over the head, 0–255, against the neutral
+ * render), the blendshape network's scores and the fitted weights of its last frame, and
+ * MediaPipe's scores on the same render (its neutral reading subtracted).
+ *
+ * @example
+ * const [, puff] = await avatarPoses(glbBytes, [{}, { cheekPuff: 1 }]);
+ * puff.change; puff.scores.cheekPuff; puff.weights.cheekPuff; puff.mediapipe.cheekPuff;
+ */
+export async function avatarPoses(glb: Uint8Array, poses: Record<string, number>[], o: { tracker?: TrackerOptions; size?: [number, number] } = {}) {
+  const size = o.size ?? [640, 480];
+  const st = await stage(glb, size);
+  const peer = await faceLandmarker();
+  try {
+    const { tracker } = await benchTracker(o.tracker);
+    tracker.focalPx = null;
+    let t = 0;
+    const done = tracker.calibrate(20);
+    const pixels = () => { const c = document.createElement('canvas'); c.width = size[0]; c.height = size[1]; const g = c.getContext('2d')!; g.drawImage(st.canvas, 0, 0); return g.getImageData(0, 0, size[0], size[1]).data; };
+    const mpRest: Record<string, number> = {};
+    for (let f = 0; f < 20; f++) {
+      st.render({}, 0, 0, 0, 0, 'studio');
+      await tracker.trackImage(st.canvas, (t += 1000 / 30));
+      for (const [n, v] of Object.entries(peer.track(st.canvas, t).weights)) mpRest[n] = v;
+    }
+    await done;
+    const rest = pixels();
+    const out: { png: string; change: number; scores: Record<string, number>; weights: Record<string, number>; mediapipe: Record<string, number> }[] = [];
+    for (const w of poses) {
+      let mp: Record<string, number> = {};
+      for (let f = 0; f < 8; f++) { st.render(w, 0, 0, 0, 0, 'studio'); await tracker.trackImage(st.canvas, (t += 1000 / 30)); mp = peer.track(st.canvas, t).weights; }
+      const px = pixels();
+      // over the middle of the frame (the head fills 85% of its height)
+      let sum = 0, count = 0;
+      for (let y = Math.round(size[1] * 0.1); y < size[1] * 0.9; y++) for (let x = Math.round(size[0] * 0.3); x < size[0] * 0.7; x++) {
+        const i = (y * size[0] + x) * 4;
+        sum += (Math.abs(px[i] - rest[i]) + Math.abs(px[i + 1] - rest[i + 1]) + Math.abs(px[i + 2] - rest[i + 2])) / 3;
+        count++;
+      }
+      out.push({ png: st.canvas.toDataURL('image/png'), change: sum / count, scores: { ...tracker.scores }, weights: tracker.weightsByName(), mediapipe: Object.fromEntries(Object.entries(mp).map(([n, v]) => [n, Math.max(0, v - (mpRest[n] ?? 0))])) });
+      for (let f = 0; f < 4; f++) { st.render({}, 0, 0, 0, 0, 'studio'); await tracker.trackImage(st.canvas, (t += 1000 / 30)); peer.track(st.canvas, t); }
+    }
+    return out;
+  } finally {
+    peer.close();
     st.dispose();
   }
 }

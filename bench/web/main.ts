@@ -241,13 +241,13 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   // the evidence's strength swept by name: evidence_<strength>
   for (const l of only) { const m = /^evidence_([\d.]+)$/.exec(l); if (m) layers.push([l, { blendshapeEvidence: Number(m[1]) }]); }
   for (const [layer, tracker] of layers.filter(([l]) => !only.length || only.includes(l))) {
-    const r = await avatarJudge(base64ToBytes(glb), takes, { tracker, peer: false });
+    const r = await avatarJudge(base64ToBytes(glb), takes, { tracker, peer: false, expressions: false });
     out.push({ layer, cal: r.calibrated.maeMean, uncal: r.uncalibrated.maeMean, headline: r.calibrated.headlineMean, head: r.calibrated.headDeg, neutralMax: r.uncalibrated.neutralMax, neutralWorst: r.uncalibrated.neutralWorst, network: r.network.maeMean });
   }
   return out;
 };
 // the out-of-rig tracking judge: the avatar rendered at real Live Link Face curves (texts passed in by the runner)
-(window as unknown as { runAvatar: unknown }).runAvatar = async (glb: string, rom: string, talk: string, o: { step?: number; maxFrames?: number; snapshots?: number[] } = {}) => {
+(window as unknown as { runAvatar: unknown }).runAvatar = async (glb: string, rom: string, talk: string, o: import('./avatar-judge').AvatarJudgeOptions = {}) => {
   const { avatarJudge } = await import('./avatar-judge');
   const { parseLiveLinkCsv } = await import('../../web/io/llf-csv');
   await initCore();
@@ -275,5 +275,25 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     ['quality.avatar_slope_cheekPuff', r.calibrated.perTarget.cheekPuff?.slope ?? NaN, 'slope, calibrated'],
     ['quality.avatar_slope_eyeWide', slope(r.calibrated, 'eyeWide'), 'slope, mean of Left/Right, calibrated'],
   ];
-  return { lines, perTarget: r.calibrated.perTarget, uncalibrated: r.uncalibrated.perTarget, mediapipe: r.mediapipeNeutral.perTarget, snapshots: r.snapshots };
+  if (r.personal) {
+    const p = r.personal;
+    const learnt = r.steps.map((s) => `${s.label} ${s.weak.length ? (s.learnt.length ? 'partly' : 'refused') : 'learnt'}`).join(', ');
+    lines.push(
+      ['quality.avatar_personal_mae_mean', p.maeMean, `weight MAE over 51 targets after Calibrate neutral and Calibrate expressions, the avatar performing the seven steps (${learnt}); neutral only ${r.calibrated.maeMean.toFixed(3)}, all-zero ${r.zero.maeMean.toFixed(3)}`],
+      ['quality.avatar_personal_headline_mae_mean', p.headlineMean, `the eight headline targets, after both calibrations (neutral only ${r.calibrated.headlineMean.toFixed(3)}, all-zero ${r.zero.headlineMean.toFixed(3)})`],
+      ['quality.avatar_personal_head_deg', p.headDeg, 'degrees, rest-relative, after both calibrations'],
+      ['quality.avatar_personal_slope_noseSneer', slope(p, 'noseSneer'), `slope, mean of Left/Right, after both calibrations (neutral only ${slope(r.calibrated, 'noseSneer').toFixed(2)})`],
+      ['quality.avatar_personal_slope_cheekPuff', p.perTarget.cheekPuff?.slope ?? NaN, `slope, after both calibrations (neutral only ${(r.calibrated.perTarget.cheekPuff?.slope ?? NaN).toFixed(2)})`],
+      ['quality.avatar_personal_slope_eyeWide', slope(p, 'eyeWide'), `slope, mean of Left/Right, after both calibrations (not a step; neutral only ${slope(r.calibrated, 'eyeWide').toFixed(2)})`],
+    );
+    for (const t of ['mouthSmile', 'eyeBlink', 'browOuterUp']) lines.push([`quality.avatar_personal_slope_${t}`, slope(p, t), `slope, mean of Left/Right, after both calibrations (neutral only ${slope(r.calibrated, t).toFixed(2)})`]);
+    for (const t of ['mouthPucker', 'browInnerUp', 'jawOpen']) lines.push([`quality.avatar_personal_slope_${t}`, p.perTarget[t]?.slope ?? NaN, `slope, after both calibrations (neutral only ${(r.calibrated.perTarget[t]?.slope ?? NaN).toFixed(2)})`]);
+  }
+  return { lines, perTarget: r.calibrated.perTarget, personal: r.personal?.perTarget ?? null, steps: r.steps, uncalibrated: r.uncalibrated.perTarget, mediapipe: r.mediapipeNeutral.perTarget, snapshots: r.snapshots };
+};
+// a diagnostic: what the tracker reads of single poses of the avatar (tools/dev/avatar-poses.mjs)
+(window as unknown as { runAvatarPoses: unknown }).runAvatarPoses = async (glb: string, poses: Record<string, number>[]) => {
+  const { avatarPoses } = await import('./avatar-judge');
+  await initCore();
+  return avatarPoses(base64ToBytes(glb), poses);
 };

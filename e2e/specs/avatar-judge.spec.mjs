@@ -33,6 +33,18 @@ test('the avatar judge runs both trackers on the same frames, scores them beside
   for (const id of ['quality.avatar_mae_mean', 'quality.avatar_uncalibrated_mae_mean']) assert.ok(v[id] <= 1.1 * v['quality.avatar_mp_mae_mean'], `${id} ${v[id]} vs MediaPipe ${v['quality.avatar_mp_mae_mean']}`);
   // and its blendshape network reads what MediaPipe's does on the same frames (labels and points right)
   assert.ok(v['quality.avatar_network_mae_mean'] < 1.15 * v['quality.avatar_mp_mae_mean'], `network ${v['quality.avatar_network_mae_mean']}`);
+  // Calibrate expressions, the avatar performing the seven steps: the jaw, smile, pucker and blink
+  // steps are learnt; the puff, which neither network reads on this avatar (MediaPipe's score 0.00
+  // at cheekPuff = 1), is refused; the jaw, blinks and inner brow then read nearer their true
+  // scale (seen slopes 0.59 → 0.84, 0.55 → 0.93, 0.55 → 0.97) at no cost to the eight headline
+  // targets (0.098 → 0.096)
+  const step = Object.fromEntries(r.steps.map((x) => [x.label, x]));
+  for (const l of ['mouth open', 'smile', 'pucker', 'blink']) assert.ok(step[l].learnt.length > 0 && !step[l].weak.length, `${l}: ${JSON.stringify(step[l])}`);
+  assert.deepEqual(step.puff.learnt, [], 'the puff step is refused');
+  assert.deepEqual(step.puff.weak, ['cheekPuff']);
+  const slope = (t, n) => t[n].slope;
+  for (const n of ['jawOpen', 'eyeBlinkLeft', 'eyeBlinkRight', 'browInnerUp']) assert.ok(slope(r.personal, n) > slope(r.perTarget, n) + 0.1, `${n}: slope ${slope(r.perTarget, n)} → ${slope(r.personal, n)}`);
+  assert.ok(v['quality.avatar_personal_headline_mae_mean'] <= 1.02 * v['quality.avatar_headline_mae_mean'], `headline ${v['quality.avatar_headline_mae_mean']} → ${v['quality.avatar_personal_headline_mae_mean']}`);
   assert.deepEqual(s.offOrigin(), [], 'a request left for another host');
   assert.deepEqual(s.errors, []);
 });

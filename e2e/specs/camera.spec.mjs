@@ -143,7 +143,7 @@ test('a neutral is found automatically from the first relaxed frames; Calibrate 
   await s.page.waitForFunction(() => { const t = document.querySelector('#camera-readout').textContent; return !/Not calibrated/.test(t) && !/Neutral found automatically/.test(t); });
 });
 
-test('Calibrate expressions: guided by a message, refused when the mouth stays shut, learnt when it opens wide', async () => {
+test('Calibrate expressions: seven guided steps, each skippable; refused when the mouth stays shut, learnt when it opens wide', async () => {
   // the step runs on decoded frames fed one after another (live frames paused), so what it sees
   // is the same on any machine: first the clip's most closed-mouth frame held for 4 s, then its
   // most open-mouthed frames (from the run over the clip above) for 4 s
@@ -156,21 +156,29 @@ test('Calibrate expressions: guided by a message, refused when the mouth stays s
   const open = Array.from({ length: 100 }, (_, k) => wide[k % wide.length]);
   console.log(`jawOpen over the clip: shut frame ${byJaw[0][0].toFixed(2)}, widest ten ${byJaw.slice(-10).map(([v]) => v.toFixed(2)).join(' ')}`);
   await s.page.click('#camera-pause');
+  assert.equal(await s.page.locator('#camera-skip').isVisible(), false, 'Skip step shows only during the steps');
+  // the first step (mouth open) made with `frames`; the other six skipped as each is asked for
   const step = async (frames) => {
     await s.page.evaluate(() => window.blendface.clearMessage());
     await s.page.click('#camera-expressions');
-    await s.page.waitForFunction(() => /open your mouth/i.test(window.blendface.message()), null, { timeout: 6_000 });
+    await s.page.waitForFunction(() => /^Step 1 of 7, mouth open: open your mouth/i.test(window.blendface.message()), null, { timeout: 6_000 });
+    assert.equal(await s.page.locator('#camera-expressions').isDisabled(), true, 'no second run while one is going');
     await s.page.evaluate(([u, fps]) => window.blendface.trackFrames(u, fps), [frames, 25]);
+    for (const [i, label] of ['smile', 'pucker', 'brows up', 'blink', 'puff', 'sneer'].entries()) {
+      await s.page.waitForFunction((p) => window.blendface.message().startsWith(p), `Step ${i + 2} of 7, ${label}:`, { timeout: 6_000 });
+      await s.page.click('#camera-skip');
+    }
     await s.page.waitForFunction(() => /Too little movement for|calibrated:/.test(window.blendface.message()), null, { timeout: 6_000 });
+    assert.equal(await s.page.locator('#camera-skip').isVisible(), false);
     return s.page.evaluate(() => ({ msg: window.blendface.message(), personal: window.blendface.trackerPersonal(), gains: window.blendface.trackerShapeGains() }));
   };
   const refused = await step(shut);
   console.log(`shut mouth: ${refused.msg}`);
-  assert.match(refused.msg, /Too little movement for: mouth open\. Press Calibrate expressions to try again/);
+  assert.match(refused.msg, /Too little movement for: mouth open\. Skipped: smile, pucker, brows up, blink, puff, sneer\. Press Calibrate expressions to try again/);
   assert.deepEqual(refused.personal, []);
   const learnt = await step(open);
   console.log(`wide open: ${learnt.msg} (gain ${JSON.stringify(learnt.gains)})`);
-  assert.match(learnt.msg, /Expressions calibrated: mouth open\./);
+  assert.match(learnt.msg, /Expressions calibrated: mouth open\. Skipped: smile, pucker, brows up, blink, puff, sneer\./);
   assert.deepEqual(learnt.personal, ['jawOpen']);
   assert.ok(learnt.gains.jawOpen >= 0.25 && learnt.gains.jawOpen < 2, `jawOpen gain ${learnt.gains.jawOpen}`);
   await s.page.click('#camera-pause');

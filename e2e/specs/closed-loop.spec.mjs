@@ -51,11 +51,11 @@ test('the tracker recovers head pose and weights from rendered frames of a photo
   assert.ok(r['quality.network_depth_mae_mean'] < 0.5 * r['quality.mae_mean'], `true x, y: ${r['quality.network_depth_mae_mean']} vs ${r['quality.mae_mean']}`);
 });
 
-test('after the guided expression calibration (the mouth wide open) the jaw reads better and the rest no worse', async () => {
+test('after the guided mouth-open step the jaw reads better and the rest no worse', async () => {
   // 240 frames: shorter runs have too few blinks and jaw openings to compare
   const photo = photoDataUrl();
   const plain = await s.page.evaluate(([u, f]) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0, fit: f }), [photo, LANDMARK_FIT]);
-  const personal = await s.page.evaluate(([u, f]) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0, expressions: true, fit: f }), [photo, LANDMARK_FIT]);
+  const personal = await s.page.evaluate(([u, f]) => window.runClosedLoop(u, { frames: 240, jitterFrames: 0, expressions: [['jawOpen']], fit: f }), [photo, LANDMARK_FIT]);
   const blinks = (r) => (r.mae.eyeBlinkLeft + r.mae.eyeBlinkRight) / 2;
   console.log(`jaw ${plain.mae.jawOpen.toFixed(3)} plain, ${personal.mae.jawOpen.toFixed(3)} after; blinks ${blinks(plain).toFixed(3)} → ${blinks(personal).toFixed(3)}; all eight: ${plain.maeMean.toFixed(3)} → ${personal.maeMean.toFixed(3)}`);
   // seen 0.069 → 0.062 (seeds 3, 7, 11: 0.061 → 0.055): the face's own jaw shape

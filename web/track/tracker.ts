@@ -19,12 +19,12 @@ import { closeCamera, eachVideoFrame, openCamera } from './camera';
 import { DEFAULT_LANDMARK_MODEL, LandmarkClient, type LandmarkModel, type LandmarkResult } from './landmark-client';
 import { toObservations } from './observations';
 import { HeadFilter } from './head-filter';
-import { Calibration, type ExpressionLearning } from './calibration';
+import { Calibration, type ExpressionLearning, type ExpressionResult } from './calibration';
 import { trackingFit, type TrackingFit, type TrackingFitOptions } from './tracking-fit';
 import type { Roi } from './roi';
 
 export { CameraError } from './camera';
-export { GUIDED_EXPRESSIONS, MIN_CALIBRATION_FRAMES, MIN_SHAPE_GAIN, type ExpressionLearning } from './calibration';
+export { GUIDED_EXPRESSIONS, MIN_CALIBRATION_FRAMES, MIN_SCORE_RISE, MIN_SHAPE_GAIN, type ExpressionLearning, type ExpressionResult, type GuidedExpression } from './calibration';
 export { TRACK_L1 } from './tracking-fit';
 
 export interface TrackFrame {
@@ -41,7 +41,7 @@ export interface TrackFrame {
   calibrated: boolean;
   /** The neutral in use was made automatically from the first relaxed frames (no *Calibrate neutral* yet). */
   autoNeutral: boolean;
-  /** How many targets follow the face's own captured shapes or gains (Calibrate expressions). */
+  /** How many targets follow the face's own captured shapes, gains or score scales (Calibrate expressions). */
   personal: number;
   /** A calibration (neutral or an expression) is recording. */
   capturing: boolean;
@@ -66,6 +66,8 @@ export interface TrackerOptions extends TrackingFitOptions {
    * (default true when it runs; calibration.ts). *Calibrate neutral* replaces it.
    */
   autoNeutral?: boolean;
+  /** The expression steps rescale the blendshape scores to this face's own reading (default true). */
+  personalScores?: boolean;
 }
 
 /** How strongly the blendshape network's scores count in the fit by default, relative to the landmarks (docs/tracking.md). */
@@ -115,7 +117,7 @@ export class Tracker {
     this.t = trackingFit(basis, procrustes, options);
     this.basis = this.t.basis;
     this.rowWeights = this.t.rowWeights;
-    this.cal = new Calibration(this.t, this.head, this.evidence > 0 && options.autoNeutral !== false ? () => this.expressionScores() : null);
+    this.cal = new Calibration(this.t, this.head, this.evidence > 0 ? () => this.client.labels : null, options.autoNeutral !== false, options.personalScores !== false);
     this.client = new LandmarkClient({ model: this.model, twins, mirror, blendshapes: this.evidence > 0 });
     this.client.onLive = (d) => this.result(d); // the live loop's frames (an error frame counts as no face)
     this.remap();
@@ -246,17 +248,28 @@ export class Tracker {
    * 'shape', the default), or with the rig's shapes scaled to how strongly the face showed them
    * ('gain'). The motion is shared among the targets by where each moves the rig. A target whose
    * captured motion is under `MIN_SHAPE_GAIN` of the rig's own keeps the rig's shape and is
-   * reported as `weak`. Resolves with how many frames were averaged.
+   * reported as `weak` unless the blendshape network's score for it rose by `MIN_SCORE_RISE` over
+   * its neutral reading: then that reading becomes the score's full scale (the score is divided by
+   * it from then on, so this face's full expression reads 1). Resolves with how many frames were
+   * averaged.
    */
-  calibrateExpression(targets: string[], durationMs = 3000, learn: ExpressionLearning = 'shape'): Promise<{ frames: number; learnt: string[]; weak: string[] }> {
+  calibrateExpression(targets: string[], durationMs = 3000, learn: ExpressionLearning = 'shape'): Promise<ExpressionResult> {
     return this.cal.expression(targets, durationMs, learn);
   }
+
+  /** Ends the expression step being recorded without learning from it (the user skipped it): it resolves with nothing learnt or weak. */
+  skipExpression(): void { this.cal.skipCapture(); }
 
   /** Per personal target: the capture's share of the rig's own motion (projection; 1 = as much). */
   get shapeGains(): ReadonlyMap<string, number> { return this.cal.shapeGains; }
 
-  /** Targets fitted with the face's own captured motion or gain. */
-  get personalTargets(): string[] { return [...this.cal.shapeGains.keys()]; }
+  /** Targets fitted with the face's own captured motion or gain, or whose score is scaled to the face's own reading. */
+  get personalTargets(): string[] { return [...this.cal.personal]; }
+
+  /** Per target whose blendshape score a step rescaled: the factor (this face's full reading is 1/factor). */
+  get scoreGains(): Record<string, number> {
+    return Object.fromEntries(this.basis.names.flatMap((n, k) => (this.cal.scoreGains[k] !== 1 ? [[n, this.cal.scoreGains[k]]] : [])));
+  }
 
   private result(m: LandmarkResult, frameTimeMs = m.time): TrackFrame {
     this.busy = false;
@@ -273,7 +286,7 @@ export class Tracker {
     const inferMs = m.timings?.inferMs;
     if (inferMs) { this.lastInferTimes.push(inferMs); if (this.lastInferTimes.length > 200) this.lastInferTimes.shift(); }
     if (m.found) { this.stats.found++; if (!this.stats.firstFaceAt) { this.stats.firstFaceAt = now; this.stats.firstFaceFrame = this.stats.frames - 1; } }
-    const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs, calibrated: this.cal.calibrated, autoNeutral: this.cal.automatic, personal: this.cal.shapeGains.size, capturing: this.cal.recording };
+    const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs, calibrated: this.cal.calibrated, autoNeutral: this.cal.automatic, personal: this.cal.personal.size, capturing: this.cal.recording };
     this.onFrame(frame);
     return frame;
   }
@@ -297,25 +310,21 @@ export class Tracker {
     return performance.now() - t0;
   }
 
-  /** Which of the blendshape network's scores are expressions (not '_neutral', not gaze). */
-  private expressionScores(): Int32Array {
-    return Int32Array.from(this.client.labels.flatMap((n, i) => (n === '_neutral' || n.startsWith('eyeLook') ? [] : [i])));
-  }
-
-  /** The blendshape network's scores (or none this frame) as the fit's evidence, less its reading of the calibrated neutral. */
+  /**
+   * The blendshape network's scores (or none this frame) as the fit's evidence: less its reading of
+   * the calibrated neutral, scaled by what the expression steps measured (at most 1).
+   */
   private setEvidence(scores: Float32Array | null) {
-    const labels = this.client.labels;
-    if (!this.scoreIndex && labels.length) {
-      this.scoreIndex = Int32Array.from(this.basis.names, (n) => labels.indexOf(n));
-      this.evidenceValues = new Float32Array(this.basis.names.length);
-      this.evidenceStrengths = new Float32Array(this.basis.names.length);
-    }
-    const idx = this.scoreIndex;
+    const idx = this.cal.scoreIndex();
     if (!idx) return;
-    const rest = this.cal.scoreNeutral;
+    if (this.evidenceValues.length !== idx.length) {
+      this.evidenceValues = new Float32Array(idx.length);
+      this.evidenceStrengths = new Float32Array(idx.length);
+    }
+    const rest = this.cal.scoreNeutral, gain = this.cal.scoreGains;
     for (let k = 0; k < idx.length; k++) {
       const i = idx[k];
-      const s = scores && i >= 0 ? Math.max(0, scores[i] - (rest ? rest[i] : 0)) : NaN;
+      const s = scores && i >= 0 ? Math.min(1, Math.max(0, scores[i] - (rest ? rest[i] : 0)) * gain[k]) : NaN;
       this.evidenceValues[k] = Number.isFinite(s) ? s : 0;
       this.evidenceStrengths[k] = Number.isFinite(s) ? this.evidence : 0;
     }

@@ -11,8 +11,10 @@ export interface CameraActions {
   stop(): void;
   setPaused(p: boolean): void;
   calibrate(): void;
-  /** The guided expression calibration (after neutral): the mouth wide open. */
+  /** The guided expression calibration (after neutral): mouth open, smile, pucker, brows up, blink, puff, sneer. */
   calibrateExpressions(): void;
+  /** Skip the guided step being recorded (nothing is learnt from it). */
+  skipExpression(): void;
   /** Switch the landmark model (the tracker restarts if it was running). */
   setModel(m: LandmarkModel): Promise<void>;
 }
@@ -26,6 +28,8 @@ export class CameraPanel {
   private pauseBtn = document.createElement('button');
   private calibBtn = document.createElement('button');
   private exprBtn = document.createElement('button');
+  private skipBtn = document.createElement('button');
+  private guided = false;
   readonly modelSel = document.createElement('select');
   private on = false;
   private paused = false;
@@ -47,7 +51,12 @@ export class CameraPanel {
     this.calibBtn.title = 'Relax your face and look at the camera for two seconds';
     this.exprBtn.id = 'camera-expressions';
     this.exprBtn.textContent = 'Calibrate expressions';
-    this.exprBtn.title = 'After Calibrate neutral: open your mouth wide when asked, so the rig follows your own jaw';
+    this.exprBtn.title = 'After Calibrate neutral: make seven expressions when asked (mouth open, smile, pucker, brows up, blink, puff, sneer; each can be skipped), so the rig follows how your own face makes them';
+    this.skipBtn.id = 'camera-skip';
+    this.skipBtn.textContent = 'Skip step';
+    this.skipBtn.title = 'Skip this expression: nothing is learnt from it';
+    this.skipBtn.hidden = true;
+    this.skipBtn.addEventListener('click', () => a.skipExpression());
     this.startBtn.addEventListener('click', async () => {
       if (this.on) { a.stop(); this.setOn(false); return; }
       this.startBtn.disabled = true;
@@ -77,7 +86,7 @@ export class CameraPanel {
     toggle.title = 'Show or hide the camera preview';
     toggle.textContent = 'Hide';
     toggle.addEventListener('click', () => { const c = this.root.classList.toggle('collapsed'); toggle.textContent = c ? 'Show' : 'Hide'; });
-    row.append(this.startBtn, this.pauseBtn, this.calibBtn, this.exprBtn, this.modelSel, toggle);
+    row.append(this.startBtn, this.pauseBtn, this.calibBtn, this.exprBtn, this.skipBtn, this.modelSel, toggle);
     this.root.append(row, this.preview, this.readout, this.unmatchedEl);
     container.append(this.root);
     this.setOn(false);
@@ -95,6 +104,13 @@ export class CameraPanel {
       delete this.readout.dataset.found;
       this.preview.getContext('2d')?.clearRect(0, 0, this.preview.width, this.preview.height);
     }
+  }
+
+  /** While the guided expression calibration runs: Skip step shows, and Calibrate expressions waits. */
+  setGuided(on: boolean) {
+    this.guided = on;
+    this.skipBtn.hidden = !on;
+    this.exprBtn.disabled = on;
   }
 
   /** The video the preview shows (a new tracker has its own). */
@@ -126,10 +142,10 @@ export class CameraPanel {
     this.readout.textContent = f.found
       ? `${f.fps.toFixed(0)} fps · latency ${f.latencyMs.toFixed(0)} ms (step ${f.stepMs.toFixed(1)} ms, fit ${f.fitMs.toFixed(2)} ms)`
       : 'No face in view — look at the camera. The rig holds its last pose.';
-    this.exprBtn.disabled = !f.calibrated;
+    this.exprBtn.disabled = !f.calibrated || this.guided;
     const tip = !f.found || f.capturing ? '' : !f.calibrated ? 'Not calibrated: relax your face, look at the camera and press Calibrate neutral.'
       : f.autoNeutral ? 'Neutral found automatically from your first relaxed frames. For your own, relax, look at the camera and press Calibrate neutral.'
-      : f.personal === 0 ? 'Tip: Calibrate expressions, so your jaw opens the rig\'s mouth fully.' : '';
+      : f.personal === 0 ? 'Tip: Calibrate expressions, so the rig follows how your own face smiles, blinks, puffs and opens its mouth.' : '';
     if (tip) {
       const hint = document.createElement('div');
       hint.className = 'camera-hint';
