@@ -194,7 +194,9 @@ if (only === 'edit') await withBenchPage('edit', async (ctx, page, server) => {
 if (only === 'corpus') await withBenchPage('none', corpusFigures);
 /** The real-footage judge: 20 s of the webcam clip (its talk and blinks), both trackers. */
 async function clipFigures(_ctx, page) {
-  for (const [id, v, unit] of await page.evaluate(([u, fps]) => window.runClipJudge(u, fps), [clipFrameUrls({ start: 10, seconds: 20 }), 25])) emit(id, v, unit);
+  // BLENDFACE_TRACKER='{"mirrorPass":"off"}': the tracker's options (an ablation; default the studio's)
+  const tracker = process.env.BLENDFACE_TRACKER ? JSON.parse(process.env.BLENDFACE_TRACKER) : undefined;
+  for (const [id, v, unit] of await page.evaluate(([u, fps, t]) => window.runClipJudge(u, fps, t), [clipFrameUrls({ start: 10, seconds: 20 }), 25, tracker])) emit(id, v, unit);
 }
 if (only === 'clip') await withBenchPage('none', clipFigures);
 if (only === 'track') await withBenchPage('none', async (_ctx, page) => { for (const [id, v, unit] of await page.evaluate((u) => window.runTrack(u), clipFrameUrls({ seconds: 6 }))) emit(id, v, unit); });

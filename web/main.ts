@@ -937,7 +937,7 @@ async function setUpTracker(gltf: GLTF) {
       try {
         for (const [i, step] of GUIDED_EXPRESSIONS.entries()) {
           if (!t.active) { messages.error('The camera stopped: Calibrate expressions did not finish (the rig\'s own shapes are kept for what was not captured).'); return; }
-          messages.info(`Step ${i + 1} of ${GUIDED_EXPRESSIONS.length}, ${step.label}: ${step.prompt} (Skip step if you would rather not.)`);
+          messages.info(`Step ${i + 1} of ${GUIDED_EXPRESSIONS.length}, ${step.label}: ${step.prompt} Press Skip step to leave this one out`);
           const r = await t.calibrateExpression(step.targets, 3500, step.learn);
           if (!r.learnt.length && !r.weak.length) skipped.push(step.label);
           else if (!r.weak.length) learnt.push(step.label);

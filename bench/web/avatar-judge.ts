@@ -333,7 +333,8 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       // scores follow MediaPipe's on the same frames (median r over the targets either moves)
       network: { ...score(names, tScored, pick(raw.scores), raw.headErr, []), ...(({ neutralMax, neutralWorst }) => ({ neutralMax, neutralWorst }))(score(names, truth, raw.scores, [], neutral)) },
       networkVsMediapipe: o.peer === false ? NaN : medianAgreement(names, pick(raw.scores), pick(mp.got)),
-      mediapipeNeutral: score(names, tScored, pick(mp.neutralSub), mp.headErr, []),
+      // MediaPipe's own readings of the neutral frames (as shipped, and its neutral subtracted): the peer's neutral max beside ours
+      mediapipeNeutral: { ...score(names, tScored, pick(mp.neutralSub), mp.headErr, []), ...(({ neutralMax, neutralWorst }) => ({ neutralMax, neutralWorst }))(score(names, truth, mp.neutralSub, [], neutral)) },
       uncalibrated: uncal,
       calibrated: score(names, tScored, pick(cal.got), cal.headErr, []),
       personal: own ? score(names, tScored, pick(own.got), own.headErr, []) : null,
@@ -352,16 +353,16 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
 /**
  * What the trackers read of single poses of the avatar, facing the camera (a diagnostic: which of
  * the artist's targets a network can see at all): after a neutral calibration on 20 relaxed
- * frames, each pose is held for 8 frames; per pose, the render (PNG data URL), how much it changes
+ * frames, each pose (weights, and the head turned by `yawDeg`, `pitchDeg`) is held for 8 frames; per pose, the render (PNG data URL), how much it changes
  * the picture (mean absolute change of the pixels over the head, 0–255, against the neutral
  * render), the blendshape network's scores and the fitted weights of its last frame, and
  * MediaPipe's scores on the same render (its neutral reading subtracted).
  *
  * @example
- * const [, puff] = await avatarPoses(glbBytes, [{}, { cheekPuff: 1 }]);
+ * const [, puff] = await avatarPoses(glbBytes, [{}, { weights: { cheekPuff: 1 } }, { yawDeg: 30 }]);
  * puff.change; puff.scores.cheekPuff; puff.weights.cheekPuff; puff.mediapipe.cheekPuff;
  */
-export async function avatarPoses(glb: Uint8Array, poses: Record<string, number>[], o: { tracker?: TrackerOptions; size?: [number, number] } = {}) {
+export async function avatarPoses(glb: Uint8Array, poses: { weights?: Record<string, number>; yawDeg?: number; pitchDeg?: number }[], o: { tracker?: TrackerOptions; size?: [number, number] } = {}) {
   const size = o.size ?? [640, 480];
   const st = await stage(glb, size);
   const peer = await faceLandmarker();
@@ -380,9 +381,9 @@ export async function avatarPoses(glb: Uint8Array, poses: Record<string, number>
     await done;
     const rest = pixels();
     const out: { png: string; change: number; scores: Record<string, number>; weights: Record<string, number>; mediapipe: Record<string, number> }[] = [];
-    for (const w of poses) {
+    for (const { weights: w = {}, yawDeg = 0, pitchDeg = 0 } of poses) {
       let mp: Record<string, number> = {};
-      for (let f = 0; f < 8; f++) { st.render(w, 0, 0, 0, 0, 'studio'); await tracker.trackImage(st.canvas, (t += 1000 / 30)); mp = peer.track(st.canvas, t).weights; }
+      for (let f = 0; f < 8; f++) { st.render(w, yawDeg * deg, pitchDeg * deg, 0, 0, 'studio'); await tracker.trackImage(st.canvas, (t += 1000 / 30)); mp = peer.track(st.canvas, t).weights; }
       const px = pixels();
       // over the middle of the frame (the head fills 85% of its height)
       let sum = 0, count = 0;

@@ -13,6 +13,7 @@
  * r.jitter; r.peerJitter; r.agreement.jawOpen;
  */
 import { benchTracker } from './bench-tracker';
+import type { TrackerOptions } from '../../web/track/tracker';
 import { faceLandmarker } from './mediapipe-landmarker';
 import { QUALITY_TARGETS } from './closed-loop';
 import { correlation, mean } from '../../tests/support/stats.mjs';
@@ -51,11 +52,11 @@ function pictureChange(frames: ImageBitmap[]): number[] {
   return out;
 }
 
-export async function clipJudge(frames: ImageBitmap[], fps: number, o: { stillFrames?: number; stillQuantile?: number } = {}): Promise<ClipJudge> {
+export async function clipJudge(frames: ImageBitmap[], fps: number, o: { stillFrames?: number; stillQuantile?: number; tracker?: TrackerOptions } = {}): Promise<ClipJudge> {
   const times = frames.map((_, i) => (i * 1000) / fps);
   const calFrames = Math.round(fps);
   // Blendface, calibrated on the first second
-  const { tracker } = await benchTracker();
+  const { tracker } = await benchTracker(o.tracker);
   const ours: Record<string, number>[] = [];
   const done = tracker.calibrate(calFrames);
   try {

@@ -181,10 +181,10 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     ['track.step_vs_mediapipe_lo', Math.min(...ratios), 'x (best round)'], ['track.step_vs_mediapipe_hi', Math.max(...ratios), 'x (worst round)']];
 };
 // the real-footage judge: the webcam clip through both trackers, jitter on still stretches and agreement
-(window as unknown as { runClipJudge: unknown }).runClipJudge = async (urls: string[], fps: number) => {
+(window as unknown as { runClipJudge: unknown }).runClipJudge = async (urls: string[], fps: number, tracker?: import('../../web/track/tracker').TrackerOptions) => {
   const { clipJudge } = await import('./clip-judge');
   await initCore();
-  const r = await clipJudge(await decodeFrames(urls), fps);
+  const r = await clipJudge(await decodeFrames(urls), fps, { tracker });
   const top = Object.entries(r.agreement).sort((a, b) => b[1] - a[1]);
   const lines: Line[] = [
     ['quality.clip_jitter', r.jitter, `mean per-target standard deviation on ${r.runs} still stretches (${r.stillFrames} of ${r.frames} frames of the webcam clip, found from the pixels), after Calibrate neutral on the first second; MediaPipe's Face Landmarker on the same frames: ${r.peerJitter.toFixed(4)}`],
@@ -236,6 +236,7 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     ['no_response_columns', { responseColumns: null }],
     ['no_error_modes', { errorModes: null }],
     ['no_mirrored_reading', { mirrorPass: 'off' }],
+    ['no_gaze_evidence', { gazeEvidence: false }],
   ];
   const out: { layer: string; cal: number; uncal: number; headline: number; head: number; neutralMax: number; neutralWorst: string; network: number }[] = [];
   // the evidence's strength swept by name: evidence_<strength>
@@ -266,7 +267,7 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     ['quality.avatar_uncalibrated_headline_mae_mean', r.uncalibrated.headlineMean, 'the eight headline targets, no calibration'],
     ['quality.avatar_headline_mae_mean', r.calibrated.headlineMean, `the eight headline targets, calibrated (uncalibrated ${r.uncalibrated.headlineMean.toFixed(3)}, all-zero ${r.zero.headlineMean.toFixed(3)})`],
     ['quality.avatar_head_deg', r.calibrated.headDeg, `degrees, rest-relative (uncalibrated ${r.uncalibrated.headDeg.toFixed(2)}; facing the camera ${r.zero.headDeg.toFixed(2)})`],
-    ['quality.avatar_uncalibrated_neutral_max', r.uncalibrated.neutralMax, `the largest mean reading of any target on 30 neutral frames with the head moving between the takes, uncalibrated (${r.uncalibrated.neutralWorst}; on the 30 still neutral frames at the start ${r.uncalibrated.leadNeutralMax?.toFixed(2)}, ${r.uncalibrated.leadNeutralWorst}; the blendshape network's own scores: ${r.network.neutralMax.toFixed(2)}, ${r.network.neutralWorst})`],
+    ['quality.avatar_uncalibrated_neutral_max', r.uncalibrated.neutralMax, `the largest mean reading of any target on 30 neutral frames with the head moving between the takes, uncalibrated (${r.uncalibrated.neutralWorst}; on the 30 still neutral frames at the start ${r.uncalibrated.leadNeutralMax?.toFixed(2)}, ${r.uncalibrated.leadNeutralWorst}; the blendshape network's own scores: ${r.network.neutralMax.toFixed(2)}, ${r.network.neutralWorst}; MediaPipe with its neutral subtracted: ${r.mediapipeNeutral.neutralMax.toFixed(2)}, ${r.mediapipeNeutral.neutralWorst})`],
     ['quality.avatar_network_mae_mean', r.network.maeMean, `the blendshape network's scores alone as Blendface runs it (ONNX, its own crops; uncalibrated), median r with MediaPipe's scores on the same frames ${r.networkVsMediapipe.toFixed(2)}`],
     ['retarget.clean_mae', r.cleaned.maeMean, `weight MAE over 51 targets: the calibrated readings above after Clean with database (each take against the other's true curves; headline 8: ${r.cleaned.headlineMean.toFixed(3)}; all-zero ${r.zero.maeMean.toFixed(3)})`],
     ['retarget.clean_vs_raw', r.cleaned.maeMean / r.calibrated.maeMean, `x (cleaned ÷ the same readings uncleaned, ${r.calibrated.maeMean.toFixed(3)}; headline 8: ${(r.cleaned.headlineMean / r.calibrated.headlineMean).toFixed(2)})`],
@@ -292,8 +293,8 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   return { lines, perTarget: r.calibrated.perTarget, personal: r.personal?.perTarget ?? null, steps: r.steps, uncalibrated: r.uncalibrated.perTarget, mediapipe: r.mediapipeNeutral.perTarget, snapshots: r.snapshots };
 };
 // a diagnostic: what the tracker reads of single poses of the avatar (tools/dev/avatar-poses.mjs)
-(window as unknown as { runAvatarPoses: unknown }).runAvatarPoses = async (glb: string, poses: Record<string, number>[]) => {
+(window as unknown as { runAvatarPoses: unknown }).runAvatarPoses = async (glb: string, poses: Parameters<typeof import('./avatar-judge').avatarPoses>[1], tracker?: import('../../web/track/tracker').TrackerOptions) => {
   const { avatarPoses } = await import('./avatar-judge');
   await initCore();
-  return avatarPoses(base64ToBytes(glb), poses);
+  return avatarPoses(base64ToBytes(glb), poses, { tracker });
 };

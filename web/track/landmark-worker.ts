@@ -215,8 +215,9 @@ self.onmessage = async (ev: MessageEvent) => {
         }
       }
       const ok = accepted(result) ? result : null, found = ok !== null;
-      const scores = ok ? await scoresOf(ok.lm) : null;
       if (mirror === 'alternate') { if (ok && !detected) alternate.push(ok.lm, way === 'mirrored'); else alternate.reset(); }
+      // the blendshape network reads the landmarks the fit gets (averaged across the two ways of reading)
+      const scores = ok ? await scoresOf(ok.lm) : null;
       const usedRoi = roi;
       roi = ok ? roiFromLandmarks(ok.lm, 1.5) : null;
       const w = bitmap.width, h = bitmap.height;

@@ -68,6 +68,8 @@ export interface TrackerOptions extends TrackingFitOptions {
   autoNeutral?: boolean;
   /** The expression steps rescale the blendshape scores to this face's own reading (default true). */
   personalScores?: boolean;
+  /** The blendshape network's gaze scores (eyeLook*) are evidence too (default true); false: gaze from the irises alone. */
+  gazeEvidence?: boolean;
 }
 
 /** How strongly the blendshape network's scores count in the fit by default, relative to the landmarks (docs/tracking.md). */
@@ -103,6 +105,7 @@ export class Tracker {
   private out = new Float32Array(0);
   private obs = new Float32Array(FIT_LANDMARKS * 3);
   private readonly evidence: number;
+  private readonly gazeEvidence: boolean;
   /** Per target of the basis: its index in the blendshape network's labels (−1: none), made once the labels are known. */
   private scoreIndex: Int32Array | null = null;
   private evidenceValues = new Float32Array(0);
@@ -114,6 +117,7 @@ export class Tracker {
     const mirror = options.mirrorPass ?? 'alternate';
     const twins = mirror === 'off' ? null : Int32Array.from([...landmarkTwins(basis.neutral.subarray(0, 468 * 3)), ...(this.model !== 'mesh' ? IRIS_TWINS : [])]);
     this.evidence = this.model === 'mesh' ? 0 : options.blendshapeEvidence ?? BLENDSHAPE_EVIDENCE;
+    this.gazeEvidence = options.gazeEvidence !== false;
     this.t = trackingFit(basis, procrustes, options);
     this.basis = this.t.basis;
     this.rowWeights = this.t.rowWeights;
@@ -326,7 +330,7 @@ export class Tracker {
       const i = idx[k];
       const s = scores && i >= 0 ? Math.min(1, Math.max(0, scores[i] - (rest ? rest[i] : 0)) * gain[k]) : NaN;
       this.evidenceValues[k] = Number.isFinite(s) ? s : 0;
-      this.evidenceStrengths[k] = Number.isFinite(s) ? this.evidence : 0;
+      this.evidenceStrengths[k] = Number.isFinite(s) && (this.gazeEvidence || !this.basis.names[k].startsWith('eyeLook')) ? this.evidence : 0;
     }
     this.t.fit.setEvidence(this.evidenceValues, this.evidenceStrengths);
   }
