@@ -101,6 +101,8 @@ export interface ClosedLoopResult {
   trace: { truth: number[]; got: number[]; all: number[]; delta?: Float32Array; yaw: number; headErr: number[]; pose: number[] }[];
   /** With `deltas`, each snapshot also carries what the fit explained (`delta`), the network's landmarks (`lm`) and the true ones (`truth`). */
   snapshots?: { got: Record<string, number>; png: string; delta?: Float32Array; lm?: Float32Array; truth?: Float32Array }[];
+  /** With `expressions: true`: the targets whose step was refused (moved too little). */
+  weak: string[];
   /** With `deltas`: the tracking basis (per target 3 per landmark), its row weights and names. */
   rig?: { basis: Float32Array; rowWeights: Float32Array; names: string[] };
   /** Mean error of frames with |yaw| ≤ 15° and > 15°. */
@@ -211,6 +213,9 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const atRest = tracker.weightsByName();
 
   const steps = opt.expressions === true ? GUIDED_EXPRESSIONS : (opt.expressions ?? []).map((targets) => ({ targets, learn: 'shape' as const }));
+  // the studio's steps' targets this face showed too little of (refused, as the studio would); a
+  // group asked for by name must be learnt
+  const weak: string[] = [];
   for (const { targets: group, learn } of steps) {
     w.fill(0);
     for (const n of group) w[names.indexOf(n)] = 1;
@@ -218,7 +223,8 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     const learnt = tracker.calibrateExpression(group, 300, learn);
     for (let f = 0; f < 11; f++) await render(w, 0, 0, 0);
     const got = await learnt;
-    if (got.weak.length) throw new Error(`the rendered expression moved too little for ${got.weak.join(', ')}`);
+    if (got.weak.length && opt.expressions !== true) throw new Error(`the rendered expression moved too little for ${got.weak.join(', ')}`);
+    weak.push(...got.weak);
     w.fill(0);
     for (let f = 0; f < 5; f++) await render(w, 0, 0, 0);
   }
@@ -334,7 +340,7 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
   const peerMae = Object.fromEntries(targets.map((n, k) => [n, mean(peerErr[k])]));
   const rig = opt.deltas ? { basis: tracker.basis.basis, rowWeights: tracker.rowWeights, names: tracker.basis.names } : undefined;
   const landmarkPx = Object.fromEntries(Object.entries(lmErr).map(([k, e]) => [k, mean(e)]));
-  return { targets: [...targets], rig, mae, slope, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead), spurious: mean(spurious),
+  return { targets: [...targets], rig, mae, slope, maeMean: mean(Object.values(mae)), headDeg: mean(headErr), tracked, frames, landmarkPx, trace, snapshots: snaps, weak, maeFrontal: side(false), maeSide: side(true), jitter, jitterHeadDeg: Math.max(0, ...heldHead), spurious: mean(spurious),
     zero: { mae: zeroMae, maeMean: mean(Object.values(zeroMae)), headDeg: zeroHead }, neutral: { mae: neutralMae, maeMean: mean(Object.values(neutralMae)) },
     peer: peer ? { mae: peerMae, maeMean: mean(Object.values(peerMae)), neutralMaeMean: mean(targets.map((_, k) => mean(peerNeutralErr[k]))) } : undefined };
 }

@@ -94,7 +94,7 @@ const results: Line[] = [];
     ['quality.oracle_noise1px_mae_mean', on.maeMean, 'weight (true landmarks + 1 px noise)'],
     ['quality.oracle_noise1px_spurious', on.spurious, 'summed weight of unused targets (true landmarks + 1 px noise)'],
     ...Object.entries(p.mae).map(([k, v]) => [`quality.personal_mae_${k}`, v, 'weight (after Calibrate expressions)'] as Line),
-    ['quality.personal_mae_mean', p.maeMean, 'weight (after Calibrate expressions)'],
+    ['quality.personal_mae_mean', p.maeMean, `weight (after Calibrate expressions; refused: ${p.weak.join(', ') || 'none'})`],
     ['quality.personal_head_deg', p.headDeg, 'degrees (after Calibrate expressions)'],
     ...Object.entries(r.slope).map(([k, v]) => [`quality.slope_${k}`, v, 'fitted per true weight'] as Line),
     ...Object.entries(x.slope).map(([k, v]) => [`quality.fault_slope_${k}`, v, 'fitted per true weight (MediaPipe\'s own head reads these ≤ 0.05)'] as Line),
