@@ -224,7 +224,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
   // returns the frame time it took
   const perform = async (tracker: Tracker, t0: number) => {
     let t = t0;
-    const show = async (w: Record<string, number>, s: number) => { st.render(w, 0.15 * motion(s).yaw, 0.15 * motion(s).pitch, 0, 0, 'studio'); await tracker.trackImage(st.canvas, (t += 1000 / 30)); };
+    const show = async (w: Record<string, number>, s: number) => { const m = motion(s); st.render(w, 0.15 * m.yaw, 0.15 * m.pitch, 0, 0, 'studio'); await tracker.trackImage(st.canvas, (t += 1000 / 30)); };
     for (const step of GUIDED_EXPRESSIONS) {
       const at = (a: number) => Object.fromEntries(step.targets.map((n) => [n, a]));
       for (let i = 1; i <= 4; i++) await show(at(i / 4), t / 1000);
@@ -323,7 +323,9 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
         smoothed.set(acc, f * names.length);
       });
     });
-    ({ neutralMax: uncal.neutralMax, neutralWorst: uncal.neutralWorst } = score(names, truth, raw.got, [], neutral));
+    // the largest mean reading on the neutral frames, of readings over every frame
+    const neutralOf = (got: Float32Array) => { const { neutralMax, neutralWorst } = score(names, truth, got, [], neutral); return { neutralMax, neutralWorst }; };
+    Object.assign(uncal, neutralOf(raw.got));
     const lead = score(names, truth, raw.got, [], still);
     uncal.leadNeutralMax = lead.neutralMax;
     uncal.leadNeutralWorst = lead.neutralWorst;
@@ -331,10 +333,10 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       mediapipe: score(names, tScored, pick(mp.got), mp.headErr, []),
       // the blendshape network as Blendface runs it (ONNX, its own crops), uncalibrated, and how its
       // scores follow MediaPipe's on the same frames (median r over the targets either moves)
-      network: { ...score(names, tScored, pick(raw.scores), raw.headErr, []), ...(({ neutralMax, neutralWorst }) => ({ neutralMax, neutralWorst }))(score(names, truth, raw.scores, [], neutral)) },
+      network: { ...score(names, tScored, pick(raw.scores), raw.headErr, []), ...neutralOf(raw.scores) },
       networkVsMediapipe: o.peer === false ? NaN : medianAgreement(names, pick(raw.scores), pick(mp.got)),
       // MediaPipe's own readings of the neutral frames (as shipped, and its neutral subtracted): the peer's neutral max beside ours
-      mediapipeNeutral: { ...score(names, tScored, pick(mp.neutralSub), mp.headErr, []), ...(({ neutralMax, neutralWorst }) => ({ neutralMax, neutralWorst }))(score(names, truth, mp.neutralSub, [], neutral)) },
+      mediapipeNeutral: { ...score(names, tScored, pick(mp.neutralSub), mp.headErr, []), ...neutralOf(mp.neutralSub) },
       uncalibrated: uncal,
       calibrated: score(names, tScored, pick(cal.got), cal.headErr, []),
       personal: own ? score(names, tScored, pick(own.got), own.headErr, []) : null,

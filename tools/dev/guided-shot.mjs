@@ -1,17 +1,9 @@
 // Dev helper: the studio with the fake camera playing /tmp/face.y4m (make it with ffmpeg): Calibrate
 // neutral, then Calibrate expressions, screenshots of the camera panel during the second step and of
 // the message at the end (each step left to run its 3.5 s on the clip).
-import { chromium } from 'playwright-core';
-import { mkdtempSync } from 'node:fs';
-const ctx = await chromium.launchPersistentContext(mkdtempSync('/tmp/pw-'), { executablePath: '/usr/bin/chromium', headless: true, viewport: { width: 1280, height: 800 },
-  args: ['--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream', '--use-file-for-fake-video-capture=/tmp/face.y4m'] });
-const page = ctx.pages()[0];
-page.on('pageerror', (e) => console.log('[pageerror]', e.message));
+import { studioWithFakeCamera } from './fake-camera.mjs';
+const { ctx, page } = await studioWithFakeCamera();
 setInterval(async () => console.log('message:', await page.evaluate(() => window.blendface?.message?.()).catch(() => '')), 5000).unref();
-await page.goto(process.env.URL ?? 'http://localhost:4173/');
-await page.waitForFunction(() => window.blendface && window.blendface.ready, null, { timeout: 20000 });
-await page.evaluate(() => window.blendface.ready);
-await page.evaluate(() => window.blendface.trackerReady());
 await page.click('#camera-start');
 await page.waitForTimeout(3000);
 await page.click('#camera-calibrate');

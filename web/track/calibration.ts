@@ -103,7 +103,7 @@ export class Calibration {
   /** The blendshape network's reading of the relaxed face (per score, the median over the neutral's frames), or null. */
   scoreNeutral: Float32Array | null = null;
   /** The automatic neutral's frames so far (null: not collecting: it is made, or a calibration took over, or it is off). */
-  private auto: { obs: Float32Array[]; scores: Float32Array[]; seen: { obs: Float32Array; scores: Float32Array; level: number }[]; quiet: boolean } | null = null;
+  private auto: { obs: Float32Array[]; scores: Float32Array[]; seen: { obs: Float32Array; scores: Float32Array; level: number }[] } | null = null;
   /** Which of the network's scores are expressions (not gaze, not '_neutral'), and per basis target its score's index (−1: none); made when the labels are known. */
   private expressionIdx: Int32Array | null = null;
   private targetIdx: Int32Array | null = null;
@@ -118,7 +118,7 @@ export class Calibration {
    */
   constructor(private readonly t: TrackingFit, private readonly head: HeadFilter, private readonly labels: (() => readonly string[]) | null = null, autoNeutral = true, private readonly personalScores = true) {
     this.scoreGains = new Float32Array(t.basis.names.length).fill(1);
-    if (labels && autoNeutral) this.auto = { obs: [], scores: [], seen: [], quiet: false };
+    if (labels && autoNeutral) this.auto = { obs: [], scores: [], seen: [] };
   }
 
   /** Per basis target, the index of its score in the network's labels (−1: none); null until the labels are known. */
@@ -221,7 +221,6 @@ export class Calibration {
       if (a.seen.length === AUTO_NEUTRAL_WINDOW && level > AUTO_NEUTRAL_MAX_SCORE) {
         const quiet = [...a.seen].sort((x, y) => x.level - y.level).slice(0, AUTO_NEUTRAL_QUIETEST);
         this.makeAutoNeutral(quiet.map((q) => q.obs), quiet.map((q) => q.scores));
-        a.quiet = true;
       }
     }
     if (level > AUTO_NEUTRAL_MAX_SCORE) return;

@@ -105,7 +105,8 @@ export class Tracker {
   private out = new Float32Array(0);
   private obs = new Float32Array(FIT_LANDMARKS * 3);
   private readonly evidence: number;
-  private readonly gazeEvidence: boolean;
+  /** Per basis target: the evidence's strength when its score is read (0 for gaze when `gazeEvidence` is off). */
+  private readonly evidenceStrength: Float32Array;
   /** Per target of the basis: its index in the blendshape network's labels (−1: none), made once the labels are known. */
   private scoreIndex: Int32Array | null = null;
   private evidenceValues = new Float32Array(0);
@@ -117,9 +118,10 @@ export class Tracker {
     const mirror = options.mirrorPass ?? 'alternate';
     const twins = mirror === 'off' ? null : Int32Array.from([...landmarkTwins(basis.neutral.subarray(0, 468 * 3)), ...(this.model !== 'mesh' ? IRIS_TWINS : [])]);
     this.evidence = this.model === 'mesh' ? 0 : options.blendshapeEvidence ?? BLENDSHAPE_EVIDENCE;
-    this.gazeEvidence = options.gazeEvidence !== false;
+    const gaze = options.gazeEvidence !== false;
     this.t = trackingFit(basis, procrustes, options);
     this.basis = this.t.basis;
+    this.evidenceStrength = Float32Array.from(this.basis.names, (n) => (gaze || !n.startsWith('eyeLook') ? this.evidence : 0));
     this.rowWeights = this.t.rowWeights;
     this.cal = new Calibration(this.t, this.head, this.evidence > 0 ? () => this.client.labels : null, options.autoNeutral !== false, options.personalScores !== false);
     this.client = new LandmarkClient({ model: this.model, twins, mirror, blendshapes: this.evidence > 0 });
@@ -330,7 +332,7 @@ export class Tracker {
       const i = idx[k];
       const s = scores && i >= 0 ? Math.min(1, Math.max(0, scores[i] - (rest ? rest[i] : 0)) * gain[k]) : NaN;
       this.evidenceValues[k] = Number.isFinite(s) ? s : 0;
-      this.evidenceStrengths[k] = Number.isFinite(s) && (this.gazeEvidence || !this.basis.names[k].startsWith('eyeLook')) ? this.evidence : 0;
+      this.evidenceStrengths[k] = Number.isFinite(s) ? this.evidenceStrength[k] : 0;
     }
     this.t.fit.setEvidence(this.evidenceValues, this.evidenceStrengths);
   }
