@@ -16,6 +16,7 @@ import { personaliseTargets, Registration, type PersonaliseOptions } from '../..
 import { registrationInput, toTemplateFrame, type AutoRig } from '../../web/rigging/auto-rig';
 import type { HeadMesh } from '../../web/rigging/head-mesh';
 import { headMesh, sceneDeltas } from '../../web/rigging/head-mesh';
+import { headSymmetry, withMirroredExamples } from '../../web/rigging/mirror-examples';
 import { seededRandom } from '../../tests/support/random.mjs';
 import { median } from '../../tests/support/stats.mjs';
 
@@ -242,15 +243,19 @@ export interface PersonaliseJudge {
   heldOutTransfer: number;
   heldOutPersonalised: number;
   examples: number;
+  /** Whether the examples' mirror images were added (the head was found symmetric), and the share of its vertices paired. */
+  mirrored: boolean;
+  paired: number;
   ms: number;
 }
 
 /**
  * Personalisation with truth: `examples` poses of the artist rig, each a few targets at random
  * weights (every judged target in two poses), given to Li et al.'s optimiser with the weights off
- * by up to ±`noise`; the transferred targets are the prior.
+ * by up to ±`noise`; the transferred targets are the prior. As in the studio, the examples' mirror
+ * images are added when the head is symmetric (`mirror: false`: not).
  */
-export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>, judged: AutoRigJudge, o: { examples?: number; noise?: number; seed?: number; options?: PersonaliseOptions } = {}): PersonaliseJudge {
+export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>, judged: AutoRigJudge, o: { examples?: number; noise?: number; seed?: number; mirror?: boolean; options?: PersonaliseOptions } = {}): PersonaliseJudge {
   const m = o.examples ?? 20, noise = o.noise ?? 0.1, rnd = seededRandom(o.seed ?? 19);
   const names = judged.targets.map((t) => t.name), k = names.length, len = rig.head.positions.length;
   const prior = names.map((nm) => shapeOf(rig, nm)!), truth = names.map((nm) => artist.get(nm)!);
@@ -263,8 +268,10 @@ export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>
   const examples = trueW.map(pose);
   const given = trueW.map((w) => w.map((x) => (x ? Math.min(1, Math.max(0, x + noise * (2 * rnd() - 1))) : 0)));
   const t0 = performance.now();
-  // as the studio runs it for examples whose weights are given (personalise-rig.ts): one round
-  const mine = personaliseTargets(prior, examples, given, { rounds: 1, ...o.options });
+  // as the studio runs it for examples whose weights are given (personalise-rig.ts): mirrored, one round
+  const sym = o.mirror === false ? null : headSymmetry(rig);
+  const input = sym ? withMirroredExamples(sym, names, examples, given) : { examples, weights: given };
+  const mine = personaliseTargets(prior, input.examples, input.weights, { rounds: 1, ...o.options });
   const ms = performance.now() - t0;
   const face = judged.face;
   const targets = judged.targets.map((t, j) => ({ ...t, personalised: Math.sqrt(diff2(mine[j], truth[j], face) / norm2(truth[j], face)) }));
@@ -282,6 +289,6 @@ export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>
     transferMedian: median(targets.map((t) => t.transfer)),
     personalisedMedian: median(targets.map((t) => t.personalised!)),
     heldOutTransfer: Math.sqrt(eT / ref), heldOutPersonalised: Math.sqrt(eP / ref),
-    examples: m, ms,
+    examples: m, mirrored: !!sym, paired: sym?.paired ?? 0, ms,
   };
 }

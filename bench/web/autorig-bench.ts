@@ -94,6 +94,10 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
   const landmarkErr = heldOutLandmarkError(rig, done.points);
   const personalise = judgePersonalise(rig, truth, judge);
   const more = judgePersonalise(rig, truth, judge, { examples: 40 });
+  const unmirrored = judgePersonalise(rig, truth, judge, { mirror: false });
+  const fixedAmplitude = judgePersonalise(rig, truth, judge, { options: { amplitude: false } });
+  // other draws of the 20 poses (the figure's spread over the examples chosen)
+  const draws = [29, 37, 41].map((seed) => { const d = judgePersonalise(rig, truth, judge, { seed }); return d.personalisedMedian / d.transferMedian; });
   // the ablation: step 1 in deformation-gradient space (Li et al.) and per vertex, same poses
   const inGradients = judgePersonalise(rig, truth, judge, { options: { mesh: rig.head } });
   const perVertex = judgePersonalise(rig, truth, judge, { options: { mesh: undefined } });
@@ -149,6 +153,9 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
       ['autorig.personalised_err_median', personalise.personalisedMedian, `the same after personalisation from ${personalise.examples} artist poses (weights ±0.1), median`],
       ['autorig.personalised_vs_transfer', personalise.personalisedMedian / personalise.transferMedian, 'ratio (lower is better)'],
       ['autorig.personalised_vs_transfer_40', more.personalisedMedian / more.transferMedian, 'ratio with 40 artist poses instead of 20 (how the figure moves with the examples)'],
+      ['autorig.personalised_unmirrored_vs_transfer', unmirrored.personalisedMedian / unmirrored.transferMedian, `ratio without the examples' mirror images (the head found symmetric: ${personalise.mirrored}, ${(100 * personalise.paired).toFixed(1)}% of its vertices paired)`],
+      ['autorig.personalised_vs_transfer_draws', median(draws), `ratio, median over three other draws of the 20 poses (${draws.map((x) => x.toFixed(3)).join(', ')})`],
+      ['autorig.personalised_fixed_amplitude_vs_transfer', fixedAmplitude.personalisedMedian / fixedAmplitude.transferMedian, 'ratio with the prior pulled towards the transferred targets at their own amplitude'],
       ['autorig.personalised_gradients_vs_transfer', inGradients.personalisedMedian / inGradients.transferMedian, `ratio, step 1 in deformation-gradient space (held-out poses ${inGradients.heldOutPersonalised.toFixed(3)})`],
       ['autorig.personalised_vertices_vs_transfer', perVertex.personalisedMedian / perVertex.transferMedian, `ratio, step 1 per vertex (held-out poses ${perVertex.heldOutPersonalised.toFixed(3)})`],
       ['autorig.heldout_pose_err_transfer', personalise.heldOutTransfer, '‖Bw − e‖/‖e‖ on 10 held-out artist poses, transferred targets'],

@@ -168,6 +168,7 @@ test('against the artist\'s own targets the transfer beats the naive copy and th
     assert.ok(j.smileLift.every((x) => x > 0.01), `smile lifts ${j.smileLift}`);
     assert.ok(j.backMoveFrac < 1e-3, `the back of the head moves ${j.backMoveFrac} of the size`);
     assert.ok(j.fitRmsFrac < 0.005, `fit ${j.fitRmsFrac}`);
+    assert.ok(p.mirrored && p.paired > 0.95, `the avatar's head is symmetric: ${p.paired} of its vertices paired`);
     assert.ok(p.personalisedMedian < 0.85 * p.transferMedian, `personalised ${p.personalisedMedian} vs transferred ${p.transferMedian}`);
     assert.ok(p.heldOutPersonalised < p.heldOutTransfer, `held-out poses: personalised ${p.heldOutPersonalised} vs transferred ${p.heldOutTransfer}`);
   } finally {
@@ -195,6 +196,8 @@ test('a head with shapes of its own keeps them, and can personalise its targets 
   assert.equal(r.names.filter((n) => n.startsWith('viseme_')).length, 15, 'the file\'s visemes are kept');
   assert.equal(r.names.length, 52 + 15);
   assert.ok(r.differs, 'personalisation changed the targets');
+  // the visemes' weights are found, not given: their mirror images would add nothing
+  assert.match(r.status, /personalised from 15 shapes\./);
   // viseme_sil is the rest face (no weights); every other viseme is explained by some targets
   assert.equal(r.weights.viseme_sil, 0);
   assert.ok(Object.entries(r.weights).every(([n, k]) => n === 'viseme_sil' || k >= 1), `targets explaining each viseme: ${JSON.stringify(r.weights)}`);

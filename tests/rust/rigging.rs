@@ -207,6 +207,26 @@ fn personalisation_recovers_targets_from_examples() {
     assert!(err(&b) < 0.5 * err(&prior), "personalised {} vs prior {}", err(&b), err(&prior));
 }
 
+#[test]
+fn personalisation_finds_a_prior_at_the_wrong_amplitude() {
+    // the prior has the truth's shapes at half (or twice) their scale; few examples, each target in
+    // two of them with another: fitting the amplitude recovers far more than pulling to the prior as is
+    let (k, len) = (6usize, 90usize);
+    let mut rng = Lcg(5);
+    let truth: Vec<Vec<f32>> = (0..k).map(|_| (0..len).map(|_| (rng.next() - 0.5) as f32).collect()).collect();
+    let prior: Vec<Vec<f32>> = truth.iter().enumerate().map(|(a, t)| t.iter().map(|v| v * if a % 2 == 0 { 0.5 } else { 2.0 }).collect()).collect();
+    let true_w: Vec<Vec<f64>> = (0..k).map(|j| (0..k).map(|a| if a == j || a == (j + 1) % k { 0.5 + 0.5 * rng.next() } else { 0.0 }).collect()).collect();
+    let examples: Vec<Vec<f32>> = true_w.iter().map(|w| (0..len).map(|e| (0..k).map(|a| w[a] * truth[a][e] as f64).sum::<f64>() as f32).collect()).collect();
+    let err = |x: &[Vec<f32>]| -> f64 { x.iter().zip(&truth).map(|(a, t)| a.iter().zip(t).map(|(p, q)| ((p - q) as f64).powi(2)).sum::<f64>()).sum::<f64>().sqrt() };
+    let run = |amplitude: bool| {
+        let mut w = true_w.clone();
+        let o = PersonaliseOptions { rounds: 1, prior: 0.5, amplitude, ..PersonaliseOptions::default() };
+        err(&personalise(&prior, &examples, &mut w, &o).unwrap())
+    };
+    let (fitted, fixed) = (run(true), run(false));
+    assert!(fitted < 0.5 * fixed, "amplitude fitted {fitted} vs fixed {fixed} (prior {})", err(&prior));
+}
+
 /// The graph Laplacian of a mesh (unit edge weights) plus `shift` on the diagonal.
 fn laplacian(m: &TriMesh, shift: f64) -> Triplets {
     let mut t = Triplets::new(m.pos.len());

@@ -92,6 +92,8 @@ export interface PersonaliseOptions {
   /** Li et al.'s locality weight ((1 + m) / (κ + m))^θ on the prior's pull, m the prior's motion at a vertex over its largest (default κ 0.1, θ 2). */
   kappa?: number;
   theta?: number;
+  /** Fit each target's amplitude as well (the prior's shape at the scale the examples show; default true; per vertex only). */
+  amplitude?: boolean;
   /** The mesh the targets live on (its neutral and triangles): given, the targets are fitted in deformation-gradient space, as Li et al. do; without, per vertex (default: none). */
   mesh?: { positions: Float32Array; triangles: Uint32Array };
 }
@@ -105,7 +107,7 @@ export function personaliseTargets(prior: Float32Array[], examples: Float32Array
   const flatW = new Float64Array(examples.length * k);
   weights.forEach((w, j) => flatW.set(w, j * k));
   const cat = (xs: Float32Array[]) => { const out = new Float32Array(xs.length * len); xs.forEach((x, i) => out.set(x, i * len)); return out; };
-  const out = guard(() => personalise_targets(cat(prior), k, cat(examples), examples.length, flatW, o.prior ?? 0.05, o.keepWeights ?? 0.05, o.rounds ?? 3, o.kappa ?? 0.1, o.theta ?? 2, o.mesh?.positions ?? new Float32Array(0), o.mesh?.triangles ?? new Uint32Array(0)));
+  const out = guard(() => personalise_targets(cat(prior), k, cat(examples), examples.length, flatW, o.prior ?? 0.05, o.keepWeights ?? 0.05, o.rounds ?? 3, o.kappa ?? 0.1, o.theta ?? 2, o.amplitude ?? true, o.mesh?.positions ?? new Float32Array(0), o.mesh?.triangles ?? new Uint32Array(0)));
   weights.forEach((w, j) => w.set(flatW.subarray(j * k, (j + 1) * k)));
   return prior.map((_, i) => out.slice(i * len, (i + 1) * len));
 }

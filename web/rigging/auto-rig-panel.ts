@@ -228,7 +228,7 @@ export class AutoRigPanel {
       this.last = rig;
       this.lastFile = bytes;
       await this.d.open(new File([bytes as BlobPart], name, { type: 'model/gltf-binary' }));
-      this.say(`Rigged in ${((performance.now() - t0) / 1000).toFixed(1)} s: ${template.targets.length} targets${examples.length ? `, personalised from ${examples.length} shapes` : ''}. Fit ${(100 * rig.report.fitRms / rig.report.size).toFixed(2)}% of the face's size.`);
+      this.say(`Rigged in ${((performance.now() - t0) / 1000).toFixed(1)} s: ${template.targets.length} targets${examples.length ? `, personalised from ${examples.length} shapes${rig.personalised?.mirrored ? ' and their mirror images' : ''}` : ''}. Fit ${(100 * rig.report.fitRms / rig.report.size).toFixed(2)}% of the face's size.`);
       this.hide();
       return rig;
     } catch (e) {

@@ -48,7 +48,7 @@ export interface AutoRig {
   naive: Float32Array[];
   parts: RigidPart[];
   /** The targets personalised from the head's own shapes, when it had some (see personalise-rig.ts). */
-  personalised?: { deltas: Float32Array[]; examples: string[]; weights: Record<string, number>[] };
+  personalised?: { deltas: Float32Array[]; examples: string[]; weights: Record<string, number>[]; mirrored: boolean };
   /** The file's eyeballs as spheres (scene space): no target puts a head vertex inside one. */
   eyes: { center: [number, number, number]; radius: number }[];
   timings: RigOutput['timings'];

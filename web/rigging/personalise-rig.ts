@@ -4,7 +4,8 @@
  * from a take) are reproduced at weights that are refined alternately with the targets. Examples
  * without weights start from none (the weights are then found from the prior); an example named
  * like a target counts as that target at weight 1. In-betweens follow their target's change,
- * scaled by their knot.
+ * scaled by their knot. On a symmetric head each example's mirror image is an example too
+ * (mirror-examples.ts).
  *
  * @example
  * const { deltas, weights } = personaliseRig(rig, [...sceneDeltas(head)].map(([name, delta]) => ({ name, delta })));
@@ -12,6 +13,7 @@
  */
 import { personaliseTargets, type PersonaliseOptions } from '../core';
 import type { AutoRig } from './auto-rig';
+import { headSymmetry, withMirroredExamples } from './mirror-examples';
 
 export interface Example {
   name: string;
@@ -21,7 +23,12 @@ export interface Example {
   weights?: Record<string, number>;
 }
 
-export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseOptions = {}): { deltas: Float32Array[]; examples: string[]; weights: Record<string, number>[] } {
+export interface PersonaliseRigOptions extends PersonaliseOptions {
+  /** Add each example's mirror image when the head is symmetric (default true). */
+  mirror?: boolean;
+}
+
+export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): { deltas: Float32Array[]; examples: string[]; weights: Record<string, number>[]; mirrored: boolean } {
   const shapes = rig.template.shapes;
   const main = rig.template.targets.map((t) => shapes.findIndex((s) => s.target === t.name && s.knot === 1));
   const names = rig.template.targets.map((t) => t.name);
@@ -35,7 +42,17 @@ export function personaliseRig(rig: AutoRig, examples: Example[], o: Personalise
   // first only finds weights); given weights are kept as they are (1 round), since refining them
   // against the transferred targets measured worse (docs/autorig.md)
   const unknown = given.some((w) => w.every((x) => x === 0));
-  const mine = personaliseTargets(prior, examples.map((e) => e.delta), given, { ...o, rounds: o.rounds ?? (unknown ? 4 : 1) });
+  const sym = o.mirror === false ? null : headSymmetry(rig);
+  // the mirror images of the examples whose weights are given (one without weights would get its
+  // image's weights from the same prior: no new information, only more pull away from the prior)
+  const known = examples.flatMap((e, j) => (given[j].some((x) => x > 0) ? [j] : []));
+  const mirrored = sym && known.length ? withMirroredExamples(sym, names, known.map((j) => examples[j].delta), known.map((j) => given[j])) : null;
+  const input = {
+    examples: [...examples.map((e) => e.delta), ...(mirrored?.examples.slice(known.length) ?? [])],
+    weights: [...given, ...(mirrored?.weights.slice(known.length) ?? [])],
+  };
+  // a target's amplitude is only told apart from the weights when the weights are given
+  const mine = personaliseTargets(prior, input.examples, input.weights, { ...o, rounds: o.rounds ?? (unknown ? 4 : 1), amplitude: o.amplitude ?? !unknown });
   const deltas = rig.deltas.map((d, k) => {
     const s = shapes[k], t = names.indexOf(s.target);
     if (main[t] === k) return mine[t];
@@ -43,5 +60,5 @@ export function personaliseRig(rig: AutoRig, examples: Example[], o: Personalise
     for (let i = 0; i < d.length; i++) out[i] = d[i] + s.knot * (mine[t][i] - prior[t][i]);
     return out;
   });
-  return { deltas, examples: examples.map((e) => e.name), weights: given.map((w) => Object.fromEntries(names.map((n, i) => [n, w[i]]).filter(([, x]) => (x as number) > 0))) };
+  return { deltas, examples: examples.map((e) => e.name), mirrored: !!mirrored, weights: given.map((w) => Object.fromEntries(names.map((n, i) => [n, w[i]]).filter(([, x]) => (x as number) > 0))) };
 }

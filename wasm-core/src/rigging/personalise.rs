@@ -33,11 +33,14 @@ pub struct PersonaliseOptions {
     /// θ = 0 pulls every vertex towards the prior alike).
     pub kappa: f64,
     pub theta: f64,
+    /// Fit each target's amplitude too: the prior pulls towards s_a B*_a, s_a found from the
+    /// examples (default true), so a prior whose shape is right at another scale keeps its shape.
+    pub amplitude: bool,
 }
 
 impl Default for PersonaliseOptions {
     fn default() -> Self {
-        PersonaliseOptions { prior: 0.05, keep_weights: 0.05, rounds: 3, kappa: 0.1, theta: 2.0 }
+        PersonaliseOptions { prior: 0.05, keep_weights: 0.05, rounds: 3, kappa: 0.1, theta: 2.0, amplitude: true }
     }
 }
 
@@ -60,41 +63,48 @@ pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec
     // each prior target's largest displacement, the scale of its locality weight
     let peak: Vec<f64> = prior.iter().map(|d| d.chunks_exact(3).map(|p| norm(p[0], p[1], p[2])).fold(0.0, f64::max)).collect();
     let mut b: Vec<Vec<f32>> = prior.to_vec();
+    let mut amp = vec![1.0; k];
     for round in 0..o.rounds.max(1) {
         if round > 0 {
             refine_weights(&b, examples, weights, &w0, o.keep_weights);
         }
-        // step 1, per vertex: (WᵀW + β diag ω_v) B_v = Wᵀ E_v + β diag ω_v B*_v
+        // step 1, per vertex: (WᵀW + β diag ω_v) B_v = Wᵀ E_v + β diag ω_v s B*_v, alternated with
+        // each target's amplitude s (the prior's shape, at the scale the examples show)
         let g = gram(weights, k);
-        for v in 0..len / 3 {
-            let moves = |d: &Vec<f32>| d[v * 3] != 0.0 || d[v * 3 + 1] != 0.0 || d[v * 3 + 2] != 0.0;
-            if !examples.iter().any(moves) {
-                // nothing to reproduce here: the prior stands
-                continue;
+        for pass in 0..if o.amplitude { AMPLITUDE_PASSES } else { 1 } {
+            if pass > 0 {
+                fit_amplitudes(&b, prior, &peak, examples, o, &mut amp);
             }
-            let mut sys = g.clone();
-            let mut rhs = DMatrix::<f64>::zeros(k, 3);
-            for a in 0..k {
-                let wa = o.prior * locality(prior[a][v * 3], prior[a][v * 3 + 1], prior[a][v * 3 + 2], peak[a], o);
-                sys[(a, a)] += wa;
-                for c in 0..3 {
-                    rhs[(a, c)] = wa * prior[a][v * 3 + c] as f64;
+            for v in 0..len / 3 {
+                let moves = |d: &Vec<f32>| d[v * 3] != 0.0 || d[v * 3 + 1] != 0.0 || d[v * 3 + 2] != 0.0;
+                if !examples.iter().any(moves) {
+                    // nothing to reproduce here: the prior stands
+                    continue;
                 }
-            }
-            for (j, w) in weights.iter().enumerate() {
+                let mut sys = g.clone();
+                let mut rhs = DMatrix::<f64>::zeros(k, 3);
                 for a in 0..k {
-                    if w[a] != 0.0 {
-                        for c in 0..3 {
-                            rhs[(a, c)] += w[a] * examples[j][v * 3 + c] as f64;
+                    let wa = o.prior * locality(prior[a][v * 3], prior[a][v * 3 + 1], prior[a][v * 3 + 2], peak[a], o);
+                    sys[(a, a)] += wa;
+                    for c in 0..3 {
+                        rhs[(a, c)] = wa * amp[a] * prior[a][v * 3 + c] as f64;
+                    }
+                }
+                for (j, w) in weights.iter().enumerate() {
+                    for a in 0..k {
+                        if w[a] != 0.0 {
+                            for c in 0..3 {
+                                rhs[(a, c)] += w[a] * examples[j][v * 3 + c] as f64;
+                            }
                         }
                     }
                 }
-            }
-            let Some(chol) = sys.cholesky() else { return Err("the example weights give a singular system".into()) };
-            let x = chol.solve(&rhs);
-            for a in 0..k {
-                for c in 0..3 {
-                    b[a][v * 3 + c] = x[(a, c)] as f32;
+                let Some(chol) = sys.cholesky() else { return Err("the example weights give a singular system".into()) };
+                let x = chol.solve(&rhs);
+                for a in 0..k {
+                    for c in 0..3 {
+                        b[a][v * 3 + c] = x[(a, c)] as f32;
+                    }
                 }
             }
         }
@@ -202,6 +212,32 @@ fn gram(weights: &[Vec<f64>], k: usize) -> DMatrix<f64> {
         }
     }
     g
+}
+
+/// Alternations of the targets and their amplitudes in step 1, when amplitudes are fitted.
+const AMPLITUDE_PASSES: usize = 4;
+/// The range a target's amplitude is fitted in, relative to its prior.
+const AMPLITUDE_RANGE: (f64, f64) = (0.25, 4.0);
+
+/// Each target's amplitude s_a = argmin_s Σ_v ω_v ‖B_a(v) − s B*_a(v)‖² over the vertices some
+/// example moves (a target the examples leave at its prior keeps s = 1).
+fn fit_amplitudes(b: &[Vec<f32>], prior: &[Vec<f32>], peak: &[f64], examples: &[Vec<f32>], o: &PersonaliseOptions, amp: &mut [f64]) {
+    let n = prior[0].len() / 3;
+    let moved: Vec<bool> = (0..n).map(|v| examples.iter().any(|d| d[v * 3] != 0.0 || d[v * 3 + 1] != 0.0 || d[v * 3 + 2] != 0.0)).collect();
+    for (a, s) in amp.iter_mut().enumerate() {
+        let (mut num, mut den) = (0.0, 0.0);
+        for v in (0..n).filter(|&v| moved[v]) {
+            let p = &prior[a][v * 3..v * 3 + 3];
+            let w = locality(p[0], p[1], p[2], peak[a], o);
+            for c in 0..3 {
+                num += w * b[a][v * 3 + c] as f64 * p[c] as f64;
+                den += w * (p[c] as f64).powi(2);
+            }
+        }
+        if den > 0.0 {
+            *s = (num / den).clamp(AMPLITUDE_RANGE.0, AMPLITUDE_RANGE.1);
+        }
+    }
 }
 
 /// Step 2: each example's weights given the targets, bounded to [0, 1], near the weights given.
