@@ -77,8 +77,8 @@ pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec
             }
             for v in 0..len / 3 {
                 let moves = |d: &Vec<f32>| d[v * 3] != 0.0 || d[v * 3 + 1] != 0.0 || d[v * 3 + 2] != 0.0;
-                if !examples.iter().any(moves) {
-                    // nothing to reproduce here: the prior stands
+                if !examples.iter().chain(prior.iter()).any(moves) {
+                    // nothing moves here, and nothing will
                     continue;
                 }
                 let mut sys = g.clone();
