@@ -56,6 +56,8 @@ export interface AvatarJudge {
   personal: AvatarScore | null;
   /** What each guided step learnt on the avatar (targets), and what it refused as too weak. */
   steps: { label: string; learnt: string[]; weak: string[]; measured: Record<string, { shape: number; score: number }> }[];
+  /** With `headTrace`: per scored frame the true turn (radians, Euler YXZ) and the rest-relative rotations read (quaternions x y z w; null: no face). */
+  headTrace?: { yaw: number; pitch: number; roll: number; shift: number; ours: number[] | null; mediapipe: number[] | null }[];
   zero: AvatarScore;
   /**
    * Chai et al.'s *Clean with database* on the calibrated readings: each take's readings cleaned
@@ -86,6 +88,10 @@ export interface AvatarJudgeOptions {
   personalTracker?: TrackerOptions;
   /** How the guided steps but the jaw's learn from the landmarks (default: as the studio asks, GUIDED_EXPRESSIONS). */
   stepLearning?: import('../../web/track/tracker').ExpressionLearning;
+  /** Tell the tracker the camera's true focal length (a diagnostic; the judge's figures are read without it). */
+  knownFocal?: boolean;
+  /** Keep each scored frame's true head turn and both trackers' rest-relative rotations (`headTrace`; a diagnostic). */
+  headTrace?: boolean;
 }
 
 const deg = Math.PI / 180;
@@ -129,6 +135,8 @@ async function stage(glb: Uint8Array, size: [number, number]) {
   const qParent = new THREE.Quaternion(), qDelta = new THREE.Quaternion();
   return {
     canvas,
+    /** The camera's focal length in pixels. */
+    focalPx: size[1] / 2 / Math.tan(15 * deg),
     names: [...new Set(morphs.flatMap((m) => Object.keys(m.morphTargetDictionary!)))],
     dispose: () => renderer.dispose(),
     render(weights: Record<string, number>, yaw: number, pitch: number, roll: number, shift: number, light: Lighting) {
@@ -240,11 +248,12 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
   };
   const pass = async (calibrate: boolean, personal = false, options = o.tracker) => {
     const { tracker, pose } = await benchTracker(options);
-    tracker.focalPx = null;
+    tracker.focalPx = o.knownFocal ? st.focalPx : null;
     const got = new Float32Array(truth.length);
     // the blendshape network's own scores, when the tracker runs it
     const scores = new Float32Array(truth.length);
     const headErr: number[] = [];
+    const rel: (number[] | null)[] = frames.map(() => null);
     let found = 0, rest: THREE.Quaternion | null = null;
     const done = calibrate ? tracker.calibrate(20) : null;
     // frame time the expression steps took (after the still neutral frames)
@@ -263,15 +272,16 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       names.forEach((nm, k) => { got[f * names.length + k] = w[nm] ?? 0; scores[f * names.length + k] = sc[nm] ?? 0; });
       const q = new THREE.Quaternion().fromArray(pose.rotation);
       if (!rest && f >= 20) rest = q.clone();
-      if (rest && !fr.neutral) headErr.push(q.clone().multiply(rest.clone().invert()).angleTo(qTrue) / deg);
+      if (rest && !fr.neutral) { const qr = q.clone().multiply(rest.clone().invert()); headErr.push(qr.angleTo(qTrue) / deg); rel[f] = qr.toArray(); }
     }
-    return { got, scores, headErr, found };
+    return { got, scores, headErr, found, rel };
   };
   // the peer: MediaPipe's Face Landmarker on the same frames, scored by the same code
   const peerPass = async () => {
     const peer = await faceLandmarker();
     const got = new Float32Array(truth.length);
     const headErr: number[] = [];
+    const rel: (number[] | null)[] = frames.map(() => null);
     let rest: THREE.Quaternion | null = null;
     try {
       for (let f = 0; f < frames.length; f++) {
@@ -282,7 +292,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
         names.forEach((nm, k) => { got[f * names.length + k] = r.weights[nm] ?? 0; });
         const q = new THREE.Quaternion().fromArray(r.rotation);
         if (!rest && f >= 20) rest = q.clone();
-        if (rest && !fr.neutral) headErr.push(q.clone().multiply(rest.clone().invert()).angleTo(qTrue) / deg);
+        if (rest && !fr.neutral) { const qr = q.clone().multiply(rest.clone().invert()); headErr.push(qr.angleTo(qTrue) / deg); rel[f] = qr.toArray(); }
       }
     } finally {
       peer.close();
@@ -290,13 +300,13 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     // its neutral reading (the first 20 still frames) subtracted, as a user would calibrate it
     const base = names.map((_, k) => { let s = 0; for (let f = 0; f < 20; f++) s += got[f * names.length + k]; return s / 20; });
     const neutralSub = Float32Array.from(got, (v, i) => Math.max(0, v - base[i % names.length]));
-    return { got, neutralSub, headErr };
+    return { got, neutralSub, headErr, rel };
   };
   try {
     const raw = await pass(false);
     const cal = await pass(true);
     const own = o.expressions === false ? null : await pass(true, true, o.personalTracker);
-    const mp = o.peer === false ? { got: new Float32Array(truth.length), neutralSub: new Float32Array(truth.length), headErr: [] as number[] } : await peerPass();
+    const mp = o.peer === false ? { got: new Float32Array(truth.length), neutralSub: new Float32Array(truth.length), headErr: [] as number[], rel: frames.map(() => null) } : await peerPass();
     // the neutral figures: on the moving neutral frames between the takes (on the still ones first, if there is one take)
     const neutral = frames.some((fr) => fr.held) ? frames.map((fr) => !!fr.held) : frames.map((fr) => fr.neutral);
     const still = frames.map((fr) => fr.neutral && !fr.held);
@@ -346,6 +356,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       smoothed: score(names, tScored, pick(smoothed), cal.headErr, []),
       trackedFraction: raw.found / frames.length,
       snapshots,
+      headTrace: o.headTrace ? frames.flatMap((fr, f) => (fr.neutral ? [] : [{ yaw: fr.yaw, pitch: fr.pitch, roll: fr.roll, shift: fr.shift, ours: cal.rel[f], mediapipe: mp.rel[f] }])) : undefined,
     };
   } finally {
     st.dispose();

@@ -169,7 +169,8 @@ test('against the artist\'s own targets the transfer beats the naive copy and th
     assert.ok(j.backMoveFrac < 1e-3, `the back of the head moves ${j.backMoveFrac} of the size`);
     assert.ok(j.fitRmsFrac < 0.005, `fit ${j.fitRmsFrac}`);
     assert.ok(p.mirrored && p.paired > 0.95, `the avatar's head is symmetric: ${p.paired} of its vertices paired`);
-    assert.ok(p.personalisedMedian < 0.85 * p.transferMedian, `personalised ${p.personalisedMedian} vs transferred ${p.transferMedian}`);
+    // seen 0.61 of the transferred error (0.73 without the examples' mirror images, 0.75 with neither addition)
+    assert.ok(p.personalisedMedian < 0.7 * p.transferMedian, `personalised ${p.personalisedMedian} vs transferred ${p.transferMedian}`);
     assert.ok(p.heldOutPersonalised < p.heldOutTransfer, `held-out poses: personalised ${p.heldOutPersonalised} vs transferred ${p.heldOutTransfer}`);
   } finally {
     await page.close();
