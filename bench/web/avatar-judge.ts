@@ -88,8 +88,8 @@ export interface AvatarJudgeOptions {
   personalTracker?: TrackerOptions;
   /** How the guided steps but the jaw's learn from the landmarks (default: as the studio asks, GUIDED_EXPRESSIONS). */
   stepLearning?: import('../../web/track/tracker').ExpressionLearning;
-  /** Tell the tracker the camera's true focal length (a diagnostic; the judge's figures are read without it). */
-  knownFocal?: boolean;
+  /** Tell the tracker the camera's true focal length, or this one in pixels (a diagnostic; the judge's figures are read without it). */
+  knownFocal?: boolean | number;
   /** Keep each scored frame's true head turn and both trackers' rest-relative rotations (`headTrace`; a diagnostic). */
   headTrace?: boolean;
 }
@@ -248,7 +248,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
   };
   const pass = async (calibrate: boolean, personal = false, options = o.tracker) => {
     const { tracker, pose } = await benchTracker(options);
-    tracker.focalPx = o.knownFocal ? st.focalPx : null;
+    tracker.focalPx = typeof o.knownFocal === 'number' ? o.knownFocal : o.knownFocal ? st.focalPx : null;
     const got = new Float32Array(truth.length);
     // the blendshape network's own scores, when the tracker runs it
     const scores = new Float32Array(truth.length);

@@ -2,7 +2,7 @@
 // read angle (yaw, pitch, roll, rest-relative, Euler YXZ) on the true one, the RMS left after that
 // slope, and the mean angle error binned by the true yaw.
 // Needs the bench page served (npx vite preview --config bench/web/vite.config.ts --port 4173).
-// node tools/dev/head-trace.mjs   (TRACKER='{…}': the tracker's options; KNOWN_FOCAL=1: the tracker is told the camera's focal length)
+// node tools/dev/head-trace.mjs   (TRACKER='{…}': the tracker's options; KNOWN_FOCAL=1: the tracker is told the camera's focal length; FOV=50: a 50° horizontal field of view of the 640-pixel frame)
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import * as THREE from 'three';
@@ -12,7 +12,7 @@ const s = await openStudio({ query: 'bench.html?suite=none', page: 'bench' });
 try {
   const glb = readFileSync(join(DATA, 'rigs/readyplayerme/rpm_avatar_arkit52_visemes.glb')).toString('base64');
   const rom = readFileSync(join(DATA, 'mocap/alex_rom_3.csv'), 'utf8'), talk = readFileSync(join(DATA, 'mocap/MySlate_3_Jason_Millers_iPhone.csv'), 'utf8');
-  const o = { headTrace: true, expressions: false, knownFocal: !!process.env.KNOWN_FOCAL, tracker: process.env.TRACKER ? JSON.parse(process.env.TRACKER) : undefined };
+  const o = { headTrace: true, expressions: false, knownFocal: process.env.FOV ? 320 / Math.tan((Number(process.env.FOV) / 2) * Math.PI / 180) : !!process.env.KNOWN_FOCAL, tracker: process.env.TRACKER ? JSON.parse(process.env.TRACKER) : undefined };
   const r = await s.page.evaluate(([g, a, b, opt]) => window.runAvatar(g, a, b, opt), [glb, rom, talk, o]);
   const deg = 180 / Math.PI;
   for (const who of ['ours', 'mediapipe']) {
