@@ -56,8 +56,14 @@ export interface AvatarJudge {
   personal: AvatarScore | null;
   /** What each guided step learnt on the avatar (targets), and what it refused as too weak. */
   steps: { label: string; learnt: string[]; weak: string[]; measured: Record<string, { shape: number; score: number }> }[];
-  /** With `headTrace`: per scored frame the true turn (radians, Euler YXZ) and the rest-relative rotations read (quaternions x y z w; null: no face). */
-  headTrace?: { yaw: number; pitch: number; roll: number; shift: number; ours: number[] | null; mediapipe: number[] | null }[];
+  /**
+   * With `headTrace`: per frame the true turn (radians, Euler YXZ), whether it is a neutral frame
+   * (held: one of the moving ones), the rest-relative rotations read on the scored frames
+   * (quaternions x y z w; null: none) and the calibrated pass's observations (see toObservations).
+   */
+  headTrace?: { yaw: number; pitch: number; roll: number; shift: number; neutral: boolean; held: boolean; ours: number[] | null; mediapipe: number[] | null; observations: number[] | null }[];
+  /** The focal length the tracker was told (null: it assumed its default). */
+  focalPx?: number | null;
   zero: AvatarScore;
   /**
    * Chai et al.'s *Clean with database* on the calibrated readings: each take's readings cleaned
@@ -254,6 +260,10 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     const scores = new Float32Array(truth.length);
     const headErr: number[] = [];
     const rel: (number[] | null)[] = frames.map(() => null);
+    // with `headTrace`, each frame's observations as the fit gets them (perspective undone with the focal length assumed)
+    const obs: (number[] | null)[] = frames.map(() => null);
+    let last: Float32Array | null = null;
+    if (o.headTrace) tracker.onObservation = (x) => { last = x; };
     let found = 0, rest: THREE.Quaternion | null = null;
     const done = calibrate ? tracker.calibrate(20) : null;
     // frame time the expression steps took (after the still neutral frames)
@@ -266,6 +276,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       const r = await tracker.trackImage(st.canvas, fr.t + dt);
       if (calibrate && f === 20) await done;
       if (!r.found) continue;
+      if (last) { obs[f] = Array.from(last as Float32Array); last = null; }
       found++;
       const w = tracker.weightsByName();
       const sc = tracker.scores;
@@ -274,7 +285,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       if (!rest && f >= 20) rest = q.clone();
       if (rest && !fr.neutral) { const qr = q.clone().multiply(rest.clone().invert()); headErr.push(qr.angleTo(qTrue) / deg); rel[f] = qr.toArray(); }
     }
-    return { got, scores, headErr, found, rel };
+    return { got, scores, headErr, found, rel, obs, focalPx: tracker.focalPx };
   };
   // the peer: MediaPipe's Face Landmarker on the same frames, scored by the same code
   const peerPass = async () => {
@@ -356,7 +367,8 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       smoothed: score(names, tScored, pick(smoothed), cal.headErr, []),
       trackedFraction: raw.found / frames.length,
       snapshots,
-      headTrace: o.headTrace ? frames.flatMap((fr, f) => (fr.neutral ? [] : [{ yaw: fr.yaw, pitch: fr.pitch, roll: fr.roll, shift: fr.shift, ours: cal.rel[f], mediapipe: mp.rel[f] }])) : undefined,
+      headTrace: o.headTrace ? frames.map((fr, f) => ({ yaw: fr.yaw, pitch: fr.pitch, roll: fr.roll, shift: fr.shift, neutral: fr.neutral, held: !!fr.held, ours: cal.rel[f], mediapipe: mp.rel[f], observations: cal.obs[f] })) : undefined,
+      focalPx: cal.focalPx,
     };
   } finally {
     st.dispose();

@@ -2,7 +2,7 @@
 // read angle (yaw, pitch, roll, rest-relative, Euler YXZ) on the true one, the RMS left after that
 // slope, and the mean angle error binned by the true yaw.
 // Needs the bench page served (npx vite preview --config bench/web/vite.config.ts --port 4173).
-// node tools/dev/head-trace.mjs   (TRACKER='{…}': the tracker's options; KNOWN_FOCAL=1: the tracker is told the camera's focal length; FOV=50: a 50° horizontal field of view of the 640-pixel frame)
+// node tools/dev/head-trace.mjs   (TRACKER='{…}': the tracker's options; KNOWN_FOCAL=1: the tracker is told the camera's focal length; FOV=50: a 50° horizontal field of view of the 640-pixel frame; TRACE_OUT=file: the trace as JSON)
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import * as THREE from 'three';
@@ -16,7 +16,7 @@ try {
   const r = await s.page.evaluate(([g, a, b, opt]) => window.runAvatar(g, a, b, opt), [glb, rom, talk, o]);
   const deg = 180 / Math.PI;
   for (const who of ['ours', 'mediapipe']) {
-    const rows = r.headTrace.filter((x) => x[who]);
+    const rows = r.headTrace.filter((x) => !x.neutral && x[who]);
     const truth = rows.map((x) => [x.yaw, x.pitch, x.roll]);
     const read = rows.map((x) => { const e = new THREE.Euler().setFromQuaternion(new THREE.Quaternion().fromArray(x[who]), 'YXZ'); return [e.y, e.x, e.z]; });
     const err = rows.map((x) => new THREE.Quaternion().fromArray(x[who]).angleTo(new THREE.Quaternion().setFromEuler(new THREE.Euler(x.pitch, x.yaw, x.roll, 'YXZ'))) * deg);
@@ -33,6 +33,7 @@ try {
     const bins = [0, 10, 20, 31];
     console.log(`  by |yaw|: ${bins.slice(1).map((hi, b) => { const e = err.filter((_, i) => Math.abs(truth[i][0]) * deg >= bins[b] && Math.abs(truth[i][0]) * deg < hi); return `${bins[b]}–${hi}° ${(e.reduce((p, q) => p + q, 0) / e.length).toFixed(2)}° (${e.length})`; }).join(', ')}`);
   }
+  if (process.env.TRACE_OUT) (await import('node:fs')).writeFileSync(process.env.TRACE_OUT, JSON.stringify(r.headTrace));
 } finally {
   await s.close();
 }
