@@ -67,9 +67,9 @@ export interface Studio {
   readonly tracker: import('./track/tracker').Tracker | null;
 }
 
-interface TrackedFrame { found: boolean; w: Record<string, number>; pose?: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number; n: number; irises: number[] | null; lids: { left: number; right: number } | null; calibrated: boolean; autoNeutral: boolean }
+interface TrackedFrame { found: boolean; w: Record<string, number>; pose?: Record<string, number>; nose: number[] | null; bbox: number[] | null; width: number; height: number; n: number; irises: number[] | null; lids: { left: number; right: number } | null; lips: number | null; calibrated: boolean; autoNeutral: boolean }
 
-/** What the tests read of a tracked frame: weights, the landmarks' box, nose tip, irises, lid gaps. */
+/** What the tests read of a tracked frame: weights, the landmarks' box, nose tip, irises, lid gaps, the inner lips' gap (landmarks 13–14) over the box's height. */
 function describeFrame(f: import('./track/tracker').TrackFrame, w: Record<string, number>): TrackedFrame {
   let bbox: number[] | null = null;
   const lm = f.landmarks;
@@ -80,7 +80,7 @@ function describeFrame(f: import('./track/tracker').TrackFrame, w: Record<string
   }
   // iris centres (attention model only)
   const irises = lm && lm.length > IRIS_CENTRES[1] * 3 ? IRIS_CENTRES.flatMap((i) => [lm[i * 3], lm[i * 3 + 1]]) : null;
-  return { found: f.found, w, nose: lm ? [lm[3], lm[4]] : null, bbox, width: f.width, height: f.height, n: lm ? lm.length / 3 : 0, irises, lids: lm ? lidGaps(lm) : null, calibrated: f.calibrated, autoNeutral: f.autoNeutral };
+  return { found: f.found, w, nose: lm ? [lm[3], lm[4]] : null, bbox, width: f.width, height: f.height, n: lm ? lm.length / 3 : 0, irises, lids: lm ? lidGaps(lm) : null, lips: lm && bbox ? Math.hypot(lm[13 * 3] - lm[14 * 3], lm[13 * 3 + 1] - lm[14 * 3 + 1]) / (bbox[3] - bbox[1]) : null, calibrated: f.calibrated, autoNeutral: f.autoNeutral };
 }
 
 export function exposeTestApi(s: Studio) {

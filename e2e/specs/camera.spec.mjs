@@ -22,6 +22,8 @@ before(async () => {
 let clipFrames = [];
 /** jawOpen per frame of `clipFrames` as tracked over the clip (-1: no face). */
 let clipJaw = [];
+/** The inner lips' gap per frame of `clipFrames` over the face's height (-1: no face). */
+let clipLips = [];
 after(async () => { await s?.close(); });
 
 test('a face is found on the first frames the tracker processes after the camera is asked for', async () => {
@@ -43,6 +45,7 @@ test('over the clip: landmarks stay on the face, weights are finite, jaw and bli
   assert.equal(frames.length, clipFrames.length);
   const found = frames.filter((f) => f.found);
   clipJaw = frames.map((f) => (f.found ? f.w.jawOpen : -1));
+  clipLips = frames.map((f) => (f.found ? f.lips : -1));
   assert.ok(found.length >= 50, `${found.length} of ${frames.length} frames tracked`);
   assert.ok(found.length / frames.length > 0.9, `tracked ${found.length}/${frames.length}`);
   for (let i = 0; i < found.length; i++) {
@@ -151,10 +154,12 @@ test('Calibrate expressions: seven guided steps, each skippable; refused when th
   assert.equal(await s.page.locator('#camera-expressions').isDisabled(), false);
   assert.deepEqual(await s.page.evaluate(() => window.blendface.trackerPersonal()), []);
   const byJaw = clipJaw.map((v, i) => [v, i]).filter(([v]) => v >= 0).sort((x, y) => x[0] - y[0]);
-  const shut = Array(100).fill(clipFrames[byJaw[0][1]]);
+  // the shut mouth: the frame whose inner lips are nearest (many frames read jawOpen 0)
+  const byLips = clipLips.map((v, i) => [v, i]).filter(([v]) => v >= 0).sort((x, y) => x[0] - y[0]);
+  const shut = Array(100).fill(clipFrames[byLips[0][1]]);
   const wide = byJaw.slice(-10).map(([, i]) => clipFrames[i]);
   const open = Array.from({ length: 100 }, (_, k) => wide[k % wide.length]);
-  console.log(`jawOpen over the clip: shut frame ${byJaw[0][0].toFixed(2)}, widest ten ${byJaw.slice(-10).map(([v]) => v.toFixed(2)).join(' ')}`);
+  console.log(`jawOpen over the clip: shut frame ${clipJaw[byLips[0][1]].toFixed(2)} (lip gap ${byLips[0][0].toFixed(3)} of the face), widest ten ${byJaw.slice(-10).map(([v]) => v.toFixed(2)).join(' ')}`);
   await s.page.click('#camera-pause');
   assert.equal(await s.page.locator('#camera-skip').isVisible(), false, 'Skip step shows only during the steps');
   // the first step (mouth open) made with `frames`; the other six skipped as each is asked for
