@@ -64,6 +64,9 @@ pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec
     let peak: Vec<f64> = prior.iter().map(|d| d.chunks_exact(3).map(|p| norm(p[0], p[1], p[2])).fold(0.0, f64::max)).collect();
     let mut b: Vec<Vec<f32>> = prior.to_vec();
     let mut amp = vec![1.0; k];
+    // per vertex, once: whether an example moves it, and whether anything (example or prior) does
+    let by_example: Vec<bool> = (0..len / 3).map(|v| examples.iter().any(|d| moves(d, v))).collect();
+    let active: Vec<bool> = (0..len / 3).map(|v| by_example[v] || prior.iter().any(|d| moves(d, v))).collect();
     for round in 0..o.rounds.max(1) {
         if round > 0 {
             refine_weights(&b, examples, weights, &w0, o.keep_weights);
@@ -73,11 +76,10 @@ pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec
         let g = gram(weights, k);
         for pass in 0..if o.amplitude { AMPLITUDE_PASSES } else { 1 } {
             if pass > 0 {
-                fit_amplitudes(&b, prior, &peak, examples, o, &mut amp);
+                fit_amplitudes(&b, prior, &peak, &by_example, o, &mut amp);
             }
             for v in 0..len / 3 {
-                let moves = |d: &Vec<f32>| d[v * 3] != 0.0 || d[v * 3 + 1] != 0.0 || d[v * 3 + 2] != 0.0;
-                if !examples.iter().chain(prior.iter()).any(moves) {
+                if !active[v] {
                     // nothing moves here, and nothing will
                     continue;
                 }
@@ -130,7 +132,6 @@ pub fn personalise_gradients(tri: &[[u32; 3]], rest: &[DVec3], prior: &[Vec<f32>
     let fro = |m: &DMat3| (m.x_axis.length_squared() + m.y_axis.length_squared() + m.z_axis.length_squared()).sqrt();
     let peak: Vec<f64> = dp.iter().map(|d| d.iter().map(fro).fold(0.0, f64::max)).collect();
     // vertices nothing moves stay at rest; everything else is integrated
-    let moves = |d: &Vec<f32>, v: usize| d[v * 3] != 0.0 || d[v * 3 + 1] != 0.0 || d[v * 3 + 2] != 0.0;
     let hold: Vec<bool> = (0..rest.len()).map(|v| !prior.iter().chain(examples.iter()).any(|d| moves(d, v))).collect();
     let integrator = ops.integrator(&hold)?;
     let touched: Vec<bool> = (0..tri.len()).map(|t| de.iter().any(|d| d[t] != DMat3::ZERO)).collect();
@@ -185,6 +186,11 @@ pub fn personalise_gradients(tri: &[[u32; 3]], rest: &[DVec3], prior: &[Vec<f32>
     Ok(b)
 }
 
+/// Whether displacement `d` moves vertex `v`.
+fn moves(d: &[f32], v: usize) -> bool {
+    d[v * 3] != 0.0 || d[v * 3 + 1] != 0.0 || d[v * 3 + 2] != 0.0
+}
+
 fn norm(x: f32, y: f32, z: f32) -> f64 {
     ((x as f64).powi(2) + (y as f64).powi(2) + (z as f64).powi(2)).sqrt()
 }
@@ -221,9 +227,8 @@ const AMPLITUDE_RANGE: (f64, f64) = (0.25, 4.0);
 
 /// Each target's amplitude s_a = argmin_s Σ_v ω_v ‖B_a(v) − s B*_a(v)‖² over the vertices some
 /// example moves (a target the examples leave at its prior keeps s = 1).
-fn fit_amplitudes(b: &[Vec<f32>], prior: &[Vec<f32>], peak: &[f64], examples: &[Vec<f32>], o: &PersonaliseOptions, amp: &mut [f64]) {
-    let n = prior[0].len() / 3;
-    let moved: Vec<bool> = (0..n).map(|v| examples.iter().any(|d| d[v * 3] != 0.0 || d[v * 3 + 1] != 0.0 || d[v * 3 + 2] != 0.0)).collect();
+fn fit_amplitudes(b: &[Vec<f32>], prior: &[Vec<f32>], peak: &[f64], moved: &[bool], o: &PersonaliseOptions, amp: &mut [f64]) {
+    let n = moved.len();
     for (a, s) in amp.iter_mut().enumerate() {
         let (mut num, mut den) = (0.0, 0.0);
         for v in (0..n).filter(|&v| moved[v]) {
