@@ -12,11 +12,11 @@
  * j.transferMedian, j.naiveMedian, j.blinkGapFrac;
  */
 import * as THREE from 'three';
-import { personaliseTargets, Registration, type PersonaliseOptions } from '../../web/core';
+import { Registration, type PersonaliseOptions } from '../../web/core';
 import { registrationInput, toTemplateFrame, type AutoRig } from '../../web/rigging/auto-rig';
 import type { HeadMesh } from '../../web/rigging/head-mesh';
 import { headMesh, sceneDeltas } from '../../web/rigging/head-mesh';
-import { headSymmetry, withMirroredExamples } from '../../web/rigging/mirror-examples';
+import { personaliseRig } from '../../web/rigging/personalise-rig';
 import { seededRandom } from '../../tests/support/random.mjs';
 import { median } from '../../tests/support/stats.mjs';
 
@@ -252,8 +252,8 @@ export interface PersonaliseJudge {
 /**
  * Personalisation with truth: `examples` poses of the artist rig, each a few targets at random
  * weights (every judged target in two poses), given to Li et al.'s optimiser with the weights off
- * by up to ±`noise`; the transferred targets are the prior. As in the studio, the examples' mirror
- * images are added when the head is symmetric (`mirror: false`: not).
+ * by up to ±`noise`; the transferred targets are the prior. The studio's own `personaliseRig` runs
+ * it: the examples' mirror images are added when the head is symmetric (`mirror: false`: not).
  */
 export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>, judged: AutoRigJudge, o: { examples?: number; noise?: number; seed?: number; mirror?: boolean; options?: PersonaliseOptions } = {}): PersonaliseJudge {
   const m = o.examples ?? 20, noise = o.noise ?? 0.1, rnd = seededRandom(o.seed ?? 19);
@@ -268,10 +268,9 @@ export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>
   const examples = trueW.map(pose);
   const given = trueW.map((w) => w.map((x) => (x ? Math.min(1, Math.max(0, x + noise * (2 * rnd() - 1))) : 0)));
   const t0 = performance.now();
-  // as the studio runs it for examples whose weights are given (personalise-rig.ts): mirrored, one round
-  const sym = o.mirror === false ? null : headSymmetry(rig);
-  const input = sym ? withMirroredExamples(sym, names, examples, given) : { examples, weights: given };
-  const mine = personaliseTargets(prior, input.examples, input.weights, { rounds: 1, ...o.options });
+  // exactly as the studio runs it (mirror images on a symmetric head, one round for given weights)
+  const p = personaliseRig(rig, given.map((w, j) => ({ name: `pose ${j + 1}`, delta: examples[j], weights: Object.fromEntries(names.map((nm, a) => [nm, w[a]])) })), { mirror: o.mirror, ...o.options });
+  const mine = names.map((nm) => shapeOf(rig, nm, p.deltas)!);
   const ms = performance.now() - t0;
   const face = judged.face;
   const targets = judged.targets.map((t, j) => ({ ...t, personalised: Math.sqrt(diff2(mine[j], truth[j], face) / norm2(truth[j], face)) }));
@@ -289,6 +288,6 @@ export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>
     transferMedian: median(targets.map((t) => t.transfer)),
     personalisedMedian: median(targets.map((t) => t.personalised!)),
     heldOutTransfer: Math.sqrt(eT / ref), heldOutPersonalised: Math.sqrt(eP / ref),
-    examples: m, mirrored: !!sym, paired: sym?.paired ?? 0, ms,
+    examples: m, mirrored: p.mirrored, paired: p.paired, ms,
   };
 }

@@ -96,6 +96,7 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
   const more = judgePersonalise(rig, truth, judge, { examples: 40 });
   const unmirrored = judgePersonalise(rig, truth, judge, { mirror: false });
   const fixedAmplitude = judgePersonalise(rig, truth, judge, { options: { amplitude: false } });
+  const scaledAmplitude = judgePersonalise(rig, truth, judge, { options: { linear: false } });
   // other draws of the 20 poses (the figure's spread over the examples chosen)
   const draws = [29, 37, 41].map((seed) => { const d = judgePersonalise(rig, truth, judge, { seed }); return d.personalisedMedian / d.transferMedian; });
   // the ablation: step 1 in deformation-gradient space (Li et al.) and per vertex, same poses
@@ -156,6 +157,7 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
       ['autorig.personalised_unmirrored_vs_transfer', unmirrored.personalisedMedian / unmirrored.transferMedian, `ratio without the examples' mirror images (the head found symmetric: ${personalise.mirrored}, ${(100 * personalise.paired).toFixed(1)}% of its vertices paired)`],
       ['autorig.personalised_vs_transfer_draws', median(draws), `ratio, median over three other draws of the 20 poses (${draws.map((x) => x.toFixed(3)).join(', ')})`],
       ['autorig.personalised_fixed_amplitude_vs_transfer', fixedAmplitude.personalisedMedian / fixedAmplitude.transferMedian, 'ratio with the prior pulled towards the transferred targets at their own amplitude'],
+      ['autorig.personalised_scaled_amplitude_vs_transfer', scaledAmplitude.personalisedMedian / scaledAmplitude.transferMedian, `ratio with each target's amplitude a scale rather than a 3 × 3 map (held-out poses ${scaledAmplitude.heldOutPersonalised.toFixed(3)})`],
       ['autorig.personalised_gradients_vs_transfer', inGradients.personalisedMedian / inGradients.transferMedian, `ratio, step 1 in deformation-gradient space (held-out poses ${inGradients.heldOutPersonalised.toFixed(3)})`],
       ['autorig.personalised_vertices_vs_transfer', perVertex.personalisedMedian / perVertex.transferMedian, `ratio, step 1 per vertex (held-out poses ${perVertex.heldOutPersonalised.toFixed(3)})`],
       ['autorig.heldout_pose_err_transfer', personalise.heldOutTransfer, '‖Bw − e‖/‖e‖ on 10 held-out artist poses, transferred targets'],

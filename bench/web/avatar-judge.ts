@@ -62,6 +62,8 @@ export interface AvatarJudge {
    * (quaternions x y z w; null: none) and the calibrated pass's observations (see toObservations).
    */
   headTrace?: { yaw: number; pitch: number; roll: number; shift: number; neutral: boolean; held: boolean; ours: number[] | null; mediapipe: number[] | null; observations: number[] | null }[];
+  /** With `readings`: per scored frame (row-major over `names`) the truth and the readings, and the true head turn (radians) and take. */
+  readings?: { names: string[]; truth: number[]; calibrated: number[]; uncalibrated: number[]; mediapipe: number[]; yaw: number[]; pitch: number[]; take: number[] };
   /** The focal length the tracker was told (null: it assumed its default). */
   focalPx?: number | null;
   zero: AvatarScore;
@@ -98,6 +100,8 @@ export interface AvatarJudgeOptions {
   knownFocal?: boolean | number;
   /** Keep each scored frame's true head turn and both trackers' rest-relative rotations (`headTrace`; a diagnostic). */
   headTrace?: boolean;
+  /** Keep the scored frames' true weights and both trackers' readings (`readings`; a diagnostic). */
+  readings?: boolean;
 }
 
 const deg = Math.PI / 180;
@@ -367,6 +371,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       smoothed: score(names, tScored, pick(smoothed), cal.headErr, []),
       trackedFraction: raw.found / frames.length,
       snapshots,
+      readings: o.readings ? { names, truth: Array.from(tScored), calibrated: Array.from(pick(cal.got)), uncalibrated: Array.from(pick(raw.got)), mediapipe: Array.from(pick(mp.neutralSub)), yaw: frames.filter((_, f) => scored[f]).map((fr) => fr.yaw), pitch: frames.filter((_, f) => scored[f]).map((fr) => fr.pitch), take: frames.filter((_, f) => scored[f]).map((fr) => fr.take) } : undefined,
       headTrace: o.headTrace ? frames.map((fr, f) => ({ yaw: fr.yaw, pitch: fr.pitch, roll: fr.roll, shift: fr.shift, neutral: fr.neutral, held: !!fr.held, ours: cal.rel[f], mediapipe: mp.rel[f], observations: cal.obs[f] })) : undefined,
       focalPx: cal.focalPx,
     };

@@ -290,7 +290,7 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     for (const t of ['mouthSmile', 'eyeBlink', 'browOuterUp']) lines.push([`quality.avatar_personal_slope_${t}`, slope(p, t), `slope, mean of Left/Right, after both calibrations (neutral only ${slope(r.calibrated, t).toFixed(2)})`]);
     for (const t of ['mouthPucker', 'browInnerUp', 'jawOpen']) lines.push([`quality.avatar_personal_slope_${t}`, p.perTarget[t]?.slope ?? NaN, `slope, after both calibrations (neutral only ${(r.calibrated.perTarget[t]?.slope ?? NaN).toFixed(2)})`]);
   }
-  return { lines, perTarget: r.calibrated.perTarget, personal: r.personal?.perTarget ?? null, steps: r.steps, uncalibrated: r.uncalibrated.perTarget, mediapipe: r.mediapipeNeutral.perTarget, snapshots: r.snapshots, headTrace: r.headTrace, focalPx: r.focalPx };
+  return { lines, perTarget: r.calibrated.perTarget, personal: r.personal?.perTarget ?? null, steps: r.steps, uncalibrated: r.uncalibrated.perTarget, mediapipe: r.mediapipeNeutral.perTarget, zero: r.zero.perTarget, readings: r.readings, snapshots: r.snapshots, headTrace: r.headTrace, focalPx: r.focalPx };
 };
 // a diagnostic: what the tracker reads of single poses of the avatar (tools/dev/avatar-poses.mjs)
 (window as unknown as { runAvatarPoses: unknown }).runAvatarPoses = async (glb: string, poses: Parameters<typeof import('./avatar-judge').avatarPoses>[1], tracker?: import('../../web/track/tracker').TrackerOptions) => {

@@ -227,6 +227,30 @@ fn personalisation_finds_a_prior_at_the_wrong_amplitude() {
     assert!(fitted < 0.5 * fixed, "amplitude fitted {fitted} vs fixed {fixed} (prior {})", err(&prior));
 }
 
+#[test]
+fn personalisation_finds_a_prior_that_moves_the_other_way() {
+    // the prior's motion is the truth's turned 30° about z and stretched 2× along y: no scale fits
+    // it, a 3 × 3 map per target does
+    let (k, n) = (6usize, 40usize);
+    let mut rng = Lcg(7);
+    let truth: Vec<Vec<f32>> = (0..k).map(|_| (0..n * 3).map(|_| (rng.next() - 0.5) as f32).collect()).collect();
+    let map = glam::DMat3::from_rotation_z(0.5) * glam::DMat3::from_diagonal(glam::DVec3::new(1.0, 2.0, 1.0));
+    let prior: Vec<Vec<f32>> = truth
+        .iter()
+        .map(|t| t.chunks_exact(3).flat_map(|p| (map * glam::DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).to_array().map(|v| v as f32)).collect())
+        .collect();
+    let true_w: Vec<Vec<f64>> = (0..k).map(|j| (0..k).map(|a| if a == j || a == (j + 1) % k { 0.5 + 0.5 * rng.next() } else { 0.0 }).collect()).collect();
+    let examples: Vec<Vec<f32>> = true_w.iter().map(|w| (0..n * 3).map(|e| (0..k).map(|a| w[a] * truth[a][e] as f64).sum::<f64>() as f32).collect()).collect();
+    let err = |x: &[Vec<f32>]| -> f64 { x.iter().zip(&truth).map(|(a, t)| a.iter().zip(t).map(|(p, q)| ((p - q) as f64).powi(2)).sum::<f64>()).sum::<f64>().sqrt() };
+    let run = |linear: bool| {
+        let mut w = true_w.clone();
+        let o = PersonaliseOptions { rounds: 1, prior: 0.5, linear, ..PersonaliseOptions::default() };
+        err(&personalise(&prior, &examples, &mut w, &o).unwrap())
+    };
+    let (linear, scaled) = (run(true), run(false));
+    assert!(linear < 0.6 * scaled, "linear map {linear} vs scale {scaled} (prior {})", err(&prior));
+}
+
 /// The graph Laplacian of a mesh (unit edge weights) plus `shift` on the diagonal.
 fn laplacian(m: &TriMesh, shift: f64) -> Triplets {
     let mut t = Triplets::new(m.pos.len());

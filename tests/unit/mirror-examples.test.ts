@@ -4,7 +4,7 @@ import { join } from 'node:path';
 import { NodeIO } from '@gltf-transform/core';
 import * as THREE from 'three';
 import { initCore } from '../../web/core';
-import { headSymmetry, mirrorDelta, withMirroredExamples } from '../../web/rigging/mirror-examples';
+import { headSymmetry, mirrorDelta, mirroredExamples } from '../../web/rigging/mirror-examples';
 
 const ROOT = join(import.meta.dirname, '../..');
 
@@ -40,7 +40,7 @@ beforeAll(async () => {
   face = { positions: prim.getAttribute('POSITION')!.getArray() as Float32Array, smileLeft: target('mouthSmileLeft'), smileRight: target('mouthSmileRight') };
 });
 
-describe('headSymmetry / withMirroredExamples (personalisation on a symmetric head)', () => {
+describe('headSymmetry / mirroredExamples (personalisation on a symmetric head)', () => {
   it('finds the plane of a turned, moved head from an alignment 3° off, and pairs its vertices', () => {
     const positions = scene(face.positions);
     const size = sizeOf(positions);
@@ -63,9 +63,10 @@ describe('headSymmetry / withMirroredExamples (personalisation on a symmetric he
     expect(Math.max(...back.map((x, i) => Math.abs(x - left[i])))).toBeLessThan(1e-6);
     // the mirrored examples carry their weights to the other side's targets
     const names = ['mouthSmileLeft', 'mouthSmileRight', 'jawOpen'];
-    const out = withMirroredExamples(sym, names, [left], [Float64Array.of(0.8, 0, 0.3)]);
-    expect(out.examples.length).toBe(2);
-    expect(Array.from(out.weights[1])).toEqual([0, 0.8, 0.3]);
+    const out = mirroredExamples(sym, names, [left], [Float64Array.of(0.8, 0, 0.3)]);
+    expect(out.examples.length).toBe(1);
+    expect(out.examples[0]).toEqual(m);
+    expect(Array.from(out.weights[0])).toEqual([0, 0.8, 0.3]);
   });
 
   it('gives none for a lopsided head', () => {

@@ -922,7 +922,7 @@ pub fn keep_outside_sphere(rest: &[f32], delta: &mut [f32], center: &[f32], radi
 /// deformation-gradient space; with both empty, per vertex. Returns the k targets one after another.
 #[wasm_bindgen]
 #[allow(clippy::too_many_arguments)]
-pub fn personalise_targets(prior: &[f32], k: usize, examples: &[f32], m: usize, weights: &mut [f64], prior_weight: f64, keep_weights: f64, rounds: usize, kappa: f64, theta: f64, amplitude: bool, rest: &[f32], triangles: &[u32]) -> Result<Vec<f32>, JsError> {
+pub fn personalise_targets(prior: &[f32], k: usize, examples: &[f32], m: usize, weights: &mut [f64], prior_weight: f64, keep_weights: f64, rounds: usize, kappa: f64, theta: f64, amplitude: bool, linear: bool, rest: &[f32], triangles: &[u32]) -> Result<Vec<f32>, JsError> {
     if k == 0 || m == 0 || prior.len() % k != 0 || examples.len() != m * (prior.len() / k) || weights.len() != m * k {
         return Err(JsError::new("personalise_targets: array sizes do not match"));
     }
@@ -930,7 +930,7 @@ pub fn personalise_targets(prior: &[f32], k: usize, examples: &[f32], m: usize, 
     let p: Vec<Vec<f32>> = prior.chunks_exact(len).map(|c| c.to_vec()).collect();
     let e: Vec<Vec<f32>> = examples.chunks_exact(len).map(|c| c.to_vec()).collect();
     let mut w: Vec<Vec<f64>> = weights.chunks_exact(k).map(|c| c.to_vec()).collect();
-    let o = crate::rigging::personalise::PersonaliseOptions { prior: prior_weight, keep_weights, rounds, kappa, theta, amplitude };
+    let o = crate::rigging::personalise::PersonaliseOptions { prior: prior_weight, keep_weights, rounds, kappa, theta, amplitude, linear };
     let b = if triangles.is_empty() {
         crate::rigging::personalise::personalise(&p, &e, &mut w, &o)
     } else {

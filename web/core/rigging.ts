@@ -94,6 +94,8 @@ export interface PersonaliseOptions {
   theta?: number;
   /** Fit each target's amplitude as well (the prior's shape at the scale the examples show; default true; per vertex only). */
   amplitude?: boolean;
+  /** With `amplitude`, a 3 × 3 map per target instead of a scale (the prior's motion may turn and stretch along an axis as well as scale; default true). */
+  linear?: boolean;
   /** The mesh the targets live on (its neutral and triangles): given, the targets are fitted in deformation-gradient space, as Li et al. do; without, per vertex (default: none). */
   mesh?: { positions: Float32Array; triangles: Uint32Array };
 }
@@ -107,7 +109,7 @@ export function personaliseTargets(prior: Float32Array[], examples: Float32Array
   const flatW = new Float64Array(examples.length * k);
   weights.forEach((w, j) => flatW.set(w, j * k));
   const cat = (xs: Float32Array[]) => { const out = new Float32Array(xs.length * len); xs.forEach((x, i) => out.set(x, i * len)); return out; };
-  const out = guard(() => personalise_targets(cat(prior), k, cat(examples), examples.length, flatW, o.prior ?? 0.05, o.keepWeights ?? 0.05, o.rounds ?? 3, o.kappa ?? 0.1, o.theta ?? 2, o.amplitude ?? true, o.mesh?.positions ?? new Float32Array(0), o.mesh?.triangles ?? new Uint32Array(0)));
+  const out = guard(() => personalise_targets(cat(prior), k, cat(examples), examples.length, flatW, o.prior ?? 0.05, o.keepWeights ?? 0.05, o.rounds ?? 3, o.kappa ?? 0.1, o.theta ?? 2, o.amplitude ?? true, o.linear ?? true, o.mesh?.positions ?? new Float32Array(0), o.mesh?.triangles ?? new Uint32Array(0)));
   weights.forEach((w, j) => w.set(flatW.subarray(j * k, (j + 1) * k)));
   return prior.map((_, i) => out.slice(i * len, (i + 1) * len));
 }

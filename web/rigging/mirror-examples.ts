@@ -9,7 +9,7 @@
  *
  * @example
  * const sym = headSymmetry(rig);
- * if (sym) ({ examples, weights } = withMirroredExamples(sym, targetNames, examples, weights));
+ * const images = sym ? mirroredExamples(sym, targetNames, examples, weights) : null;
  */
 import { mirrorMap, similarityFit } from '../core';
 import { otherSide } from '../edit/ops/side-names';
@@ -131,14 +131,17 @@ export function mirrorDelta(sym: HeadSymmetry, delta: Float32Array): Float32Arra
 }
 
 /**
- * The examples and their weight rows (one weight per name in `names`) followed by their mirror
- * images: each delta flipped, each weight moved to the other side's target (`mouthSmileLeft` ↔
+ * The mirror images of the examples and their weight rows (one weight per name in `names`): each
+ * delta flipped, each weight moved to the other side's target (`mouthSmileLeft` ↔
  * `mouthSmileRight`; a target without a side keeps its own).
+ *
+ * @example
+ * const images = mirroredExamples(sym, names, [smileLeft], [weights]); // images.examples[0]: a right smile
  */
-export function withMirroredExamples(sym: HeadSymmetry, names: string[], examples: Float32Array[], weights: Float64Array[]): { examples: Float32Array[]; weights: Float64Array[] } {
+export function mirroredExamples(sym: HeadSymmetry, names: string[], examples: Float32Array[], weights: Float64Array[]): { examples: Float32Array[]; weights: Float64Array[] } {
   const other = names.map((nm) => { const o = otherSide(nm); const i = o ? names.indexOf(o) : -1; return i >= 0 ? i : names.indexOf(nm); });
   return {
-    examples: [...examples, ...examples.map((e) => mirrorDelta(sym, e))],
-    weights: [...weights, ...weights.map((w) => { const m = new Float64Array(w.length); other.forEach((j, i) => { m[j] = w[i]; }); return m; })],
+    examples: examples.map((e) => mirrorDelta(sym, e)),
+    weights: weights.map((w) => { const m = new Float64Array(w.length); other.forEach((j, i) => { m[j] = w[i]; }); return m; }),
   };
 }

@@ -13,7 +13,7 @@
  */
 import { personaliseTargets, type PersonaliseOptions } from '../core';
 import type { AutoRig } from './auto-rig';
-import { headSymmetry, withMirroredExamples } from './mirror-examples';
+import { headSymmetry, mirroredExamples } from './mirror-examples';
 
 export interface Example {
   name: string;
@@ -28,7 +28,7 @@ export interface PersonaliseRigOptions extends PersonaliseOptions {
   mirror?: boolean;
 }
 
-export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): { deltas: Float32Array[]; examples: string[]; weights: Record<string, number>[]; mirrored: boolean } {
+export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): { deltas: Float32Array[]; examples: string[]; weights: Record<string, number>[]; mirrored: boolean; paired: number } {
   const shapes = rig.template.shapes;
   const main = rig.template.targets.map((t) => shapes.findIndex((s) => s.target === t.name && s.knot === 1));
   const names = rig.template.targets.map((t) => t.name);
@@ -46,10 +46,10 @@ export function personaliseRig(rig: AutoRig, examples: Example[], o: Personalise
   // the mirror images of the examples whose weights are given (one without weights would get its
   // image's weights from the same prior: no new information, only more pull away from the prior)
   const known = examples.flatMap((e, j) => (given[j].some((x) => x > 0) ? [j] : []));
-  const mirrored = sym && known.length ? withMirroredExamples(sym, names, known.map((j) => examples[j].delta), known.map((j) => given[j])) : null;
+  const mirrored = sym && known.length ? mirroredExamples(sym, names, known.map((j) => examples[j].delta), known.map((j) => given[j])) : null;
   const input = {
-    examples: [...examples.map((e) => e.delta), ...(mirrored?.examples.slice(known.length) ?? [])],
-    weights: [...given, ...(mirrored?.weights.slice(known.length) ?? [])],
+    examples: [...examples.map((e) => e.delta), ...(mirrored?.examples ?? [])],
+    weights: [...given, ...(mirrored?.weights ?? [])],
   };
   // a target's amplitude is only told apart from the weights when the weights are given
   const mine = personaliseTargets(prior, input.examples, input.weights, { ...o, rounds: o.rounds ?? (unknown ? 4 : 1), amplitude: o.amplitude ?? !unknown });
@@ -60,5 +60,5 @@ export function personaliseRig(rig: AutoRig, examples: Example[], o: Personalise
     for (let i = 0; i < d.length; i++) out[i] = d[i] + s.knot * (mine[t][i] - prior[t][i]);
     return out;
   });
-  return { deltas, examples: examples.map((e) => e.name), mirrored: !!mirrored, weights: given.map((w) => Object.fromEntries(names.map((n, i) => [n, w[i]]).filter(([, x]) => (x as number) > 0))) };
+  return { deltas, examples: examples.map((e) => e.name), mirrored: !!mirrored, paired: sym?.paired ?? 0, weights: given.map((w) => Object.fromEntries(names.map((n, i) => [n, w[i]]).filter(([, x]) => (x as number) > 0))) };
 }

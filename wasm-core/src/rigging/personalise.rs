@@ -36,11 +36,15 @@ pub struct PersonaliseOptions {
     /// Fit each target's amplitude too: the prior pulls towards s_a B*_a, s_a found from the
     /// examples (default true), so a prior whose shape is right at another scale keeps its shape.
     pub amplitude: bool,
+    /// With `amplitude`: a linear map per target instead of a scale (default true): the prior
+    /// pulls towards A_a B*_a, A_a a 3 × 3 map of the displacements, so the prior's motion may
+    /// also turn and stretch along an axis (a smile that rises further than it widens).
+    pub linear: bool,
 }
 
 impl Default for PersonaliseOptions {
     fn default() -> Self {
-        PersonaliseOptions { prior: 0.05, keep_weights: 0.05, rounds: 3, kappa: 0.1, theta: 2.0, amplitude: true }
+        PersonaliseOptions { prior: 0.05, keep_weights: 0.05, rounds: 3, kappa: 0.1, theta: 2.0, amplitude: true, linear: true }
     }
 }
 
@@ -63,7 +67,7 @@ pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec
     // each prior target's largest displacement, the scale of its locality weight
     let peak: Vec<f64> = prior.iter().map(|d| d.chunks_exact(3).map(|p| norm(p[0], p[1], p[2])).fold(0.0, f64::max)).collect();
     let mut b: Vec<Vec<f32>> = prior.to_vec();
-    let mut amp = vec![1.0; k];
+    let mut amp = vec![DMat3::IDENTITY; k];
     // per vertex, once: whether an example moves it, and whether anything (example or prior) does
     let by_example: Vec<bool> = (0..len / 3).map(|v| examples.iter().any(|d| moves(d, v))).collect();
     let active: Vec<bool> = (0..len / 3).map(|v| by_example[v] || prior.iter().any(|d| moves(d, v))).collect();
@@ -88,8 +92,9 @@ pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec
                 for a in 0..k {
                     let wa = o.prior * locality(prior[a][v * 3], prior[a][v * 3 + 1], prior[a][v * 3 + 2], peak[a], o);
                     sys[(a, a)] += wa;
+                    let p = amp[a] * DVec3::new(prior[a][v * 3] as f64, prior[a][v * 3 + 1] as f64, prior[a][v * 3 + 2] as f64);
                     for c in 0..3 {
-                        rhs[(a, c)] = wa * amp[a] * prior[a][v * 3 + c] as f64;
+                        rhs[(a, c)] = wa * p[c];
                     }
                 }
                 for (j, w) in weights.iter().enumerate() {
@@ -226,24 +231,50 @@ const AMPLITUDE_PASSES: usize = 4;
 const AMPLITUDE_RANGE: (f64, f64) = (0.25, 4.0);
 
 /// Each target's amplitude s_a = argmin_s Σ_v ω_v ‖B_a(v) − s B*_a(v)‖² over the vertices some
-/// example moves (a target the examples leave at its prior keeps s = 1).
-fn fit_amplitudes(b: &[Vec<f32>], prior: &[Vec<f32>], peak: &[f64], moved: &[bool], o: &PersonaliseOptions, amp: &mut [f64]) {
+/// example moves (a target the examples leave at its prior keeps s = 1), as the map s_a I, or
+/// with `linear` the 3 × 3 map A_a fitted the same way, held near s_a I.
+fn fit_amplitudes(b: &[Vec<f32>], prior: &[Vec<f32>], peak: &[f64], moved: &[bool], o: &PersonaliseOptions, amp: &mut [DMat3]) {
     let n = moved.len();
     for (a, s) in amp.iter_mut().enumerate() {
         let (mut num, mut den) = (0.0, 0.0);
+        // Σ ω B pᵀ and Σ ω p pᵀ for the linear map
+        let (mut m, mut q) = (DMat3::ZERO, DMat3::ZERO);
         for v in (0..n).filter(|&v| moved[v]) {
             let p = &prior[a][v * 3..v * 3 + 3];
             let w = locality(p[0], p[1], p[2], peak[a], o);
-            for c in 0..3 {
-                num += w * b[a][v * 3 + c] as f64 * p[c] as f64;
-                den += w * (p[c] as f64).powi(2);
-            }
+            let pv = DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64);
+            let bv = DVec3::new(b[a][v * 3] as f64, b[a][v * 3 + 1] as f64, b[a][v * 3 + 2] as f64);
+            num += w * bv.dot(pv);
+            den += w * pv.length_squared();
+            m += outer(bv, pv) * w;
+            q += outer(pv, pv) * w;
         }
-        if den > 0.0 {
-            *s = (num / den).clamp(AMPLITUDE_RANGE.0, AMPLITUDE_RANGE.1);
+        if den <= 0.0 {
+            continue;
+        }
+        let scale = (num / den).clamp(AMPLITUDE_RANGE.0, AMPLITUDE_RANGE.1);
+        *s = DMat3::from_diagonal(DVec3::splat(scale));
+        if o.linear {
+            // A = argmin Σ ω ‖B − A p‖² + λ ‖A − s I‖², i.e. (M + λ s I)(Q + λ I)⁻¹; a map whose
+            // mean scale leaves the amplitude's range, or that flips the motion, keeps the scale
+            let lambda = LINEAR_RIDGE * den / 3.0;
+            let map = (m + DMat3::from_diagonal(DVec3::splat(lambda * scale))) * (q + DMat3::from_diagonal(DVec3::splat(lambda))).inverse();
+            let mean = (map.x_axis.x + map.y_axis.y + map.z_axis.z) / 3.0;
+            if map.is_finite() && map.determinant() > 0.0 && (AMPLITUDE_RANGE.0..=AMPLITUDE_RANGE.1).contains(&mean) {
+                *s = map;
+            }
         }
     }
 }
+
+/// u vᵀ.
+fn outer(u: DVec3, v: DVec3) -> DMat3 {
+    DMat3::from_cols(u * v.x, u * v.y, u * v.z)
+}
+
+/// λ of a linear map's fit towards the target's scale, relative to the prior's weighted squared
+/// motion per axis.
+const LINEAR_RIDGE: f64 = 0.01;
 
 /// Step 2: each example's weights given the targets, bounded to [0, 1], near the weights given.
 fn refine_weights(b: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec<f64>], w0: &[Vec<f64>], gamma: f64) {
