@@ -40,6 +40,14 @@ export interface AvatarScore {
 }
 
 export interface AvatarJudge {
+  /**
+   * What the MAE can be brought to at all on these frames, over the same 51 targets: `bestConstant`,
+   * each target read as its true curve's median on every frame (an oracle that sees nothing but
+   * knows the takes); `affine`, each tracker's readings through the affine map per target that fits
+   * the truth best on these very frames (an oracle calibration: a bound on what any per-target
+   * calibration of the same readings could reach).
+   */
+  bounds: { bestConstant: number; affine: { calibrated: number; mediapipe: number } };
   /** MediaPipe's Face Landmarker on the same frames, as shipped, and with its reading of the first neutral frames subtracted. */
   mediapipe: AvatarScore;
   mediapipeNeutral: AvatarScore;
@@ -177,6 +185,35 @@ function medianAgreement(names: string[], a: Float32Array, b: Float32Array): num
   }
   rs.sort((p, q) => p - q);
   return rs.length ? rs[rs.length >> 1] : NaN;
+}
+
+/** Mean over the judged targets (all but tongueOut) of `f(k)`. */
+const judgedMean = (names: string[], f: (k: number) => number) => {
+  const ks = names.flatMap((n, k) => (n === 'tongueOut' ? [] : [k]));
+  return ks.reduce((s, k) => s + f(k), 0) / ks.length;
+};
+
+/** The MAE of reading every target as its true curve's median (frames × names, row-major). */
+function bestConstantMae(names: string[], truth: Float32Array): number {
+  const n = names.length, F = truth.length / n;
+  return judgedMean(names, (k) => {
+    const y = Float32Array.from({ length: F }, (_, f) => truth[f * n + k]).sort();
+    const m = y[F >> 1];
+    return y.reduce((s, v) => s + Math.abs(v - m), 0) / F;
+  });
+}
+
+/** The MAE of `got` after each target's least-squares affine map onto the truth, clamped to [0, 1]. */
+function oracleAffineMae(names: string[], truth: Float32Array, got: Float32Array): number {
+  const n = names.length, F = truth.length / n;
+  return judgedMean(names, (k) => {
+    let sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (let f = 0; f < F; f++) { const x = got[f * n + k], y = truth[f * n + k]; sx += x; sy += y; sxx += x * x; sxy += x * y; }
+    const d = F * sxx - sx * sx, a = d > 1e-12 ? (F * sxy - sx * sy) / d : 0, b = (sy - a * sx) / F;
+    let e = 0;
+    for (let f = 0; f < F; f++) e += Math.abs(Math.min(1, Math.max(0, a * got[f * n + k] + b)) - truth[f * n + k]);
+    return e / F;
+  });
 }
 
 function score(names: string[], truth: Float32Array, got: Float32Array, headErr: number[], neutral: boolean[]): AvatarScore {
@@ -355,6 +392,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     uncal.leadNeutralMax = lead.neutralMax;
     uncal.leadNeutralWorst = lead.neutralWorst;
     return {
+      bounds: { bestConstant: bestConstantMae(names, tScored), affine: { calibrated: oracleAffineMae(names, tScored, pick(cal.got)), mediapipe: oracleAffineMae(names, tScored, pick(mp.neutralSub)) } },
       mediapipe: score(names, tScored, pick(mp.got), mp.headErr, []),
       // the blendshape network as Blendface runs it (ONNX, its own crops), uncalibrated, and how its
       // scores follow MediaPipe's on the same frames (median r over the targets either moves)
