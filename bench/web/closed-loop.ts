@@ -98,7 +98,7 @@ export interface ClosedLoopResult {
   /** Mean distance (px) of the network's landmarks from the rendered landmark vertices, by region. */
   landmarkPx: Record<string, number>;
   /** Per frame: true and fitted weights of the measured targets, and every fitted weight in the basis order (diagnostics). */
-  trace: { truth: number[]; got: number[]; all: number[]; delta?: Float32Array; yaw: number; headErr: number[]; pose: number[] }[];
+  trace: { truth: number[]; got: number[]; scores: number[]; all: number[]; delta?: Float32Array; yaw: number; headErr: number[]; pose: number[] }[];
   /** With `deltas`, each snapshot also carries what the fit explained (`delta`), the network's landmarks (`lm`) and the true ones (`truth`). */
   snapshots?: { got: Record<string, number>; png: string; delta?: Float32Array; lm?: Float32Array; truth?: Float32Array }[];
   /** With `expressions: true`: the targets whose step was refused (moved too little). */
@@ -304,7 +304,8 @@ export async function runClosedLoop(photoUrl: string, opt: ClosedLoopOptions = {
     // the head error as a rotation vector (degrees, head frame), for diagnostics
     qErr.copy(qEst).invert().multiply(qTrue);
     const axis = new THREE.Vector3(qErr.x, qErr.y, qErr.z).multiplyScalar(Math.sign(qErr.w) || 1).normalize();
-    trace.push({ truth: idx.map((i) => w[i]), got: targets.map((n) => got[n]), all: Array.from(tracker.basis.names, (n) => got[n]), delta: opt.deltas ? tracker.residualDelta() : undefined, yaw: yaw / deg, headErr: axis.multiplyScalar(angle).toArray(), pose: [yaw / deg, pitch / deg, roll / deg] });
+    const sc = tracker.scores;
+    trace.push({ truth: idx.map((i) => w[i]), got: targets.map((n) => got[n]), scores: targets.map((n) => sc[n] ?? NaN), all: Array.from(tracker.basis.names, (n) => got[n]), delta: opt.deltas ? tracker.residualDelta() : undefined, yaw: yaw / deg, headErr: axis.multiplyScalar(angle).toArray(), pose: [yaw / deg, pitch / deg, roll / deg] });
   }
   const mae = Object.fromEntries(targets.map((n, k) => [n, mean(err[k])]));
   const baseline = (reading: (k: number) => number) => Object.fromEntries(targets.map((n, k) => [n, mean(trace.map((t) => Math.abs(reading(k) - t.truth[k])))]));
