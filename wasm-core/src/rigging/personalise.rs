@@ -38,7 +38,7 @@ pub struct PersonaliseOptions {
     pub amplitude: bool,
     /// With `amplitude`: a linear map per target instead of a scale (default true): the prior
     /// pulls towards A_a B*_a, A_a a 3 × 3 map of the displacements, so the prior's motion may
-    /// also turn and stretch along an axis (a smile that rises further than it widens).
+    /// also turn and stretch along an axis.
     pub linear: bool,
 }
 
