@@ -13,22 +13,27 @@ import { benchTracker } from './bench-tracker';
 import { faceLandmarker } from './mediapipe-landmarker';
 import { median } from './timing';
 
-/** Median main-thread step (ms) over `frames` after 10 warm-up frames, and frames per second streamed (the next frame queued while one is fitted). */
-export async function blendfaceStep(frames: ImageBitmap[], threads: number): Promise<{ stepMs: number; fps: number; threads: number }> {
+/**
+ * Median main-thread step (ms) over `frames` after 10 warm-up frames, where it goes (the worker's
+ * step, its landmark and blendshape networks, the fit; medians each), and frames per second streamed
+ * (the next frame queued while one is fitted).
+ */
+export async function blendfaceStep(frames: ImageBitmap[], threads: number): Promise<{ stepMs: number; workerMs: number; inferMs: number; scoresMs: number; fitMs: number; fps: number; threads: number }> {
   const { tracker } = await benchTracker();
   try {
     const used = await tracker.warmUp(threads);
     for (const f of frames.slice(0, 10)) await tracker.trackImage(f);
-    const step: number[] = [];
+    const step: number[] = [], worker: number[] = [], infer: number[] = [], scores: number[] = [], fit: number[] = [];
     for (const f of frames) {
       const t0 = performance.now();
-      await tracker.trackImage(f);
+      const r = await tracker.trackImage(f);
       tracker.weightsByName();
       step.push(performance.now() - t0);
+      worker.push(r.stepMs); infer.push(r.inferMs); scores.push(r.scoresMs); fit.push(r.fitMs);
     }
     const t1 = performance.now();
     await tracker.trackSequence(frames);
-    return { stepMs: median(step), fps: (frames.length * 1000) / (performance.now() - t1), threads: used };
+    return { stepMs: median(step), workerMs: median(worker), inferMs: median(infer), scoresMs: median(scores), fitMs: median(fit), fps: (frames.length * 1000) / (performance.now() - t1), threads: used };
   } finally {
     tracker.dispose();
   }

@@ -158,7 +158,7 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     const { blendfaceStep, landmarkerStep } = await import('./boundary-bench');
     const part = frames.slice(0, 80);
     const one = await blendfaceStep(part, 1), two = await blendfaceStep(part, 2), lmk = await landmarkerStep(part);
-    ours.push(['track.step_1t_ms', one.stepMs, 'ms (a frame in on the main thread → weights out there, one ort thread)'],
+    ours.push(['track.step_1t_ms', one.stepMs, `ms (a frame in on the main thread → weights out there, one ort thread; of it the worker ${one.workerMs.toFixed(1)} ms, its landmark network ${one.inferMs.toFixed(1)} ms and blendshape network ${one.scoresMs.toFixed(1)} ms, the fit ${one.fitMs.toFixed(2)} ms)`],
       ['track.step_2t_ms', two.stepMs, `ms (the same, ${two.threads} ort threads)`],
       ['track.fps_2t', two.fps, `frames/s (streamed, ${two.threads} ort threads)`],
       ['track.landmarker_step_1t_ms', lmk.stepMs, `ms (MediaPipe's FaceLandmarker, tasks-vision, blendshapes and matrices on, CPU, VIDEO mode, the same boundary and frames; face on ${lmk.found}/${part.length})`],

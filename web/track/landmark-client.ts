@@ -30,7 +30,7 @@ export interface LandmarkResult {
   height: number;
   /** When the frame was captured (ms, the page's clock). */
   time: number;
-  timings: { stepMs: number; inferMs?: number };
+  timings: { stepMs: number; inferMs?: number; scoresMs?: number };
   message?: string;
 }
 

@@ -217,13 +217,15 @@ self.onmessage = async (ev: MessageEvent) => {
       const ok = accepted(result) ? result : null, found = ok !== null;
       if (mirror === 'alternate') { if (ok && !detected) alternate.push(ok.lm, way === 'mirrored'); else alternate.reset(); }
       // the blendshape network reads the landmarks the fit gets (averaged across the two ways of reading)
+      const ts = performance.now();
       const scores = ok ? await scoresOf(ok.lm) : null;
+      const scoresMs = performance.now() - ts;
       const usedRoi = roi;
       roi = ok ? roiFromLandmarks(ok.lm, 1.5) : null;
       const w = bitmap.width, h = bitmap.height;
       bitmap.close();
       const reply = { type: 'result', id: msg.id, time: msg.time, found, presence: result?.presence ?? 0, width: w, height: h,
-        landmarks: ok?.lm ?? null, scores, roi: usedRoi, timings: { stepMs: performance.now() - t0, inferMs: result?.inferMs ?? 0, detected } };
+        landmarks: ok?.lm ?? null, scores, roi: usedRoi, timings: { stepMs: performance.now() - t0, inferMs: result?.inferMs ?? 0, scoresMs, detected } };
       (self as unknown as Worker).postMessage(reply, ok ? [ok.lm.buffer] : []);
     }
   } catch (e) {

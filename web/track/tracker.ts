@@ -35,7 +35,10 @@ export interface TrackFrame {
   height: number;
   fps: number;
   latencyMs: number;
+  /** The worker's time on the frame (detection or tracking, crop, the networks), its landmark and blendshape networks' shares, and the fit's on the main thread (ms). */
   stepMs: number;
+  inferMs: number;
+  scoresMs: number;
   fitMs: number;
   /** Whether a neutral calibration is in use (pressed, or made automatically: `autoNeutral`). */
   calibrated: boolean;
@@ -292,7 +295,7 @@ export class Tracker {
     const inferMs = m.timings?.inferMs;
     if (inferMs) { this.lastInferTimes.push(inferMs); if (this.lastInferTimes.length > 200) this.lastInferTimes.shift(); }
     if (m.found) { this.stats.found++; if (!this.stats.firstFaceAt) { this.stats.firstFaceAt = now; this.stats.firstFaceFrame = this.stats.frames - 1; } }
-    const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, fitMs, calibrated: this.cal.calibrated, autoNeutral: this.cal.automatic, personal: this.cal.personal.size, capturing: this.cal.recording };
+    const frame: TrackFrame = { found: m.found, presence: m.presence, landmarks: m.landmarks, width: m.width, height: m.height, fps, latencyMs: now - m.time, stepMs: m.timings?.stepMs ?? 0, inferMs: inferMs ?? 0, scoresMs: m.timings?.scoresMs ?? 0, fitMs, calibrated: this.cal.calibrated, autoNeutral: this.cal.automatic, personal: this.cal.personal.size, capturing: this.cal.recording };
     this.onFrame(frame);
     return frame;
   }
