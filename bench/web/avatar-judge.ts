@@ -366,7 +366,8 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     const scored = frames.map((fr) => !fr.neutral);
     const pick = (x: Float32Array) => Float32Array.from(frames.flatMap((_, f) => (scored[f] ? Array.from(x.subarray(f * names.length, (f + 1) * names.length)) : [])));
     const tScored = pick(truth);
-    const zeroHead = frames.filter((fr) => !fr.neutral).map((fr) => new THREE.Quaternion().setFromEuler(new THREE.Euler(fr.pitch, fr.yaw, fr.roll, 'YXZ')).angleTo(new THREE.Quaternion()) / deg);
+    const scoredFrames = frames.filter((_, f) => scored[f]);
+    const zeroHead = scoredFrames.map((fr) => new THREE.Quaternion().setFromEuler(new THREE.Euler(fr.pitch, fr.yaw, fr.roll, 'YXZ')).angleTo(new THREE.Quaternion()) / deg);
     const uncal = score(names, tScored, pick(raw.got), raw.headErr, []);
     // each take's calibrated readings, as a take at the curves' own times, cleaned against the others
     const cleaned = Float32Array.from(cal.got), smoothed = Float32Array.from(cal.got);
@@ -409,7 +410,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       smoothed: score(names, tScored, pick(smoothed), cal.headErr, []),
       trackedFraction: raw.found / frames.length,
       snapshots,
-      readings: o.readings ? { names, truth: Array.from(tScored), calibrated: Array.from(pick(cal.got)), uncalibrated: Array.from(pick(raw.got)), mediapipe: Array.from(pick(mp.neutralSub)), yaw: frames.filter((_, f) => scored[f]).map((fr) => fr.yaw), pitch: frames.filter((_, f) => scored[f]).map((fr) => fr.pitch), take: frames.filter((_, f) => scored[f]).map((fr) => fr.take) } : undefined,
+      readings: o.readings ? { names, truth: Array.from(tScored), calibrated: Array.from(pick(cal.got)), uncalibrated: Array.from(pick(raw.got)), mediapipe: Array.from(pick(mp.neutralSub)), yaw: scoredFrames.map((fr) => fr.yaw), pitch: scoredFrames.map((fr) => fr.pitch), take: scoredFrames.map((fr) => fr.take) } : undefined,
       headTrace: o.headTrace ? frames.map((fr, f) => ({ yaw: fr.yaw, pitch: fr.pitch, roll: fr.roll, shift: fr.shift, neutral: fr.neutral, held: !!fr.held, ours: cal.rel[f], mediapipe: mp.rel[f], observations: cal.obs[f] })) : undefined,
       focalPx: cal.focalPx,
     };

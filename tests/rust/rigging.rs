@@ -192,6 +192,21 @@ fn lids_are_kept_out_of_the_eyeball() {
     assert_eq!(delta[5], 0.1);
 }
 
+/// Example poses: each row of `weights` mixing `targets`.
+fn mix(weights: &[Vec<f64>], targets: &[Vec<f32>]) -> Vec<Vec<f32>> {
+    weights.iter().map(|w| (0..targets[0].len()).map(|e| w.iter().zip(targets).map(|(x, t)| x * t[e] as f64).sum::<f64>() as f32).collect()).collect()
+}
+
+/// ‖x − truth‖ over every target.
+fn error(x: &[Vec<f32>], truth: &[Vec<f32>]) -> f64 {
+    x.iter().zip(truth).map(|(a, t)| a.iter().zip(t).map(|(p, q)| ((p - q) as f64).powi(2)).sum::<f64>()).sum::<f64>().sqrt()
+}
+
+/// k examples of k targets, example j mixing targets j and j + 1 at weights in [0.5, 1): each target in two.
+fn paired_weights(k: usize, rng: &mut Lcg) -> Vec<Vec<f64>> {
+    (0..k).map(|j| (0..k).map(|a| if a == j || a == (j + 1) % k { 0.5 + 0.5 * rng.next() } else { 0.0 }).collect()).collect()
+}
+
 #[test]
 fn personalisation_recovers_targets_from_examples() {
     let (k, len) = (6usize, 60usize);
@@ -199,11 +214,11 @@ fn personalisation_recovers_targets_from_examples() {
     let truth: Vec<Vec<f32>> = (0..k).map(|_| (0..len).map(|_| (rng.next() - 0.5) as f32).collect()).collect();
     let prior: Vec<Vec<f32>> = truth.iter().map(|t| t.iter().map(|v| v + 0.3 * (rng.next() - 0.5) as f32).collect()).collect();
     let true_w: Vec<Vec<f64>> = (0..10).map(|_| (0..k).map(|_| if rng.next() < 0.5 { rng.next() } else { 0.0 }).collect()).collect();
-    let examples: Vec<Vec<f32>> = true_w.iter().map(|w| (0..len).map(|e| (0..k).map(|a| w[a] * truth[a][e] as f64).sum::<f64>() as f32).collect()).collect();
+    let examples = mix(&true_w, &truth);
     // approximate weights: off by up to ±20%
     let mut w: Vec<Vec<f64>> = true_w.iter().map(|w| w.iter().map(|v| (v * (0.8 + 0.4 * rng.next())).min(1.0)).collect()).collect();
     let b = personalise(&prior, &examples, &mut w, &PersonaliseOptions::default()).unwrap();
-    let err = |x: &[Vec<f32>]| -> f64 { x.iter().zip(&truth).map(|(a, t)| a.iter().zip(t).map(|(p, q)| ((p - q) as f64).powi(2)).sum::<f64>()).sum::<f64>().sqrt() };
+    let err = |x: &[Vec<f32>]| error(x, &truth);
     assert!(err(&b) < 0.5 * err(&prior), "personalised {} vs prior {}", err(&b), err(&prior));
 }
 
@@ -215,9 +230,9 @@ fn personalisation_finds_a_prior_at_the_wrong_amplitude() {
     let mut rng = Lcg(5);
     let truth: Vec<Vec<f32>> = (0..k).map(|_| (0..len).map(|_| (rng.next() - 0.5) as f32).collect()).collect();
     let prior: Vec<Vec<f32>> = truth.iter().enumerate().map(|(a, t)| t.iter().map(|v| v * if a % 2 == 0 { 0.5 } else { 2.0 }).collect()).collect();
-    let true_w: Vec<Vec<f64>> = (0..k).map(|j| (0..k).map(|a| if a == j || a == (j + 1) % k { 0.5 + 0.5 * rng.next() } else { 0.0 }).collect()).collect();
-    let examples: Vec<Vec<f32>> = true_w.iter().map(|w| (0..len).map(|e| (0..k).map(|a| w[a] * truth[a][e] as f64).sum::<f64>() as f32).collect()).collect();
-    let err = |x: &[Vec<f32>]| -> f64 { x.iter().zip(&truth).map(|(a, t)| a.iter().zip(t).map(|(p, q)| ((p - q) as f64).powi(2)).sum::<f64>()).sum::<f64>().sqrt() };
+    let true_w = paired_weights(k, &mut rng);
+    let examples = mix(&true_w, &truth);
+    let err = |x: &[Vec<f32>]| error(x, &truth);
     let run = |amplitude: bool| {
         let mut w = true_w.clone();
         let o = PersonaliseOptions { rounds: 1, prior: 0.5, amplitude, ..PersonaliseOptions::default() };
@@ -239,9 +254,9 @@ fn personalisation_finds_a_prior_that_moves_the_other_way() {
         .iter()
         .map(|t| t.chunks_exact(3).flat_map(|p| (map * glam::DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)).to_array().map(|v| v as f32)).collect())
         .collect();
-    let true_w: Vec<Vec<f64>> = (0..k).map(|j| (0..k).map(|a| if a == j || a == (j + 1) % k { 0.5 + 0.5 * rng.next() } else { 0.0 }).collect()).collect();
-    let examples: Vec<Vec<f32>> = true_w.iter().map(|w| (0..n * 3).map(|e| (0..k).map(|a| w[a] * truth[a][e] as f64).sum::<f64>() as f32).collect()).collect();
-    let err = |x: &[Vec<f32>]| -> f64 { x.iter().zip(&truth).map(|(a, t)| a.iter().zip(t).map(|(p, q)| ((p - q) as f64).powi(2)).sum::<f64>()).sum::<f64>().sqrt() };
+    let true_w = paired_weights(k, &mut rng);
+    let examples = mix(&true_w, &truth);
+    let err = |x: &[Vec<f32>]| error(x, &truth);
     let run = |linear: bool| {
         let mut w = true_w.clone();
         let o = PersonaliseOptions { rounds: 1, prior: 0.5, linear, ..PersonaliseOptions::default() };
@@ -346,9 +361,9 @@ fn gradient_space_personalisation_recovers_targets_from_examples() {
     let truth: Vec<Vec<f32>> = (0..k).map(|_| bump(spot(&mut rng), 1.2, DVec3::new(rng.next() - 0.5, rng.next() - 0.5, 1.0))).collect();
     let prior: Vec<Vec<f32>> = truth.iter().map(|t| { let e = bump(spot(&mut rng), 1.0, DVec3::new(0.0, 0.3, 0.3)); t.iter().zip(&e).map(|(a, b)| a + b).collect() }).collect();
     let true_w: Vec<Vec<f64>> = (0..10).map(|_| (0..k).map(|_| if rng.next() < 0.6 { rng.next() } else { 0.0 }).collect()).collect();
-    let examples: Vec<Vec<f32>> = true_w.iter().map(|w| (0..m.pos.len() * 3).map(|e| (0..k).map(|a| w[a] * truth[a][e] as f64).sum::<f64>() as f32).collect()).collect();
+    let examples = mix(&true_w, &truth);
     let mut w: Vec<Vec<f64>> = true_w.iter().map(|w| w.iter().map(|v| (v * (0.8 + 0.4 * rng.next())).min(1.0)).collect()).collect();
     let b = personalise_gradients(&m.tri, &m.pos, &prior, &examples, &mut w, &PersonaliseOptions::default()).unwrap();
-    let err = |x: &[Vec<f32>]| -> f64 { x.iter().zip(&truth).map(|(a, t)| a.iter().zip(t).map(|(p, q)| ((p - q) as f64).powi(2)).sum::<f64>()).sum::<f64>().sqrt() };
+    let err = |x: &[Vec<f32>]| error(x, &truth);
     assert!(err(&b) < 0.5 * err(&prior), "personalised {} vs prior {}", err(&b), err(&prior));
 }

@@ -42,11 +42,11 @@ export function personaliseRig(rig: AutoRig, examples: Example[], o: Personalise
   // first only finds weights); given weights are kept as they are (1 round), since refining them
   // against the transferred targets measured worse (docs/autorig.md)
   const unknown = given.some((w) => w.every((x) => x === 0));
-  const sym = o.mirror === false ? null : headSymmetry(rig);
   // the mirror images of the examples whose weights are given (one without weights would get its
   // image's weights from the same prior: no new information, only more pull away from the prior)
   const known = examples.flatMap((e, j) => (given[j].some((x) => x > 0) ? [j] : []));
-  const mirrored = sym && known.length ? mirroredExamples(sym, names, known.map((j) => examples[j].delta), known.map((j) => given[j])) : null;
+  const sym = o.mirror === false || !known.length ? null : headSymmetry(rig);
+  const mirrored = sym ? mirroredExamples(sym, names, known.map((j) => examples[j].delta), known.map((j) => given[j])) : null;
   const input = {
     examples: [...examples.map((e) => e.delta), ...(mirrored?.examples ?? [])],
     weights: [...given, ...(mirrored?.weights ?? [])],

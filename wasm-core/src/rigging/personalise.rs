@@ -236,31 +236,28 @@ const AMPLITUDE_RANGE: (f64, f64) = (0.25, 4.0);
 fn fit_amplitudes(b: &[Vec<f32>], prior: &[Vec<f32>], peak: &[f64], moved: &[bool], o: &PersonaliseOptions, amp: &mut [DMat3]) {
     let n = moved.len();
     for (a, s) in amp.iter_mut().enumerate() {
-        let (mut num, mut den) = (0.0, 0.0);
-        // Σ ω B pᵀ and Σ ω p pᵀ for the linear map
+        // M = Σ ω B pᵀ and Q = Σ ω p pᵀ; the best scale is tr M / tr Q
         let (mut m, mut q) = (DMat3::ZERO, DMat3::ZERO);
         for v in (0..n).filter(|&v| moved[v]) {
             let p = &prior[a][v * 3..v * 3 + 3];
             let w = locality(p[0], p[1], p[2], peak[a], o);
             let pv = DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64);
             let bv = DVec3::new(b[a][v * 3] as f64, b[a][v * 3 + 1] as f64, b[a][v * 3 + 2] as f64);
-            num += w * bv.dot(pv);
-            den += w * pv.length_squared();
             m += outer(bv, pv) * w;
             q += outer(pv, pv) * w;
         }
+        let den = trace(q);
         if den <= 0.0 {
             continue;
         }
-        let scale = (num / den).clamp(AMPLITUDE_RANGE.0, AMPLITUDE_RANGE.1);
+        let scale = (trace(m) / den).clamp(AMPLITUDE_RANGE.0, AMPLITUDE_RANGE.1);
         *s = DMat3::from_diagonal(DVec3::splat(scale));
         if o.linear {
             // A = argmin Σ ω ‖B − A p‖² + λ ‖A − s I‖², i.e. (M + λ s I)(Q + λ I)⁻¹; a map whose
             // mean scale leaves the amplitude's range, or that flips the motion, keeps the scale
             let lambda = LINEAR_RIDGE * den / 3.0;
             let map = (m + DMat3::from_diagonal(DVec3::splat(lambda * scale))) * (q + DMat3::from_diagonal(DVec3::splat(lambda))).inverse();
-            let mean = (map.x_axis.x + map.y_axis.y + map.z_axis.z) / 3.0;
-            if map.is_finite() && map.determinant() > 0.0 && (AMPLITUDE_RANGE.0..=AMPLITUDE_RANGE.1).contains(&mean) {
+            if map.is_finite() && map.determinant() > 0.0 && (AMPLITUDE_RANGE.0..=AMPLITUDE_RANGE.1).contains(&(trace(map) / 3.0)) {
                 *s = map;
             }
         }
@@ -270,6 +267,10 @@ fn fit_amplitudes(b: &[Vec<f32>], prior: &[Vec<f32>], peak: &[f64], moved: &[boo
 /// u vᵀ.
 fn outer(u: DVec3, v: DVec3) -> DMat3 {
     DMat3::from_cols(u * v.x, u * v.y, u * v.z)
+}
+
+fn trace(m: DMat3) -> f64 {
+    m.x_axis.x + m.y_axis.y + m.z_axis.z
 }
 
 /// λ of a linear map's fit towards the target's scale, relative to the prior's weighted squared
