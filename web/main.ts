@@ -44,7 +44,9 @@ import { addInbetween, moveInbetween, deleteInbetween } from './edit/ops/inbetwe
 import { addCombination } from './edit/ops/combination';
 import { analyseTargets, rebuildAsComponents } from './edit/ops/pca-rebuild';
 import { transferTargets } from './edit/ops/transfer-targets';
-import { EditPanel } from './ui/edit-panel';
+import { personaliseFromExamples, type ExampleFit } from './edit/ops/personalise-from-examples';
+import { examplesFromObj, examplesFromScene } from './edit/ops/examples-from-file';
+import { EditPanel, formatWeights, parseWeights } from './ui/edit-panel';
 import { SplitPreview } from './edit/split-preview';
 import { saveRig } from './io/save-rig';
 import { RigEditStore, rigKey, sparseShape, denseShape } from './io/rig-edit-store';
@@ -360,7 +362,7 @@ function rebuildSliders() {
 
 function showEditPanel(select?: string[]) {
   if (!model) return;
-  editPanel.show(model.targets.map((t) => ({ name: t.name, lo: t.lo, hi: t.hi, knots: t.knots, group: t.group, drivers: t.drivers, weight: pose.get(t.name) })), select);
+  editPanel.show(model.targets.map((t) => ({ name: t.name, lo: t.lo, hi: t.hi, knots: t.knots, group: t.group, drivers: t.drivers, example: t.example, weight: pose.get(t.name) })), select);
 }
 
 let editStore: RigEditStore | null = null;
@@ -381,7 +383,7 @@ function persistEdits() {
     if (model !== m || !editStore) return;
     const key = rigKey(m);
     if (!editor.unsaved) { editStore.delete(key).catch(() => {}); return; }
-    const targets = readTargets(m).map((t) => ({ name: t.name, lo: t.lo, hi: t.hi, group: t.group, drivers: t.drivers, shapes: t.shapes.map((s) => sparseShape(s.knot, m.core.shapeDelta(s.from!))) }));
+    const targets = readTargets(m).map((t) => ({ name: t.name, lo: t.lo, hi: t.hi, group: t.group, drivers: t.drivers, example: t.example, shapes: t.shapes.map((s) => sparseShape(s.knot, m.core.shapeDelta(s.from!))) }));
     editStore.put({ key, label: m.label, savedAt: Date.now(), targets }).catch((e) => messages.error(`Your rig edits could not be kept in this browser (${(e as Error).message}); save the rig to keep them.`));
   }, 250);
 }
@@ -391,7 +393,7 @@ async function restoreEdits(m: RigModel) {
   if (!stored || model !== m) return;
   try {
     const nv = m.core.vertexCount;
-    const targets: EditTarget[] = stored.targets.map((t) => ({ name: t.name, lo: t.lo, hi: t.hi, group: t.group, drivers: t.drivers, shapes: t.shapes.map((s) => ({ knot: s.knot, delta: denseShape(s, nv) })) }));
+    const targets: EditTarget[] = stored.targets.map((t) => ({ name: t.name, lo: t.lo, hi: t.hi, group: t.group, drivers: t.drivers, example: t.example, shapes: t.shapes.map((s) => ({ knot: s.knot, delta: denseShape(s, nv) })) }));
     editor.apply('Restore edits', () => targets);
     messages.info(`Restored your unsaved edits to "${m.label}" from ${new Date(stored.savedAt).toLocaleString()} (Ctrl+Z goes back to the file as it was; Save rig keeps them in a file).`);
   } catch (e) {
@@ -452,7 +454,8 @@ const editPanel = new EditPanel($('panel'), {
   setRange: (names, lo, hi) => edit('Range', (t) => setRange(t, names, lo, hi), undefined, () => names),
   setGroup: (names, group) => edit('Group', (t) => setGroup(t, names, group), undefined, () => names),
   newFromMix: (zero) => {
-    const r = edit<{ name: string }>('New from mix', (t, m) => newTargetFromMix(m, t), (r) => `"${r!.name}" is the face as it was${zero ? '; the weights that made it are zeroed and it is dialled in' : ''}.`, (r) => (r ? [r.name] : []));
+    const weights = Object.fromEntries(pose.names.map((n, i) => [n, pose.weights[i]]));
+    const r = edit<{ name: string }>('New from mix', (t, m) => newTargetFromMix(m, t, undefined, weights), (r) => `"${r!.name}" is the face as it was${zero ? '; the weights that made it are zeroed and it is dialled in' : ''}.`, (r) => (r ? [r.name] : []));
     if (r && zero) { const w = new Float32Array(pose.weights.length); w[pose.indexOf(r.name)] = 1; pose.setAll(w, 'api'); }
   },
   split: (name, width) => edit<{ left: string; right: string }>('Split', (t, m) => splitTarget(m, t, name, { width }), (r) => `Split "${name}" into "${r!.left}" and "${r!.right}" (they add back to it exactly).`, (r) => (r ? [r.left, r.right] : [])),
@@ -501,6 +504,45 @@ const editPanel = new EditPanel($('panel'), {
     if (why) { messages.error(`Sculpt: ${why}.`); editPanel.setSculpting(false); return; }
     sculpt.enabled = on;
     editPanel.setSculpting(on);
+  },
+  markExamples: (names, on) => {
+    if (!names.length) { messages.info('Pick the targets to mark in the list first.'); return; }
+    edit('Example', (t) => t.map((x) => {
+      if (!names.includes(x.name)) return x;
+      if (on && x.drivers) throw new EditError(`"${x.name}" is a combination target, not an expression`);
+      return { ...x, example: on ? (x.example ?? {}) : undefined };
+    }), () => (on ? `${names.length === 1 ? `"${names[0]}" is` : `${names.length} targets are`} now an example (★): set its weights, or leave them empty to have them found.` : `${names.join(', ')}: ordinary target${names.length > 1 ? 's' : ''} again.`), () => names);
+  },
+  setExampleWeights: (name, text) => {
+    let w: Record<string, number>;
+    try { w = parseWeights(text); } catch (e) { messages.error(`Weights of "${name}": ${(e as Error).message}. Nothing was changed.`); return; }
+    edit('Example weights', (t) => {
+      const ex = targetNamed(t, name);
+      if (!ex.example) throw new EditError(`"${name}" is not an example: press Use as example first`);
+      for (const [n, x] of Object.entries(w)) {
+        const tt = t.find((y) => y.name === n);
+        if (!tt) throw new EditError(`the rig has no target "${n}"`);
+        if (tt === ex || tt.example || tt.drivers) throw new EditError(`"${n}" is ${tt === ex ? 'the example itself' : tt.drivers ? 'a combination target' : 'an example too'}: weights go on the rig's ordinary targets`);
+        if (!Number.isFinite(x) || x < tt.lo || x > tt.hi) throw new EditError(`${n}'s weight ${x} is outside its range [${tt.lo}, ${tt.hi}]`);
+      }
+      return t.map((y) => (y === ex ? { ...y, example: w } : y));
+    }, () => (Object.keys(w).length ? `"${name}" is the face at ${formatWeights(w)}.` : `"${name}"'s weights are not known: Personalise will find them.`), () => [name]);
+  },
+  examplesFromFile: async (files) => {
+    if (!model) { messages.info('Open a rig first.'); return; }
+    try {
+      const obj = files.length === 1 && /\.obj$/i.test(files[0].name);
+      const label = files.find((f) => /\.(glb|gltf|obj)$/i.test(f.name))?.name ?? files[0].name;
+      const read: { text: string } | { scene: THREE.Object3D } = obj ? { text: await files[0].text() } : { scene: (await loadGltfFiles(files, view.renderer)).gltf.scene };
+      edit<{ added: string[]; skipped: string[] }>('Examples from file', (t, m) => ('text' in read ? examplesFromObj(m, t, read.text, label) : examplesFromScene(m, t, read.scene, label)),
+        (r) => `Added ${r!.added.length} example${r!.added.length > 1 ? 's' : ''} from "${label}" (${r!.added.join(', ')})${r!.skipped.length ? `; left out ${r!.skipped.length} named like this rig's targets or not moving` : ''}. Set their weights, or press Personalise to have them found.`, (r) => r?.added ?? []);
+    } catch (e) { messages.error(`Examples from file: ${(e as Error).message}. The rig is unchanged.`); }
+  },
+  personalise: (mirror, removeExamples) => {
+    const t0 = performance.now();
+    const r = edit<{ report: ExampleFit[]; mirrored: boolean }>('Personalise', (t, m) => personaliseFromExamples(m, t, { mirror, removeExamples }),
+      (r) => `Personalised the targets from ${r!.report.length} example${r!.report.length > 1 ? 's' : ''}${r!.mirrored ? ' and their mirror images' : ''} in ${((performance.now() - t0) / 1000).toFixed(1)} s (Ctrl+Z undoes it).`);
+    if (r) editPanel.showPersonalised(r.report.map((f) => `${f.name}: the rig's error ${(100 * f.before).toFixed(0)}% → ${(100 * f.after).toFixed(0)}% of the example at ${formatWeights(f.weights) || 'no weights'}`).join('; '));
   },
   clearMask: () => sculpt.clearMask(),
   invertMask: () => { sculpt.invertMask(); messages.info('Mask inverted.'); },

@@ -27,6 +27,8 @@ export interface EditTarget {
   group?: string;
   /** Combination target: the names of the targets whose weights' product drives it. */
   drivers?: string[];
+  /** An example expression for personalisation (ops/personalise-from-examples.ts): the approximate weights of the targets it shows ({} when not known). */
+  example?: Record<string, number>;
   shapes: EditShape[];
 }
 
@@ -34,7 +36,7 @@ export interface EditTarget {
 export function readTargets(model: RigModel): EditTarget[] {
   let s = 0;
   return model.targets.map((t) => ({
-    name: t.name, lo: t.lo, hi: t.hi, group: t.group, drivers: t.drivers ? [...t.drivers] : undefined,
+    name: t.name, lo: t.lo, hi: t.hi, group: t.group, drivers: t.drivers ? [...t.drivers] : undefined, example: t.example ? { ...t.example } : undefined,
     shapes: t.knots.map((knot) => ({ knot, from: s++ })),
   }));
 }

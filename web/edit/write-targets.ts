@@ -3,7 +3,7 @@
  * mesh gets a new geometry (sharing every attribute it does not change) whose relative morph
  * attributes are the targets' shapes (`name`, in-betweens `name@knot`), morph normals where the
  * mesh had them, `morphTargetDictionary`, fresh `morphTargetInfluences` and `userData.blendface`
- * (ranges, groups, combination drivers). Unchanged shapes keep their attributes as they are. A
+ * (ranges, groups, combination drivers, personalisation examples). Unchanged shapes keep their attributes as they are. A
  * shape goes on every primitive of a glTF mesh that has it or that it moves; the rig is then built
  * again from the scene (`RigModel.fromObject`).
  *
@@ -105,7 +105,10 @@ export function writeTargets(model: RigModel, targets: EditTarget[], groupOf: (m
   const ranges: Record<string, [number, number]> = {};
   const regionGroups: Record<string, string> = {};
   const combinations: Record<string, string[]> = {};
+  const examples: Record<string, Record<string, number>> = {};
+  const present = new Set(targets.map((t) => t.name));
   for (const t of targets) {
+    if (t.example && !t.drivers) examples[t.name] = Object.fromEntries(Object.entries(t.example).filter(([n]) => present.has(n) && n !== t.name));
     if (t.lo !== 0 || t.hi !== 1) ranges[t.name] = [t.lo, t.hi];
     if (t.group) regionGroups[t.name] = t.group;
     if (t.drivers) combinations[t.name] = [...t.drivers];
@@ -143,7 +146,7 @@ export function writeTargets(model: RigModel, targets: EditTarget[], groupOf: (m
     b.mesh.morphTargetDictionary = dict;
     b.mesh.morphTargetInfluences = new Array(pos.length).fill(0);
     const prev = (b.mesh.userData.blendface ?? {}) as Record<string, unknown>;
-    b.mesh.userData.blendface = { ...prev, ranges, groups: regionGroups, combinations };
+    b.mesh.userData.blendface = { ...prev, ranges, groups: regionGroups, combinations, examples };
     old.dispose();
   });
 }

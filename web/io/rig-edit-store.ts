@@ -11,7 +11,7 @@
 import type { RigModel } from '../rig/rig-model';
 
 export interface StoredShape { knot: number; idx: Uint32Array; xyz: Float32Array }
-export interface StoredTarget { name: string; lo: number; hi: number; group?: string; drivers?: string[]; shapes: StoredShape[] }
+export interface StoredTarget { name: string; lo: number; hi: number; group?: string; drivers?: string[]; example?: Record<string, number>; shapes: StoredShape[] }
 export interface StoredEdits { key: string; label: string; savedAt: number; targets: StoredTarget[] }
 
 function req<T>(r: IDBRequest<T>): Promise<T> {

@@ -34,6 +34,8 @@ export interface RigTargetInfo {
   group?: string;
   /** A combination (corrective) target: the targets whose weights' product drives it (`extras.blendface.combinations`). */
   drivers?: string[];
+  /** An example expression for personalisation: the approximate weights of the targets it shows (`extras.blendface.examples`; empty: not known). */
+  example?: Record<string, number>;
 }
 
 export { parseShapeName } from './inbetweens';
@@ -110,6 +112,8 @@ export class RigModel {
       if (extras.groups[g.name]) t.group = extras.groups[g.name];
       const d = extras.combinations[g.name];
       if (d && d.length >= 2 && d.every((n) => names.has(n) && n !== g.name && !extras.combinations[n])) t.drivers = d;
+      const ex = extras.examples[g.name];
+      if (ex && !t.drivers) t.example = Object.fromEntries(Object.entries(ex).filter(([n]) => names.has(n) && n !== g.name));
       return t;
     });
     const shapeOrder = groups.flatMap((g) => g.shapeIdx.map((i) => shapeNames[i]));
@@ -350,16 +354,23 @@ export function meshShapeNames(mesh: THREE.Mesh): string[] {
 }
 
 /**
- * The editor's per-target extras in `extras.blendface`: region groups (name → group) and
- * combination targets (name → driver names). Entries of the wrong type are left out.
+ * The editor's per-target extras in `extras.blendface`: region groups (name → group), combination
+ * targets (name → driver names) and personalisation examples (name → approximate weights by
+ * target name). Entries of the wrong type are left out.
  */
-function editExtrasFrom(meshes: THREE.Mesh[]): { groups: Record<string, string>; combinations: Record<string, string[]> } {
-  const out = { groups: {} as Record<string, string>, combinations: {} as Record<string, string[]> };
+function editExtrasFrom(meshes: THREE.Mesh[]): { groups: Record<string, string>; combinations: Record<string, string[]>; examples: Record<string, Record<string, number>> } {
+  const out = { groups: {} as Record<string, string>, combinations: {} as Record<string, string[]>, examples: {} as Record<string, Record<string, number>> };
   for (const m of meshes) {
-    const b = m.userData?.blendface as { groups?: unknown; combinations?: unknown } | undefined;
+    const b = m.userData?.blendface as { groups?: unknown; combinations?: unknown; examples?: unknown } | undefined;
     if (!b || typeof b !== 'object') continue;
     if (b.groups && typeof b.groups === 'object') for (const [n, g] of Object.entries(b.groups)) if (typeof g === 'string' && g) out.groups[n] = g.slice(0, 40);
     if (b.combinations && typeof b.combinations === 'object') for (const [n, d] of Object.entries(b.combinations)) if (Array.isArray(d) && d.every((x) => typeof x === 'string')) out.combinations[n] = d as string[];
+    if (b.examples && typeof b.examples === 'object') {
+      for (const [n, w] of Object.entries(b.examples)) {
+        if (!w || typeof w !== 'object' || Array.isArray(w)) continue;
+        out.examples[n] = <Record<string, number>>Object.fromEntries(Object.entries(w).filter(([, x]) => typeof x === 'number' && Number.isFinite(x) && Math.abs(x) <= MAX_RANGE));
+      }
+    }
     return out;
   }
   return out;

@@ -1,11 +1,11 @@
 /**
- * Personalises an auto-rig from example shapes of the same head (Li et al. 2010, survey §3.2):
- * the transferred targets are the prior, the examples (the file's own expressions, sculpts, poses
- * from a take) are reproduced at weights that are refined alternately with the targets. Examples
- * without weights start from none (the weights are then found from the prior); an example named
- * like a target counts as that target at weight 1. In-betweens follow their target's change,
- * scaled by their knot. On a symmetric head each example's mirror image is an example too
- * (mirror-examples.ts).
+ * Personalises a rig's targets from example shapes of the same head (Li et al. 2010, survey §3.2):
+ * the targets as they are (transferred, or the rig's own) are the prior, the examples (the file's
+ * own expressions, sculpts, poses from a take) are reproduced at weights that are refined
+ * alternately with the targets. Examples without weights start from none (the weights are then
+ * found from the prior); an example named like a target counts as that target at weight 1.
+ * In-betweens follow their target's change, scaled by their knot. On a symmetric head each
+ * example's mirror image is an example too (mirror-examples.ts).
  *
  * @example
  * const { deltas, weights } = personaliseRig(rig, [...sceneDeltas(head)].map(([name, delta]) => ({ name, delta })));
@@ -13,11 +13,11 @@
  */
 import { personaliseTargets, type PersonaliseOptions } from '../core';
 import type { AutoRig } from './auto-rig';
-import { headSymmetry, mirroredExamples } from './mirror-examples';
+import { headSymmetry, mirroredExamples, type HeadSymmetry } from './mirror-examples';
 
 export interface Example {
   name: string;
-  /** Scene-space displacement per head vertex (x y z). */
+  /** Displacement per vertex from the neutral (x y z), in the shapes' space. */
   delta: Float32Array;
   /** Approximate weight per target name, if known. */
   weights?: Record<string, number>;
@@ -28,11 +28,35 @@ export interface PersonaliseRigOptions extends PersonaliseOptions {
   mirror?: boolean;
 }
 
-export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): { deltas: Float32Array[]; examples: string[]; weights: Record<string, number>[]; mirrored: boolean; paired: number } {
-  const shapes = rig.template.shapes;
-  const main = rig.template.targets.map((t) => shapes.findIndex((s) => s.target === t.name && s.knot === 1));
-  const names = rig.template.targets.map((t) => t.name);
-  const prior = main.map((k) => rig.deltas[k]);
+/** A rig's shapes as the personalisation sees them: target names, and per shape its target (index into `names`), knot and delta. */
+export interface ShapeSet {
+  names: string[];
+  shapes: { target: number; knot: number }[];
+  deltas: Float32Array[];
+}
+
+export interface Personalised {
+  /** Every shape's new delta, in the set's order. */
+  deltas: Float32Array[];
+  examples: string[];
+  /** Per example, the weights it was reproduced at (given, or found), the ones not 0 by name. */
+  weights: Record<string, number>[];
+  mirrored: boolean;
+}
+
+/**
+ * Personalises the targets of `set` that have a shape at knot 1 (those shapes are the prior; a
+ * target's other shapes follow its change scaled by their knot, targets without one are left as
+ * they are). `symmetry` is asked for only when an example with weights will be mirrored.
+ *
+ * @example
+ * const p = personaliseShapes({ names, shapes, deltas }, [{ name: 'smile', delta, weights: { mouthSmileLeft: 0.8 } }], () => sym);
+ */
+export function personaliseShapes(set: ShapeSet, examples: Example[], symmetry: (() => HeadSymmetry | null) | null, o: PersonaliseOptions = {}): Personalised {
+  const main = set.names.map((_, t) => set.shapes.findIndex((s) => s.target === t && s.knot === 1));
+  const used = main.flatMap((k, t) => (k >= 0 ? [t] : []));
+  const names = used.map((t) => set.names[t]);
+  const prior = used.map((t) => set.deltas[main[t]]);
   const given = examples.map((e) => {
     const w = new Float64Array(names.length);
     names.forEach((n, i) => { w[i] = e.weights?.[n] ?? (e.name === n ? 1 : 0); });
@@ -45,20 +69,32 @@ export function personaliseRig(rig: AutoRig, examples: Example[], o: Personalise
   // the mirror images of the examples whose weights are given (one without weights would get its
   // image's weights from the same prior: no new information, only more pull away from the prior)
   const known = examples.flatMap((e, j) => (given[j].some((x) => x > 0) ? [j] : []));
-  const sym = o.mirror === false || !known.length ? null : headSymmetry(rig);
+  const sym = symmetry && known.length ? symmetry() : null;
   const mirrored = sym ? mirroredExamples(sym, names, known.map((j) => examples[j].delta), known.map((j) => given[j])) : null;
   const input = {
     examples: [...examples.map((e) => e.delta), ...(mirrored?.examples ?? [])],
     weights: [...given, ...(mirrored?.weights ?? [])],
   };
   // a target's amplitude is only told apart from the weights when the weights are given
-  const mine = personaliseTargets(prior, input.examples, input.weights, { ...o, rounds: o.rounds ?? (unknown ? 4 : 1), amplitude: o.amplitude ?? !unknown });
-  const deltas = rig.deltas.map((d, k) => {
-    const s = shapes[k], t = names.indexOf(s.target);
-    if (main[t] === k) return mine[t];
+  const mine = prior.length ? personaliseTargets(prior, input.examples, input.weights, { ...o, rounds: o.rounds ?? (unknown ? 4 : 1), amplitude: o.amplitude ?? !unknown }) : [];
+  const slot = new Map(used.map((t, i) => [t, i]));
+  const deltas = set.deltas.map((d, k) => {
+    const s = set.shapes[k], i = slot.get(s.target);
+    if (i === undefined) return d;
+    if (main[s.target] === k) return mine[i];
     const out = new Float32Array(d.length);
-    for (let i = 0; i < d.length; i++) out[i] = d[i] + s.knot * (mine[t][i] - prior[t][i]);
+    for (let v = 0; v < d.length; v++) out[v] = d[v] + s.knot * (mine[i][v] - prior[i][v]);
     return out;
   });
-  return { deltas, examples: examples.map((e) => e.name), mirrored: !!mirrored, paired: sym?.paired ?? 0, weights: given.map((w) => Object.fromEntries(names.map((n, i) => [n, w[i]]).filter(([, x]) => (x as number) > 0))) };
+  return { deltas, examples: examples.map((e) => e.name), mirrored: !!mirrored, weights: given.map((w) => Object.fromEntries(names.map((n, i) => [n, w[i]]).filter(([, x]) => x !== 0))) };
+}
+
+/** `personaliseShapes` on an auto-rig: the transferred targets are the prior, the head's plane of symmetry mirrors the examples. */
+export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): Personalised & { paired: number } {
+  const names = rig.template.targets.map((t) => t.name);
+  const shapes = rig.template.shapes.map((s) => ({ target: names.indexOf(s.target), knot: s.knot }));
+  let paired = 0;
+  const sym = o.mirror === false ? null : () => { const h = headSymmetry(rig); paired = h?.paired ?? 0; return h; };
+  const p = personaliseShapes({ names, shapes, deltas: rig.deltas }, examples, sym, o);
+  return { ...p, paired };
 }

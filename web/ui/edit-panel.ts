@@ -1,8 +1,8 @@
 /**
  * The Edit panel (beside the sliders): the target list with multi-select and its operations
  * (rename, delete, duplicate, reorder, range, group, new from mix, split, mirror, in-betweens,
- * combination targets, transfer from another rig), the sculpt brushes, PCA with its variance chart,
- * and *Save rig*. It only calls its callbacks and shows what it is given.
+ * combination targets, transfer from another rig), the sculpt brushes, personalisation from
+ * examples, PCA with its variance chart, and *Save rig*. It only calls its callbacks and shows what it is given.
  */
 import { REGIONS } from '../rig/arkit';
 import { BRUSHES, type BrushKind, type SculptSettings } from '../edit/sculpt-tool';
@@ -16,6 +16,8 @@ export interface EditTargetRow {
   knots: number[];
   group?: string;
   drivers?: string[];
+  /** A personalisation example: its approximate weights ({} when not known). */
+  example?: Record<string, number>;
   weight: number;
 }
 
@@ -40,6 +42,12 @@ export interface EditPanelActions {
   transferFrom(files: File[]): void;
   transfer(names: string[]): void;
   sculpt(on: boolean): void;
+  /** Marks (or unmarks) targets as personalisation examples. */
+  markExamples(names: string[], on: boolean): void;
+  /** Sets an example's approximate weights from text ("jawOpen 0.3, mouthSmileLeft 0.7"; empty: not known). */
+  setExampleWeights(name: string, text: string): void;
+  examplesFromFile(files: File[]): void;
+  personalise(mirror: boolean, removeExamples: boolean): void;
   clearMask(): void;
   invertMask(): void;
   save(format: 'glb' | 'gltf'): void;
@@ -76,6 +84,11 @@ export class EditPanel {
   private transferFile = el('input', { id: 'transfer-file', type: 'file', accept: '.glb,.gltf,.bin', multiple: true, hidden: true });
   private transferList = el('select', { id: 'transfer-list', multiple: true, size: 5, hidden: true, title: 'Targets of the other rig to copy here' });
   private transferGo: HTMLButtonElement;
+  private exampleWeights = el('input', { id: 'example-weights', type: 'text', placeholder: 'not known: found from the targets', className: 'edit-text', title: 'The selected example\'s approximate weights, e.g. "jawOpen 0.3, mouthSmileLeft 0.7" (empty: Personalise finds them)' });
+  private examplesFile = el('input', { id: 'examples-file', type: 'file', accept: '.glb,.gltf,.bin,.obj', multiple: true, hidden: true });
+  private mirrorExamples = el('input', { id: 'personalise-mirror', type: 'checkbox', checked: true });
+  private removeExamples = el('input', { id: 'personalise-remove', type: 'checkbox' });
+  private personaliseNote = el('p', { className: 'rig-line rig-muted', id: 'personalise-note' });
   private rows: EditTargetRow[] = [];
 
   constructor(container: HTMLElement, private a: EditPanelActions, private settings: SculptSettings) {
@@ -111,6 +124,16 @@ export class EditPanel {
       row('Radius ', this.radius, 'Strength ', this.strength),
       row(btn('mask-clear', 'Clear mask', 'Remove the mask', () => a.clearMask()), btn('mask-invert', 'Invert mask', 'Protect what is free and free what is protected', () => a.invertMask())),
       this.sculptNote,
+      el('h4', { textContent: 'Personalise from examples' }),
+      el('p', { className: 'rig-line rig-muted', textContent: 'An example shows how the face should look at a mix of targets: pose it (sliders, drags or a take\'s frame), press New from mix and sculpt it. Personalise then changes the targets, as little as it can, so that they make the examples.' }),
+      row(btn('example-mark', 'Use as example', 'Mark the selected targets as examples (★)', () => a.markExamples(sel(), true)),
+        btn('example-unmark', 'Not an example', 'Make the selected targets ordinary targets again', () => a.markExamples(sel(), false)),
+        btn('examples-open', 'Examples from file…', 'Add examples from a GLB/glTF or OBJ of this rig\'s own meshes (same vertices)', () => this.examplesFile.click()), this.examplesFile),
+      row('Weights ', this.exampleWeights, btn('example-set-weights', 'Set', 'Set the selected example\'s approximate weights', need((n) => a.setExampleWeights(n, this.exampleWeights.value)))),
+      row(btn('personalise-go', 'Personalise', 'Personalise the targets from the examples (Li et al. 2010); undoable', () => a.personalise(this.mirrorExamples.checked, this.removeExamples.checked)),
+        el('label', { title: 'On a symmetric rig, each example with weights counts again as its mirror image' }, this.mirrorExamples, ' mirror images'),
+        el('label', { title: 'Delete the examples once they are used' }, this.removeExamples, ' remove examples')),
+      this.personaliseNote,
       el('h4', { textContent: 'PCA' }),
       row('K ', this.k, btn('pca-analyse', 'Analyse', 'Principal components of the targets: variance explained and each target\'s rebuild error', () => a.analyse(Number(this.k.value))),
         btn('pca-rebuild', 'Rebuild as K', 'Replace the targets by the first K components (undoable)', () => a.rebuildPca(Number(this.k.value)))),
@@ -122,6 +145,7 @@ export class EditPanel {
     this.chart.hidden = true;
     this.list.addEventListener('change', () => this.selected());
     this.transferFile.addEventListener('change', () => { if (this.transferFile.files?.length) a.transferFrom([...this.transferFile.files]); this.transferFile.value = ''; });
+    this.examplesFile.addEventListener('change', () => { if (this.examplesFile.files?.length) a.examplesFromFile([...this.examplesFile.files]); this.examplesFile.value = ''; });
     this.sculptOn.addEventListener('change', () => a.sculpt(this.sculptOn.checked));
     const preview = () => a.previewSplit(this.preview.checked ? Number(this.width.value) || 0 : null);
     this.preview.addEventListener('change', preview);
@@ -145,7 +169,7 @@ export class EditPanel {
     this.list.replaceChildren(...rows.map((r) => {
       const extra = r.drivers ? ` = ${r.drivers.join(' × ')}` : r.knots.length > 1 ? ` (${r.knots.length} shapes)` : '';
       const range = r.lo !== 0 || r.hi !== 1 ? ` [${r.lo}, ${r.hi}]` : '';
-      return el('option', { value: r.name, textContent: `${r.name}${extra}${range}${r.group ? ` · ${r.group}` : ''}`, selected: keep.has(r.name) });
+      return el('option', { value: r.name, textContent: `${r.example ? '★ ' : ''}${r.name}${extra}${range}${r.group ? ` · ${r.group}` : ''}`, selected: keep.has(r.name) });
     }));
     this.selected();
   }
@@ -166,6 +190,8 @@ export class EditPanel {
       this.hi.value = String(r.hi);
       this.group.value = r.group ?? '';
       this.knots.replaceChildren(...r.knots.map((k) => el('option', { value: String(k), textContent: `at ${k}` })));
+      this.exampleWeights.value = r.example ? formatWeights(r.example) : '';
+      this.exampleWeights.disabled = !r.example;
     }
     this.settings.target = names[0] ?? null;
     this.a.select(names);
@@ -186,6 +212,9 @@ export class EditPanel {
     for (const r of this.rows) r.weight = weight(r.name);
     this.note();
   }
+
+  /** Says how well the rig reproduces each example, before and after personalising. */
+  showPersonalised(text: string) { this.personaliseNote.textContent = text; }
 
   /** Shows the other rig's targets for a transfer. */
   showTransfer(label: string, names: string[]) {
@@ -232,4 +261,22 @@ export class EditPanel {
     g.fillStyle = '#9aa0a8';
     g.fillText(`components 1 … ${n}; the first ${kk} kept`, pad, H - 4);
   }
+}
+
+/** Weights as the Weights field shows them: "jawOpen 0.3, mouthSmileLeft 0.7" (largest first). */
+export function formatWeights(w: Record<string, number>): string {
+  return Object.entries(w).sort((a, b) => Math.abs(b[1]) - Math.abs(a[1])).map(([n, x]) => `${n} ${+x.toFixed(3)}`).join(', ');
+}
+
+/** The Weights field's text as weights by name ("name value" pairs, split by commas, semicolons or new lines; "=" or ":" may sit between); throws saying which part it cannot read. */
+export function parseWeights(text: string): Record<string, number> {
+  const out: Record<string, number> = {};
+  for (const part of text.split(/[,;\n]/)) {
+    const p = part.trim();
+    if (!p) continue;
+    const m = /^(.+?)\s*[=:\s]\s*(-?\d*\.?\d+(?:e-?\d+)?)$/i.exec(p);
+    if (!m) throw new Error(`"${p}" is not a target name and a weight`);
+    out[m[1].trim()] = Number(m[2]);
+  }
+  return out;
 }

@@ -9,9 +9,9 @@
 import { EditError, nameProblem, targetNamed, uniqueName, type EditTarget } from '../rig-targets';
 import { MAX_RANGE } from '../../rig/rig-model';
 
-const copy = (t: EditTarget): EditTarget => ({ ...t, drivers: t.drivers ? [...t.drivers] : undefined, shapes: t.shapes.map((s) => ({ ...s })) });
+const copy = (t: EditTarget): EditTarget => ({ ...t, drivers: t.drivers ? [...t.drivers] : undefined, example: t.example ? { ...t.example } : undefined, shapes: t.shapes.map((s) => ({ ...s })) });
 
-/** Renames a target (names stay unique; combination targets follow their renamed drivers). */
+/** Renames a target (names stay unique; combination targets follow their renamed drivers, examples their renamed weights). */
 export function renameTarget(targets: EditTarget[], from: string, to: string): EditTarget[] {
   const t = targetNamed(targets, from);
   const why = nameProblem(targets, to, t);
@@ -20,6 +20,7 @@ export function renameTarget(targets: EditTarget[], from: string, to: string): E
     const c = copy(x);
     if (x === t) c.name = to;
     if (c.drivers) c.drivers = c.drivers.map((d) => (d === from ? to : d));
+    if (c.example && from in c.example) c.example = Object.fromEntries(Object.entries(c.example).map(([n, w]) => [n === from ? to : n, w]));
     return c;
   });
 }
