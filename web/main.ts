@@ -542,7 +542,7 @@ const editPanel = new EditPanel($('panel'), {
     const t0 = performance.now();
     const r = edit<{ report: ExampleFit[]; mirrored: boolean }>('Personalise', (t, m) => personaliseFromExamples(m, t, { mirror, removeExamples }),
       (r) => `Personalised the targets from ${r!.report.length} example${r!.report.length > 1 ? 's' : ''}${r!.mirrored ? ' and their mirror images' : ''} in ${((performance.now() - t0) / 1000).toFixed(1)} s (Ctrl+Z undoes it).`);
-    if (r) editPanel.showPersonalised(r.report.map((f) => `${f.name}: the rig's error ${(100 * f.before).toFixed(0)}% → ${(100 * f.after).toFixed(0)}% of the example at ${formatWeights(f.weights) || 'no weights'}`).join('; '));
+    if (r) editPanel.showPersonalised(r.report.map((f) => `${f.name}: the rig's error ${(100 * f.before).toFixed(0)}% → ${(100 * f.after).toFixed(0)}% of the example at ${formatWeights(f.weights, 6) || 'no weights'}`).join('; '));
   },
   clearMask: () => sculpt.clearMask(),
   invertMask: () => { sculpt.invertMask(); messages.info('Mask inverted.'); },

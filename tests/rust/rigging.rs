@@ -223,6 +223,29 @@ fn personalisation_recovers_targets_from_examples() {
 }
 
 #[test]
+fn personalisation_finds_weights_not_given_without_shrinking_them() {
+    // weights not given are found from the prior and kept near that estimate: over the rounds they
+    // must not drift towards zero while the targets grow to make up for them
+    let (k, len) = (6usize, 90usize);
+    let mut rng = Lcg(11);
+    let truth: Vec<Vec<f32>> = (0..k).map(|_| (0..len).map(|_| (rng.next() - 0.5) as f32).collect()).collect();
+    let prior: Vec<Vec<f32>> = truth.iter().map(|t| t.iter().map(|v| v + 0.1 * (rng.next() - 0.5) as f32).collect()).collect();
+    let true_w: Vec<Vec<f64>> = (0..4).map(|_| (0..k).map(|_| if rng.next() < 0.5 { 0.3 + 0.6 * rng.next() } else { 0.0 }).collect()).collect();
+    let examples = mix(&true_w, &truth);
+    let mut w = vec![vec![0.0; k]; true_w.len()];
+    let o = PersonaliseOptions { rounds: 4, amplitude: false, ..Default::default() };
+    personalise(&prior, &examples, &mut w, &o).unwrap();
+    let (mut found, mut given, mut off) = (0.0, 0.0, 0.0f64);
+    for (a, b) in w.iter().flatten().zip(true_w.iter().flatten()) {
+        found += a;
+        given += b;
+        off = off.max((a - b).abs());
+    }
+    assert!(found > 0.95 * given && found < 1.05 * given, "found weights sum to {found}, the truth's to {given}");
+    assert!(off < 0.08, "a found weight is {off} off");
+}
+
+#[test]
 fn personalisation_finds_a_prior_at_the_wrong_amplitude() {
     // the prior has the truth's shapes at half (or twice) their scale; few examples, each target in
     // two of them with another: fitting the amplitude recovers far more than pulling to the prior as is

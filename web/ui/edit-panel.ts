@@ -263,9 +263,11 @@ export class EditPanel {
   }
 }
 
-/** Weights as the Weights field shows them: "jawOpen 0.3, mouthSmileLeft 0.7" (largest first). */
-export function formatWeights(w: Record<string, number>): string {
-  return Object.entries(w).sort((a, b) => Math.abs(b[1]) - Math.abs(a[1])).map(([n, x]) => `${n} ${+x.toFixed(3)}`).join(', ');
+/** Weights as the Weights field shows them: "mouthSmileLeft 0.7, jawOpen 0.3" (largest first; with `most`, that many and a count of the rest). */
+export function formatWeights(w: Record<string, number>, most = Infinity): string {
+  const all = Object.entries(w).filter(([, x]) => Math.abs(x) >= 5e-4).sort((a, b) => Math.abs(b[1]) - Math.abs(a[1]));
+  const shown = all.slice(0, most).map(([n, x]) => `${n} ${+x.toFixed(3)}`).join(', ');
+  return all.length > most ? `${shown} and ${all.length - most} more` : shown;
 }
 
 /** The Weights field's text as weights by name ("name value" pairs, split by commas, semicolons or new lines; "=" or ":" may sit between); throws saying which part it cannot read. */

@@ -5,6 +5,10 @@
 //! 1. B = argmin Σ_j ‖B w_j − (s_j − b₀)‖² + β Σ_k ‖B_k − B*_k‖²   (weights fixed), and
 //! 2. w_j = argmin ‖B w − (s_j − b₀)‖² + γ ‖w − w_j⁰‖², 0 ≤ w ≤ 1  (targets fixed, the shared solver).
 //!
+//! An example given without weights (all zero) takes as w_j⁰ its first estimate from the prior
+//! targets (a small ridge only), so the alternation does not shrink its weights towards zero
+//! while the targets grow to make up for them.
+//!
 //! Li et al. state step 1 in deformation-gradient space, with the prior's pull on each triangle
 //! weighted by how little the prior target deforms it, ω = ((1 + m) / (κ + m))^θ (m: the prior's
 //! deformation there over its largest), so an example's residual is given to the targets that
@@ -63,7 +67,8 @@ pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec
     if len % 3 != 0 {
         return Err("targets must be x y z per vertex".into());
     }
-    let w0: Vec<Vec<f64>> = weights.to_vec();
+    let mut w0: Vec<Vec<f64>> = weights.to_vec();
+    let unknown: Vec<bool> = w0.iter().map(|w| w.iter().all(|x| *x == 0.0)).collect();
     // each prior target's largest displacement, the scale of its locality weight
     let peak: Vec<f64> = prior.iter().map(|d| d.chunks_exact(3).map(|p| norm(p[0], p[1], p[2])).fold(0.0, f64::max)).collect();
     let mut b: Vec<Vec<f32>> = prior.to_vec();
@@ -73,7 +78,7 @@ pub fn personalise(prior: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec
     let active: Vec<bool> = (0..len / 3).map(|v| by_example[v] || prior.iter().any(|d| moves(d, v))).collect();
     for round in 0..o.rounds.max(1) {
         if round > 0 {
-            refine_weights(&b, examples, weights, &w0, o.keep_weights);
+            refine_weights(&b, examples, weights, &mut w0, &unknown, round == 1, o.keep_weights);
         }
         // step 1, per vertex: (WᵀW + β diag ω_v) B_v = Wᵀ E_v + β diag ω_v s B*_v, alternated with
         // each target's amplitude s (the prior's shape, at the scale the examples show)
@@ -140,11 +145,12 @@ pub fn personalise_gradients(tri: &[[u32; 3]], rest: &[DVec3], prior: &[Vec<f32>
     let hold: Vec<bool> = (0..rest.len()).map(|v| !prior.iter().chain(examples.iter()).any(|d| moves(d, v))).collect();
     let integrator = ops.integrator(&hold)?;
     let touched: Vec<bool> = (0..tri.len()).map(|t| de.iter().any(|d| d[t] != DMat3::ZERO)).collect();
-    let w0: Vec<Vec<f64>> = weights.to_vec();
+    let mut w0: Vec<Vec<f64>> = weights.to_vec();
+    let unknown: Vec<bool> = w0.iter().map(|w| w.iter().all(|x| *x == 0.0)).collect();
     let mut b: Vec<Vec<f32>> = prior.to_vec();
     for round in 0..o.rounds.max(1) {
         if round > 0 {
-            refine_weights(&b, examples, weights, &w0, o.keep_weights);
+            refine_weights(&b, examples, weights, &mut w0, &unknown, round == 1, o.keep_weights);
         }
         let g = gram(weights, k);
         let mut dk: Vec<Vec<DMat3>> = dp.clone();
@@ -277,8 +283,14 @@ fn trace(m: DMat3) -> f64 {
 /// motion per axis.
 const LINEAR_RIDGE: f64 = 0.01;
 
-/// Step 2: each example's weights given the targets, bounded to [0, 1], near the weights given.
-fn refine_weights(b: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec<f64>], w0: &[Vec<f64>], gamma: f64) {
+/// Ridge of the first estimate of weights not given, relative to the targets' mean squared
+/// motion (only to condition it: a pull towards 0 would shrink them).
+const UNKNOWN_RIDGE: f64 = 0.01;
+
+/// Step 2: each example's weights given the targets, bounded to [0, 1], near the weights given
+/// (`w0`). An example whose weights were not given (`unknown`) is first estimated with a small
+/// ridge only (`first`), and that estimate becomes the weights it stays near in later rounds.
+fn refine_weights(b: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec<f64>], w0: &mut [Vec<f64>], unknown: &[bool], first: bool, gamma: f64) {
     let k = b.len();
     let len = b[0].len();
     let mut gram = vec![0.0; k * k];
@@ -297,12 +309,16 @@ fn refine_weights(b: &[Vec<f32>], examples: &[Vec<f32>], weights: &mut [Vec<f64>
         s.set_normal_equations(&gram, &atb, btb);
         s.lo = vec![0.0; k];
         s.hi = vec![1.0; k];
-        s.anchor = gamma * scale;
+        let estimate = unknown[j] && first;
+        s.anchor = if estimate { UNKNOWN_RIDGE } else { gamma } * scale;
         s.w0 = w0[j].clone();
         let mut w = weights[j].clone();
         s.solve(&mut w);
         if w.iter().all(|v| v.is_finite()) {
             weights[j] = w;
+        }
+        if estimate {
+            w0[j] = weights[j].clone();
         }
     }
 }

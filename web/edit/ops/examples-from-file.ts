@@ -2,7 +2,8 @@
  * Examples from a file: expressions of the rig's own meshes made elsewhere (a sculpt, a scan
  * registered to the rig, a pose exported from another tool) added as example targets for
  * personalisation (ops/personalise-from-examples.ts). A file mesh counts when it has the same
- * vertex count as one of the rig's meshes (same name first) and its vertices are in the same order:
+ * vertex count as one of the rig's meshes (same name first), or as a run of them one after another
+ * (a glTF mesh's primitives, as tools that merge them write it), and its vertices are in the same order:
  * its own positions, when they differ from the rig's neutral, are one example named after the file;
  * each of its morph targets is one more, named after it. Morph targets named like one of the rig's
  * targets are left out (*Transfer from rig* copies those). Weights are not known ({}): personalise
@@ -63,9 +64,11 @@ function examplesFrom(model: RigModel, targets: EditTarget[], meshes: FileMesh[]
     const count = f.positions.length / 3;
     const fits = model.bindings.map((b, i) => [b, i] as const).filter(([b, i]) => !taken.has(i) && b.mesh.geometry.attributes.position.count === count);
     const hit = fits.find(([b]) => b.mesh.name === f.name) ?? fits[0];
-    if (!hit) return [];
-    taken.add(hit[1]);
-    return [{ f, offset: hit[0].offset }];
+    if (hit) { taken.add(hit[1]); return [{ f, offset: hit[0].offset }]; }
+    const run = meshRun(model, count, taken);
+    if (!run) return [];
+    run.forEach((i) => taken.add(i));
+    return [{ f, offset: model.bindings[run[0]].offset }];
   });
   if (!pairs.length) {
     const counts = meshes.map((m) => m.positions.length / 3).join(', ');
@@ -98,4 +101,18 @@ function examplesFrom(model: RigModel, targets: EditTarget[], meshes: FileMesh[]
   }
   if (!added.length) throw new EditError(`"${label}" has no shape that differs from this rig's${skipped.size ? ` (left out: ${[...skipped].slice(0, 5).join(', ')}, named like this rig's targets or still)` : ''}`);
   return { targets: out, added, skipped: [...skipped] };
+}
+
+/** Consecutive rig meshes (indices, none taken) whose vertices add up to `count`, or null. */
+function meshRun(model: RigModel, count: number, taken: Set<number>): number[] | null {
+  const b = model.bindings;
+  for (let i = 0; i < b.length; i++) {
+    let sum = 0;
+    for (let j = i; j < b.length && !taken.has(j); j++) {
+      sum += b[j].mesh.geometry.attributes.position.count;
+      if (sum === count && j > i) return Array.from({ length: j - i + 1 }, (_, k) => i + k);
+      if (sum > count) break;
+    }
+  }
+  return null;
 }
