@@ -2,11 +2,13 @@
 // by: a pose of sliders made a target (New from mix) and sculpted with real mouse strokes; a frame of
 // a Live Link Face take; an OBJ of the face made elsewhere, its weights not known. Personalise must
 // make the rig reproduce each example far better than before, leave the targets no example shows
-// as they were, be one undo step, and refuse bad weights with a message and nothing changed.
+// as they were, be one undo step, and refuse bad weights with a message and nothing changed; the
+// examples and their weights are saved with the rig.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { openStudio, DATA } from '../harness.mjs';
+import { readFileSync } from 'node:fs';
+import { openStudio, DATA, validateGltf } from '../harness.mjs';
 
 const MOUTH_CORNER_LEFT = 291; // subject's left (viewer's right)
 let s;
@@ -176,4 +178,33 @@ test('an OBJ of the face made elsewhere is an example; its weights are found, an
   assert.match(refused, /no mesh of "other.obj" has the vertices of one of this rig.s meshes \(it has 3; the rig 468, 2528\)/);
   assert.equal((await api(() => window.blendface.names())).length, n0);
   await s.page.setChecked('#personalise-remove', false);
+});
+
+test('examples and their weights are saved with the rig: Save rig is validator-clean, the reloaded file has them, and its morph targets are examples for another rig', async () => {
+  await setWeights({ jawOpen: 0.4, mouthFunnel: 0.5 });
+  await s.page.setChecked('#edit-zero', true);
+  await s.page.click('#edit-from-mix');
+  const [d] = await Promise.all([s.page.waitForEvent('download'), s.page.click('#save-glb')]);
+  const bytes = readFileSync(await d.path());
+  const v = await validateGltf(bytes, 'with-example.glb');
+  assert.equal(v.errors + v.warnings, 0, v.messages.join('\n'));
+  await s.page.setInputFiles('#rig-file', { name: 'with-example.glb', mimeType: 'model/gltf-binary', buffer: bytes });
+  await s.page.waitForFunction(() => window.blendface.rig()?.label === 'with-example.glb');
+  const ex = await api(() => window.blendface.rig().targets.find((t) => t.name === 'mix')?.example);
+  assert.ok(Math.abs(ex.jawOpen - 0.4) < 1e-6 && Math.abs(ex.mouthFunnel - 0.5) < 1e-6 && Object.keys(ex).length === 2, JSON.stringify(ex));
+  await s.page.evaluate(() => { document.getElementById('edit-panel').open = true; });
+  assert.match(await s.page.locator('#edit-list option[value="mix"]').textContent(), /^★ mix/);
+  // the same file as examples for a rig without "mix": its morph target of that name is one, the 52 named like this rig's are left out
+  await s.page.selectOption('#edit-list', 'mix');
+  await s.page.click('#edit-delete');
+  await s.page.setInputFiles('#examples-file', { name: 'with-example.glb', mimeType: 'model/gltf-binary', buffer: bytes });
+  const said = await (await s.page.waitForFunction(() => { const m = window.blendface.message(); return /Added|Examples from file:/.test(m) && m; }, null, { timeout: 30_000 })).jsonValue();
+  assert.match(said, /Added 1 example from "with-example.glb" \(mix\); left out 61 named like this rig's targets/);
+  const rebuilt = await api(() => { const b = window.blendface, n = b.neutral(), d = b.shapeDelta('mix'); return d.map((x, i) => x + n[i]); });
+  await setWeights({ mix: 1 });
+  const shown = await api(() => window.blendface.morphed());
+  await setWeights({ jawOpen: 0.4, mouthFunnel: 0.5 });
+  const posed = await api(() => window.blendface.morphed());
+  assert.ok(diff(shown, posed) < 1e-4 * norm(posed) && diff(rebuilt, posed) < 1e-4 * norm(posed), 'the example read from the file is the pose it was made from');
+  assert.deepEqual(await api(() => window.blendface.rig().targets.find((t) => t.name === 'mix').example), {}, 'its weights are not known');
 });

@@ -192,6 +192,7 @@ export class EditPanel {
       this.knots.replaceChildren(...r.knots.map((k) => el('option', { value: String(k), textContent: `at ${k}` })));
       this.exampleWeights.value = r.example ? formatWeights(r.example) : '';
       this.exampleWeights.disabled = !r.example;
+      this.exampleWeights.placeholder = r.example ? 'not known: found from the targets' : 'pick an example (★) to see its weights';
     }
     this.settings.target = names[0] ?? null;
     this.a.select(names);

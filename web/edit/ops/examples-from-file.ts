@@ -3,18 +3,19 @@
  * registered to the rig, a pose exported from another tool) added as example targets for
  * personalisation (ops/personalise-from-examples.ts). A file mesh counts when it has the same
  * vertex count as one of the rig's meshes (same name first), or as a run of them one after another
- * (a glTF mesh's primitives, as tools that merge them write it), and its vertices are in the same order:
- * its own positions, when they differ from the rig's neutral, are one example named after the file;
- * each of its morph targets is one more, named after it. Morph targets named like one of the rig's
- * targets are left out (*Transfer from rig* copies those). Weights are not known ({}): personalise
- * finds them, or type them in. OBJ files are read by their `v` lines, in order.
+ * (a glTF mesh's primitives, as tools that merge them write it), and its vertices are in the same
+ * order: its own positions, when they differ from the rig's neutral, are one example named after
+ * the file; each of its morph targets is one more, named after it. Morph targets named like one of
+ * the rig's targets (or their in-betweens) are left out (*Transfer from rig* copies those).
+ * Weights are not known ({}): personalise finds them, or type them in. OBJ files are read by their
+ * `v` lines, in order.
  *
  * @example
  * const r = examplesFromScene(model, readTargets(model), gltf.scene, 'smile.glb');
  * r.added; // ['smile', 'frown']
  */
 import type * as THREE from 'three';
-import type { RigModel } from '../../rig/rig-model';
+import { parseShapeName, type RigModel } from '../../rig/rig-model';
 import { EditError, uniqueName, type EditTarget } from '../rig-targets';
 
 export interface FileExamples { targets: EditTarget[]; added: string[]; skipped: string[] }
@@ -29,18 +30,23 @@ export function examplesFromScene(model: RigModel, targets: EditTarget[], scene:
     const m = o as THREE.Mesh;
     if (!m.isMesh) return;
     const g = m.geometry, pos = g.attributes.position;
+    const base = xyz(pos);
     const names = Object.entries(m.morphTargetDictionary ?? {}).sort((a, b) => a[1] - b[1]).map(([n]) => n);
-    const rel = g.morphTargetsRelative;
     const morphs = (g.morphAttributes.position ?? []).map((a, i): [string, ArrayLike<number>] => {
-      const arr = a.array as ArrayLike<number>;
-      if (rel) return [names[i] ?? `target ${i}`, arr];
-      const d = new Float32Array(arr.length);
-      for (let k = 0; k < d.length; k++) d[k] = arr[k] - (pos.array as ArrayLike<number>)[k];
+      const d = xyz(a);
+      if (!g.morphTargetsRelative) for (let k = 0; k < d.length; k++) d[k] -= base[k];
       return [names[i] ?? `target ${i}`, d];
     });
-    meshes.push({ name: m.name, positions: pos.array as ArrayLike<number>, morphs });
+    meshes.push({ name: m.name, positions: base, morphs });
   });
   return examplesFrom(model, targets, meshes, label);
+}
+
+/** An attribute's x y z per vertex as a dense array (interleaved, normalised or not). */
+function xyz(a: THREE.BufferAttribute | THREE.InterleavedBufferAttribute): Float32Array {
+  const out = new Float32Array(a.count * 3);
+  for (let i = 0; i < a.count; i++) { out[i * 3] = a.getX(i); out[i * 3 + 1] = a.getY(i); out[i * 3 + 2] = a.getZ(i); }
+  return out;
 }
 
 /** Examples from an OBJ file's vertices (`v x y z` lines, in order): one example, the file's shape. */
@@ -87,7 +93,7 @@ function examplesFrom(model: RigModel, targets: EditTarget[], meshes: FileMesh[]
     for (let i = 0; i < n; i++) if (Math.abs(f.positions[i] - neutral[offset * 3 + i]) > 1e-6 * (1 + Math.abs(neutral[offset * 3 + i]))) { moved = true; break; }
     if (moved) { const d = at(base); for (let i = 0; i < n; i++) d[offset * 3 + i] = f.positions[i] - neutral[offset * 3 + i]; }
     for (const [name, m] of f.morphs) {
-      if (rigNames.has(name)) { skipped.add(name); continue; }
+      if (rigNames.has(parseShapeName(name)[0])) { skipped.add(name); continue; }
       const d = at(name);
       for (let i = 0; i < n; i++) d[offset * 3 + i] = m[i];
     }
