@@ -21,6 +21,7 @@ import { applyShapes } from '../../web/rigging/apply-shapes';
 import { templateFrom, type Template } from '../../web/rigging/template';
 import { artistDeltas, heldOutLandmarkError, judgeAutoRig, judgePersonalise, type AutoRigJudge, type PersonaliseJudge } from '../judges/autorig-judge';
 import { benchTracker } from './bench-tracker';
+import type { PersonaliseOptions } from '../../web/core';
 import { median, type Line } from './timing';
 
 let template: Promise<Template> | null = null;
@@ -72,6 +73,23 @@ function denseCopy(head: HeadMesh, vertices: number): { scene: THREE.Object3D; h
   const scene = new THREE.Group().add(mesh);
   scene.updateMatrixWorld(true);
   return { scene, head: headMesh(scene, [mesh]) };
+}
+
+/**
+ * Personalisation settings tried on draws of the artist poses (a dev sweep, tools/dev/personalise-sweep.mjs):
+ * per setting, the personalised/transferred ratio and the held-out pose error on each seed. Seeds
+ * 19, 29, 37 and 41 are the reported ones; choose on others.
+ */
+export async function personaliseSweep(bare: File, artist: File, settings: PersonaliseOptions[], seeds: number[]): Promise<{ ratio: number[]; heldOut: number[] }[]> {
+  const loaded = await loadHeadFiles([bare]);
+  const head = headMesh(loaded.scene, headChoices(loaded.scene)[0].meshes);
+  const { rig } = await rigFile(loaded.scene, head, await detector(), false);
+  const truth = artistDeltas((await loadHeadFiles([artist])).scene, head);
+  const judge = judgeAutoRig(rig, truth);
+  return settings.map((options) => {
+    const runs = seeds.map((seed) => judgePersonalise(rig, truth, judge, { seed, options }));
+    return { ratio: runs.map((d) => d.personalisedMedian / d.transferMedian), heldOut: runs.map((d) => d.heldOutPersonalised) };
+  });
 }
 
 export interface AutoRigBench { lines: Line[]; judge: AutoRigJudge; personalise: PersonaliseJudge; rig: AutoRig; visemes?: { judge: AutoRigJudge; personalised: AutoRigJudge; shapes: number; used: string[]; usedTransfer: number; usedPersonalised: number } }

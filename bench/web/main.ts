@@ -221,6 +221,13 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   const r = await autoRigBench(file(bare, 'rpm-bare.glb'), file(artist, 'rpm.glb'), { timing, visemes: visemes ? file(visemes, 'rpm-visemes.glb') : undefined });
   return { lines: r.lines, judge: r.judge, personalise: r.personalise, visemes: r.visemes, report: r.rig.report, kept: r.rig.kept.reduce((a, b) => a + b, 0) };
 };
+// a dev sweep of the personalisation's settings on draws of the artist poses (tools/dev/personalise-sweep.mjs)
+(window as unknown as { runPersonaliseSweep: unknown }).runPersonaliseSweep = async (bare: string, artist: string, settings: object[], seeds: number[]) => {
+  const { personaliseSweep } = await import('./autorig-bench');
+  await initCore();
+  const file = (b64: string, name: string) => new File([base64ToBytes(b64) as BlobPart], name, { type: 'model/gltf-binary' });
+  return personaliseSweep(file(bare, 'rpm-bare.glb'), file(artist, 'rpm.glb'), settings, seeds);
+};
 // the simplification ablation on the out-of-rig judge: each layer of the tracker off in turn, no peer
 (window as unknown as { runAvatarAblation: unknown }).runAvatarAblation = async (glb: string, rom: string, talk: string, only: string[] = []) => {
   const { avatarJudge } = await import('./avatar-judge');
