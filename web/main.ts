@@ -455,7 +455,7 @@ const editPanel = new EditPanel($('panel'), {
   setGroup: (names, group) => edit('Group', (t) => setGroup(t, names, group), undefined, () => names),
   newFromMix: (zero) => {
     const weights = Object.fromEntries(pose.names.map((n, i) => [n, pose.weights[i]]));
-    const r = edit<{ name: string }>('New from mix', (t, m) => newTargetFromMix(m, t, undefined, weights), (r) => `"${r!.name}" is the face as it was${zero ? '; the weights that made it are zeroed and it is dialled in' : ''}.`, (r) => (r ? [r.name] : []));
+    const r = edit<{ name: string }>('New from mix', (t, m) => newTargetFromMix(m, t, undefined, weights), (r) => `"${r!.name}" is the face as it was${zero ? '; the weights that made it are zeroed and it is dialled in' : ''}. It is also an example (★) at those weights: sculpt it and press Personalise, or press Not an example to keep it an ordinary target.`, (r) => (r ? [r.name] : []));
     if (r && zero) { const w = new Float32Array(pose.weights.length); w[pose.indexOf(r.name)] = 1; pose.setAll(w, 'api'); }
   },
   split: (name, width) => edit<{ left: string; right: string }>('Split', (t, m) => splitTarget(m, t, name, { width }), (r) => `Split "${name}" into "${r!.left}" and "${r!.right}" (they add back to it exactly).`, (r) => (r ? [r.left, r.right] : [])),
