@@ -15,7 +15,10 @@ import * as THREE from 'three';
 import { Registration, type PersonaliseOptions } from '../../web/core';
 import { registrationInput, toTemplateFrame, type AutoRig } from '../../web/rigging/auto-rig';
 import type { HeadMesh } from '../../web/rigging/head-mesh';
-import { headMesh, sceneDeltas } from '../../web/rigging/head-mesh';
+import { bindDeltas, headMesh, sceneDeltas } from '../../web/rigging/head-mesh';
+import { RigModel } from '../../web/rig/rig-model';
+import { readTargets, shapeDelta, type EditTarget } from '../../web/edit/rig-targets';
+import { personaliseFromExamples } from '../../web/edit/ops/personalise-from-examples';
 import { personaliseRig } from '../../web/rigging/personalise-rig';
 import { seededRandom } from '../../tests/support/random.mjs';
 import { median } from '../../tests/support/stats.mjs';
@@ -250,6 +253,24 @@ export interface PersonaliseJudge {
 }
 
 /**
+ * The judge's draw of artist poses (seeded): every judged target in two of the `m` poses at a weight
+ * in [0.5, 1], each pose the artist's targets mixed at its weights, and the weights given to the
+ * optimiser off by up to ±`noise` (clamped to [0, 1]).
+ */
+function drawPoses(names: string[], truth: Float32Array[], len: number, m: number, noise: number, rnd: () => number) {
+  const k = names.length;
+  const pose = (w: Float64Array) => { const e = new Float32Array(len); w.forEach((x, j) => { if (x) for (let i = 0; i < len; i++) e[i] += x * truth[j][i]; }); return e; };
+  // each target in two of the poses: a shuffled deck of the targets dealt round the poses
+  const deck = [...names.keys(), ...names.keys()];
+  for (let i = deck.length - 1; i > 0; i--) { const j = Math.floor(rnd() * (i + 1)); [deck[i], deck[j]] = [deck[j], deck[i]]; }
+  const trueW = Array.from({ length: m }, () => new Float64Array(k));
+  deck.forEach((t, i) => { trueW[i % m][t] = 0.5 + 0.5 * rnd(); });
+  const examples = trueW.map(pose);
+  const given = trueW.map((w) => w.map((x) => (x ? Math.min(1, Math.max(0, x + noise * (2 * rnd() - 1))) : 0)));
+  return { pose, examples, given };
+}
+
+/**
  * Personalisation with truth: `examples` poses of the artist rig, each a few targets at random
  * weights (every judged target in two poses), given to Li et al.'s optimiser with the weights off
  * by up to ±`noise`; the transferred targets are the prior. The studio's own `personaliseRig` runs
@@ -259,14 +280,7 @@ export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>
   const m = o.examples ?? 20, noise = o.noise ?? 0.1, rnd = seededRandom(o.seed ?? 19);
   const names = judged.targets.map((t) => t.name), k = names.length, len = rig.head.positions.length;
   const prior = names.map((nm) => shapeOf(rig, nm)!), truth = names.map((nm) => artist.get(nm)!);
-  const pose = (w: Float64Array) => { const e = new Float32Array(len); w.forEach((x, j) => { if (x) for (let i = 0; i < len; i++) e[i] += x * truth[j][i]; }); return e; };
-  // each target in two of the poses: a shuffled deck of the targets dealt round the poses
-  const deck = [...names.keys(), ...names.keys()];
-  for (let i = deck.length - 1; i > 0; i--) { const j = Math.floor(rnd() * (i + 1)); [deck[i], deck[j]] = [deck[j], deck[i]]; }
-  const trueW = Array.from({ length: m }, () => new Float64Array(k));
-  deck.forEach((t, i) => { trueW[i % m][t] = 0.5 + 0.5 * rnd(); });
-  const examples = trueW.map(pose);
-  const given = trueW.map((w) => w.map((x) => (x ? Math.min(1, Math.max(0, x + noise * (2 * rnd() - 1))) : 0)));
+  const { pose, examples, given } = drawPoses(names, truth, len, m, noise, rnd);
   const t0 = performance.now();
   // exactly as the studio runs it (mirror images on a symmetric head, one round for given weights)
   const p = personaliseRig(rig, given.map((w, j) => ({ name: `pose ${j + 1}`, delta: examples[j], weights: Object.fromEntries(names.map((nm, a) => [nm, w[a]])) })), { mirror: o.mirror, ...o.options });
@@ -290,4 +304,55 @@ export function judgePersonalise(rig: AutoRig, artist: Map<string, Float32Array>
     heldOutTransfer: Math.sqrt(eT / ref), heldOutPersonalised: Math.sqrt(eP / ref),
     examples: m, mirrored: p.mirrored, paired: p.paired, ms,
   };
+}
+
+/**
+ * The same judged poses through the rig editor's route: the rigged scene (its shapes applied) made a
+ * studio rig, each pose an example target at its given weights, and *Personalise from examples*
+ * (`personaliseFromExamples`, the rig's x = 0 mirror map for the images) run on it. The examples'
+ * eyes and teeth are the rig's own at the given weights (the artist poses say nothing about them).
+ * Errors are measured in the head's bind space, where the rig keeps its targets.
+ */
+export function judgeEditorPersonalise(rig: AutoRig, scene: THREE.Object3D, artist: Map<string, Float32Array>, judged: AutoRigJudge, o: { examples?: number; noise?: number; seed?: number } = {}): { transferMedian: number; personalisedMedian: number; mirrored: boolean; ms: number } {
+  const m = o.examples ?? 20, rnd = seededRandom(o.seed ?? 19);
+  const names = judged.targets.map((t) => t.name);
+  const truth = names.map((nm) => artist.get(nm)!);
+  const { examples, given } = drawPoses(names, truth, rig.head.positions.length, m, o.noise ?? 0.1, rnd);
+  const model = RigModel.fromObject(scene, 'rigged head');
+  try {
+    const nv = model.core.vertexCount;
+    const offsets = rig.head.primitives.map((p) => model.bindings.find((b) => b.mesh === p.mesh)!.offset);
+    const onHead = new Uint8Array(nv);
+    rig.head.primitives.forEach((p, i) => onHead.fill(1, offsets[i], offsets[i] + p.count));
+    /** A scene-space head displacement in the core's numbering (bind space; 0 off the head). */
+    const toCore = (d: Float32Array) => {
+      const out = new Float32Array(nv * 3);
+      bindDeltas(rig.head, d).forEach((b, i) => out.set(b, offsets[i] * 3));
+      return out;
+    };
+    const targets = readTargets(model);
+    const delta = (t: EditTarget) => shapeDelta(model, t.shapes.find((s) => s.knot === 1)!);
+    const byName = new Map(targets.map((t) => [t.name, t]));
+    const exampleTargets: EditTarget[] = examples.map((e, j) => {
+      const d = toCore(e);
+      // off the head, the rig's own motion at the given weights
+      given[j].forEach((w, a) => {
+        if (!w) return;
+        const td = delta(byName.get(names[a])!);
+        for (let v = 0; v < nv; v++) if (!onHead[v]) for (let c = 0; c < 3; c++) d[v * 3 + c] += w * td[v * 3 + c];
+      });
+      return { name: `pose ${j + 1}`, lo: 0, hi: 1, example: Object.fromEntries(names.flatMap((nm, a) => (given[j][a] ? [[nm, given[j][a]]] : []))), shapes: [{ knot: 1, delta: d }] };
+    });
+    const t0 = performance.now();
+    const r = personaliseFromExamples(model, [...targets, ...exampleTargets]);
+    const ms = performance.now() - t0;
+    const after = new Map(r.targets.map((t) => [t.name, t]));
+    // the judged face vertices in the core's numbering
+    const face = judged.face.map((v) => { const i = rig.head.primitives.findIndex((p) => v >= p.offset && v < p.offset + p.count); return offsets[i] + v - rig.head.primitives[i].offset; });
+    const scores = names.map((nm, a) => {
+      const t = toCore(truth[a]), ref = norm2(t, face);
+      return { transfer: Math.sqrt(diff2(delta(byName.get(nm)!), t, face) / ref), personalised: Math.sqrt(diff2(delta(after.get(nm)!), t, face) / ref) };
+    });
+    return { transferMedian: median(scores.map((x) => x.transfer)), personalisedMedian: median(scores.map((x) => x.personalised)), mirrored: r.mirrored, ms };
+  } finally { model.dispose(); }
 }

@@ -19,7 +19,7 @@ import { findLandmarks } from '../../web/rigging/find-landmarks';
 import { autoRig, type AutoRig } from '../../web/rigging/auto-rig';
 import { applyShapes } from '../../web/rigging/apply-shapes';
 import { templateFrom, type Template } from '../../web/rigging/template';
-import { artistDeltas, heldOutLandmarkError, judgeAutoRig, judgePersonalise, type AutoRigJudge, type PersonaliseJudge } from '../judges/autorig-judge';
+import { artistDeltas, heldOutLandmarkError, judgeAutoRig, judgeEditorPersonalise, judgePersonalise, type AutoRigJudge, type PersonaliseJudge } from '../judges/autorig-judge';
 import { benchTracker } from './bench-tracker';
 import type { PersonaliseOptions } from '../../web/core';
 import { median, type Line } from './timing';
@@ -92,7 +92,7 @@ export async function personaliseSweep(bare: File, artist: File, settings: Perso
   });
 }
 
-export interface AutoRigBench { lines: Line[]; judge: AutoRigJudge; personalise: PersonaliseJudge; rig: AutoRig; visemes?: { judge: AutoRigJudge; personalised: AutoRigJudge; shapes: number; used: string[]; usedTransfer: number; usedPersonalised: number } }
+export interface AutoRigBench { lines: Line[]; judge: AutoRigJudge; personalise: PersonaliseJudge; editorRoute: ReturnType<typeof judgeEditorPersonalise>; rig: AutoRig; visemes?: { judge: AutoRigJudge; personalised: AutoRigJudge; shapes: number; used: string[]; usedTransfer: number; usedPersonalised: number } }
 
 /**
  * `timing: false` skips the 10k-vertex timing runs (the e2e test judges quality only; `vertices`
@@ -120,6 +120,8 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
   // the ablation: step 1 in deformation-gradient space (Li et al.) and per vertex, same poses
   const inGradients = judgePersonalise(rig, truth, judge, { options: { mesh: rig.head } });
   const perVertex = judgePersonalise(rig, truth, judge, { options: { mesh: undefined } });
+  // the same poses as example targets in the rig editor (Personalise from examples)
+  const editorRoute = judgeEditorPersonalise(rig, loaded.scene, truth, judge);
   let visemes: AutoRigBench['visemes'];
   if (o.visemes) {
     const vl = await loadHeadFiles([o.visemes]);
@@ -144,7 +146,7 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
   const large = o.timing === false ? null : denseCopy(head, o.large ?? 200_000);
   const largeRun = large ? await rigFile(large.scene, large.head, detect, false) : null;
   return {
-    rig, judge, personalise, visemes,
+    rig, judge, personalise, editorRoute, visemes,
     lines: [
       ...(visemes ? [
         ['autorig.viseme_transfer_err_median', visemes.judge.transferMedian, 'the transfer\'s error on the avatar that kept its 15 visemes (its own rig run)'] as Line,
@@ -171,6 +173,7 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
       ['autorig.zero_err_median', 1, 'the do-nothing baseline (no motion: error 1 on every target)'],
       ['autorig.personalised_err_median', personalise.personalisedMedian, `the same after personalisation from ${personalise.examples} artist poses (weights ±0.1), median`],
       ['autorig.personalised_vs_transfer', personalise.personalisedMedian / personalise.transferMedian, 'ratio (lower is better)'],
+      ['autorig.editor_personalised_vs_transfer', editorRoute.personalisedMedian / editorRoute.transferMedian, `ratio, the same 20 poses as example targets in the rig editor (Personalise from examples on the rigged file as a studio rig; mirror images: ${editorRoute.mirrored}; ${editorRoute.ms.toFixed(0)} ms)`],
       ['autorig.personalised_vs_transfer_40', more.personalisedMedian / more.transferMedian, 'ratio with 40 artist poses instead of 20 (how the figure moves with the examples)'],
       ['autorig.personalised_unmirrored_vs_transfer', unmirrored.personalisedMedian / unmirrored.transferMedian, `ratio without the examples' mirror images (the head found symmetric: ${personalise.mirrored}, ${(100 * personalise.paired).toFixed(1)}% of its vertices paired)`],
       ['autorig.personalised_vs_transfer_draws', median(draws), `ratio, median over three other draws of the 20 poses (${draws.map((x) => x.toFixed(3)).join(', ')})`],

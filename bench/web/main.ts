@@ -219,7 +219,7 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
   await initCore();
   const file = (b64: string, name: string) => new File([base64ToBytes(b64) as BlobPart], name, { type: 'model/gltf-binary' });
   const r = await autoRigBench(file(bare, 'rpm-bare.glb'), file(artist, 'rpm.glb'), { timing, visemes: visemes ? file(visemes, 'rpm-visemes.glb') : undefined });
-  return { lines: r.lines, judge: r.judge, personalise: r.personalise, visemes: r.visemes, report: r.rig.report, kept: r.rig.kept.reduce((a, b) => a + b, 0) };
+  return { lines: r.lines, judge: r.judge, personalise: r.personalise, editorRoute: r.editorRoute, visemes: r.visemes, report: r.rig.report, kept: r.rig.kept.reduce((a, b) => a + b, 0) };
 };
 // a dev sweep of the personalisation's settings on draws of the artist poses (tools/dev/personalise-sweep.mjs)
 (window as unknown as { runPersonaliseSweep: unknown }).runPersonaliseSweep = async (bare: string, artist: string, settings: object[], seeds: number[]) => {

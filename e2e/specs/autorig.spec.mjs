@@ -172,6 +172,10 @@ test('against the artist\'s own targets the transfer beats the naive copy and th
     // seen 0.61 of the transferred error (0.73 without the examples' mirror images, 0.75 with neither addition)
     assert.ok(p.personalisedMedian < 0.7 * p.transferMedian, `personalised ${p.personalisedMedian} vs transferred ${p.transferMedian}`);
     assert.ok(p.heldOutPersonalised < p.heldOutTransfer, `held-out poses: personalised ${p.heldOutPersonalised} vs transferred ${p.heldOutTransfer}`);
+    // the same poses as example targets in the rig editor, on the rigged file as a studio rig (seen 0.59)
+    const e = r.editorRoute;
+    assert.ok(e.mirrored && e.personalisedMedian < 0.7 * e.transferMedian, `editor route: personalised ${e.personalisedMedian} vs transferred ${e.transferMedian}`);
+    assert.ok(Math.abs(e.transferMedian - j.transferMedian) < 0.01, `the editor route's transferred error ${e.transferMedian} is the judge's ${j.transferMedian}`);
   } finally {
     await page.close();
   }
