@@ -44,7 +44,8 @@ import { addInbetween, moveInbetween, deleteInbetween } from './edit/ops/inbetwe
 import { addCombination } from './edit/ops/combination';
 import { analyseTargets, rebuildAsComponents } from './edit/ops/pca-rebuild';
 import { transferTargets } from './edit/ops/transfer-targets';
-import { personaliseFromExamples, type ExampleFit } from './edit/ops/personalise-from-examples';
+import { planPersonalise, type ExampleFit } from './edit/ops/personalise-from-examples';
+import { personaliseInWorker } from './rigging/personalise-in-worker';
 import { examplesFromObj, examplesFromScene } from './edit/ops/examples-from-file';
 import { EditPanel, formatWeights, parseWeights } from './ui/edit-panel';
 import { SplitPreview } from './edit/split-preview';
@@ -446,6 +447,8 @@ const sculpt = new SculptTool(view, () => model, {
 });
 sculpt.onInfo = (m) => messages.info(m);
 let transferRig: RigModel | null = null;
+/** The personalisation running in its worker (Personalise pressed again cancels it). */
+let personalising: AbortController | null = null;
 const editPanel = new EditPanel($('panel'), {
   rename: (from, to) => edit('Rename', (t) => renameTarget(t, from, to), undefined, () => [to]),
   remove: (names) => edit('Delete', (t) => removeTargets(t, names), () => `Deleted ${names.length === 1 ? `"${names[0]}"` : `${names.length} targets`} (Ctrl+Z brings ${names.length === 1 ? 'it' : 'them'} back).`),
@@ -538,11 +541,35 @@ const editPanel = new EditPanel($('panel'), {
         (r) => `Added ${r!.added.length} example${r!.added.length > 1 ? 's' : ''} from "${label}" (${r!.added.join(', ')})${r!.skipped.length ? `; left out ${r!.skipped.length} named like this rig's targets or not moving` : ''}. Set their weights, or press Personalise to have them found.`, (r) => r?.added ?? []);
     } catch (e) { messages.error(`Examples from file: ${(e as Error).message}. The rig is unchanged.`); }
   },
-  personalise: (mirror, removeExamples) => {
-    const t0 = performance.now();
-    const r = edit<{ report: ExampleFit[]; mirrored: boolean }>('Personalise', (t, m) => personaliseFromExamples(m, t, { mirror, removeExamples }),
-      (r) => `Personalised the targets from ${r!.report.length} example${r!.report.length > 1 ? 's' : ''}${r!.mirrored ? ' and their mirror images' : ''} in ${((performance.now() - t0) / 1000).toFixed(1)} s (Ctrl+Z undoes it).`);
-    if (r) editPanel.showPersonalised(r.report.map((f) => `${f.name}: the rig's error ${(100 * f.before).toFixed(0)}% → ${(100 * f.after).toFixed(0)}% of the example at ${formatWeights(f.weights, 6) || 'no weights'}`).join('; '));
+  personalise: async (mirror, removeExamples) => {
+    // pressed again while it runs: Cancel
+    if (personalising) { personalising.abort(); return; }
+    const m = model;
+    if (!m) { messages.info('Open a rig first.'); return; }
+    const why = editor.problem();
+    if (why) { messages.error(`Personalise: ${why}.`); return; }
+    let plan: ReturnType<typeof planPersonalise>;
+    try { plan = planPersonalise(m, readTargets(m), { mirror, removeExamples }); } catch (e) {
+      messages.error(e instanceof EditError ? `Personalise: ${e.message}.` : `Personalise failed: ${(e as Error).message}. The rig is unchanged.`);
+      return;
+    }
+    const token = editor.token, t0 = performance.now(), n = plan.examples.length;
+    personalising = new AbortController();
+    editPanel.setPersonalising(true);
+    messages.info(`Personalising the targets from ${n} example${n > 1 ? 's' : ''}… (Cancel stops it; the rig stays as it is until it is done)`);
+    try {
+      const mine = await personaliseInWorker(plan.job, personalising.signal);
+      if (model !== m || editor.token !== token) { messages.error('Personalise: the rig was changed while it ran, so its result was not used; press Personalise again.'); return; }
+      const r = edit<{ report: ExampleFit[]; mirrored: boolean }>('Personalise', () => plan.finish(mine),
+        (r) => `Personalised the targets from ${r!.report.length} example${r!.report.length > 1 ? 's' : ''}${r!.mirrored ? ' and their mirror images' : ''} in ${((performance.now() - t0) / 1000).toFixed(1)} s (Ctrl+Z undoes it).`);
+      if (r) editPanel.showPersonalised(r.report.map((f) => `${f.name}: the rig's error ${(100 * f.before).toFixed(0)}% → ${(100 * f.after).toFixed(0)}% of the example at ${formatWeights(f.weights, 6) || 'no weights'}`).join('; '));
+    } catch (e) {
+      if ((e as Error).name === 'AbortError') messages.info('Personalise cancelled: the rig is as it was.');
+      else messages.error(`Personalise failed: ${(e as Error).message}. The rig is unchanged.`);
+    } finally {
+      personalising = null;
+      editPanel.setPersonalising(false);
+    }
   },
   clearMask: () => sculpt.clearMask(),
   invertMask: () => { sculpt.invertMask(); messages.info('Mask inverted.'); },

@@ -44,6 +44,13 @@ function moving(delta, share) {
   return (v) => len(v) > share * most;
 }
 
+/** Presses Personalise and waits for what it says when done (it runs in a worker). */
+async function personalise() {
+  await s.page.click('#personalise-go');
+  const h = await s.page.waitForFunction(() => { const m = window.blendface.message(); return /^Personalised|^Personalise[: ]|cancelled/.test(m) && m; }, null, { timeout: 60_000 });
+  return h.jsonValue();
+}
+
 async function stroke(vertex, dx, dy, steps = 10) {
   const p = await api((i) => window.blendface.vertexScreen(i), vertex);
   await s.page.mouse.move(p.x, p.y);
@@ -74,8 +81,12 @@ test('a sculpted pose: New from mix records its weights, a stroke makes it the f
   const before = await fitError(example, POSE), beforeNear = await fitError(example, POSE, region);
   assert.ok(before > 0.15, `the sculpt made the example differ from the rig's smile (${before.toFixed(3)})`);
 
-  await s.page.click('#personalise-go');
-  assert.match(await message(), /Personalised the targets from 1 example and their mirror images/);
+  // Cancel while it runs (the second press, at once) leaves the rig as it was
+  await api(() => { const b = document.getElementById('personalise-go'); b.click(); b.click(); });
+  assert.match(await api(() => document.getElementById('personalise-go').textContent), /^Personalise$/);
+  assert.match(await message(), /Personalise cancelled: the rig is as it was/);
+  assert.deepEqual(await delta('mouthSmileLeft'), smile);
+  assert.match(await personalise(), /Personalised the targets from 1 example and their mirror images/);
   const after = await fitError(example, POSE), afterNear = await fitError(example, POSE, region);
   console.log(`sculpted example: rig error ${before.toFixed(3)} → ${after.toFixed(3)}; where the smile moves ${beforeNear.toFixed(3)} → ${afterNear.toFixed(3)}`);
   assert.ok(after < 0.7 * before, `the rig comes closer to the example: ${before.toFixed(3)} → ${after.toFixed(3)}`);
@@ -110,8 +121,7 @@ test('weights typed in are checked: a name the rig lacks or a weight out of rang
   assert.equal(await s.page.inputValue('#example-weights'), 'mouthSmileLeft 0.8, mouthSmileRight 0.8');
   // no longer an example: Personalise has none to learn from and says how to make one
   await s.page.click('#example-unmark');
-  await s.page.click('#personalise-go');
-  assert.match(await message(), /no examples: pose the face, press New from mix/);
+  assert.match(await personalise(), /no examples: pose the face, press New from mix/);
   await s.page.click('#edit-delete');
 });
 
@@ -151,8 +161,7 @@ test('an OBJ of the face made elsewhere is an example; its weights are found, an
   assert.match(await message(), /Added 1 example from "grin.obj" \(grin\)/);
   const example = await delta('grin');
   const before = await fitError(example, { mouthSmileLeft: 0.6, browInnerUp: 0.3 });
-  await s.page.click('#personalise-go');
-  assert.match(await message(), /Personalised the targets from 1 example in/);
+  assert.match(await personalise(), /Personalised the targets from 1 example in/);
   const note = await s.page.locator('#personalise-note').textContent();
   // the example keeps the weights it was found at (shown in its Weights field)
   const found = await api(() => window.blendface.rig().targets.find((t) => t.name === 'grin').example);
@@ -169,7 +178,7 @@ test('an OBJ of the face made elsewhere is an example; its weights are found, an
   // once more, removing the example as asked
   await s.page.keyboard.press('Control+z');
   await s.page.setChecked('#personalise-remove', true);
-  await s.page.click('#personalise-go');
+  assert.match(await personalise(), /Personalised/);
   assert.ok(!(await api(() => window.blendface.names())).includes('grin'), 'the example was removed as asked');
   // a file with other vertices is refused, the rig unchanged
   const n0 = (await api(() => window.blendface.names())).length;

@@ -46,6 +46,7 @@ for (let k = 1; k <= 10; k++) await page.mouse.move(c.x + 1.4 * k, c.y - 1.6 * k
 await page.mouse.up();
 await page.setChecked('#sculpt-on', false);
 await page.click('#personalise-go');
+await page.waitForFunction(() => /^Personalised/.test(window.blendface.message()), null, { timeout: 60_000 });
 await setWeights({ mouthSmileLeft: 0.7, mouthSmileRight: 0.7, jawOpen: 0.2 });
 await page.selectOption('#edit-list', 'mix');
 await page.evaluate(() => document.getElementById('personalise-note').scrollIntoView({ block: 'center' }));

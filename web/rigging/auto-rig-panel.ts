@@ -13,7 +13,8 @@
 import { el } from '../ui/el';
 import { loadHeadFiles, type LoadedHead } from '../io/load-head';
 import { headChoices, headMesh, innerMeshes, sceneDeltas, type HeadChoice, type HeadMesh } from './head-mesh';
-import { personaliseRig, type Example } from './personalise-rig';
+import { personaliseRigJob, type Example } from './personalise-rig';
+import { personaliseInWorker } from './personalise-in-worker';
 import { matchArkitName } from '../rig/arkit';
 import { findLandmarks, type FoundLandmarks } from './find-landmarks';
 import { autoRig, type AutoRig } from './auto-rig';
@@ -220,7 +221,8 @@ export class AutoRigPanel {
       const examples = this.personalise.checked ? this.examples : [];
       if (examples.length) {
         this.say(`personalising the targets from ${examples.length} shapes…`);
-        rig.personalised = personaliseRig(rig, examples);
+        const job = personaliseRigJob(rig, examples);
+        rig.personalised = job.finish(await personaliseInWorker(job, this.abort.signal));
       }
       applyShapes(rig, rig.personalised?.deltas ?? rig.deltas);
       const bytes = await riggedGlb(this.loaded.source, this.loaded.scene, riggedMeshes(rig), this.loaded.primitiveOf);

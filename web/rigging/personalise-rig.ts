@@ -44,15 +44,28 @@ export interface Personalised {
   mirrored: boolean;
 }
 
+/** A personalisation put together and waiting for its solve (`personaliseTargets` here or in a worker). */
+export interface PersonaliseJob {
+  prior: Float32Array[];
+  examples: Float32Array[];
+  /** One row per example (the mirror images' after them), refined in place by the solve. */
+  weights: Float64Array[];
+  options: PersonaliseOptions;
+  /** The result, from the solve's targets (one per prior target). */
+  finish(mine: Float32Array[]): Personalised;
+}
+
 /**
- * Personalises the targets of `set` that have a shape at knot 1 (those shapes are the prior; a
- * target's other shapes follow its change scaled by their knot, targets without one are left as
- * they are). `symmetry` is asked for only when an example with weights will be mirrored.
+ * The personalisation of the targets of `set` that have a shape at knot 1, put together (those
+ * shapes are the prior; a target's other shapes follow its change scaled by their knot, targets
+ * without one are left as they are). `symmetry` is asked for only when an example with weights
+ * will be mirrored. `personaliseShapes` solves it at once; `personaliseInWorker` off the main thread.
  *
  * @example
- * const p = personaliseShapes({ names, shapes, deltas }, [{ name: 'smile', delta, weights: { mouthSmileLeft: 0.8 } }], () => sym);
+ * const job = personaliseJob({ names, shapes, deltas }, examples, () => sym);
+ * const p = job.finish(await personaliseInWorker(job, signal));
  */
-export function personaliseShapes(set: ShapeSet, examples: Example[], symmetry: (() => HeadSymmetry | null) | null, o: PersonaliseOptions = {}): Personalised {
+export function personaliseJob(set: ShapeSet, examples: Example[], symmetry: (() => HeadSymmetry | null) | null, o: PersonaliseOptions = {}): PersonaliseJob {
   const main = set.names.map((_, t) => set.shapes.findIndex((s) => s.target === t && s.knot === 1));
   const used = main.flatMap((k, t) => (k >= 0 ? [t] : []));
   const names = used.map((t) => set.names[t]);
@@ -71,30 +84,50 @@ export function personaliseShapes(set: ShapeSet, examples: Example[], symmetry: 
   const known = examples.flatMap((e, j) => (given[j].some((x) => x > 0) ? [j] : []));
   const sym = symmetry && known.length ? symmetry() : null;
   const mirrored = sym ? mirroredExamples(sym, names, known.map((j) => examples[j].delta), known.map((j) => given[j])) : null;
-  const input = {
+  const slot = new Map(used.map((t, i) => [t, i]));
+  return {
+    prior,
     examples: [...examples.map((e) => e.delta), ...(mirrored?.examples ?? [])],
     weights: [...given, ...(mirrored?.weights ?? [])],
+    // a target's amplitude is only told apart from the weights when the weights are given
+    options: { ...o, rounds: o.rounds ?? (unknown ? 4 : 1), amplitude: o.amplitude ?? !unknown },
+    finish: (mine) => {
+      const deltas = set.deltas.map((d, k) => {
+        const s = set.shapes[k], i = slot.get(s.target);
+        if (i === undefined) return d;
+        if (main[s.target] === k) return mine[i];
+        const out = new Float32Array(d.length);
+        for (let v = 0; v < d.length; v++) out[v] = d[v] + s.knot * (mine[i][v] - prior[i][v]);
+        return out;
+      });
+      return { deltas, examples: examples.map((e) => e.name), mirrored: !!mirrored, weights: given.map((w) => Object.fromEntries(names.map((n, i) => [n, w[i]]).filter(([, x]) => x !== 0))) };
+    },
   };
-  // a target's amplitude is only told apart from the weights when the weights are given
-  const mine = prior.length ? personaliseTargets(prior, input.examples, input.weights, { ...o, rounds: o.rounds ?? (unknown ? 4 : 1), amplitude: o.amplitude ?? !unknown }) : [];
-  const slot = new Map(used.map((t, i) => [t, i]));
-  const deltas = set.deltas.map((d, k) => {
-    const s = set.shapes[k], i = slot.get(s.target);
-    if (i === undefined) return d;
-    if (main[s.target] === k) return mine[i];
-    const out = new Float32Array(d.length);
-    for (let v = 0; v < d.length; v++) out[v] = d[v] + s.knot * (mine[i][v] - prior[i][v]);
-    return out;
-  });
-  return { deltas, examples: examples.map((e) => e.name), mirrored: !!mirrored, weights: given.map((w) => Object.fromEntries(names.map((n, i) => [n, w[i]]).filter(([, x]) => x !== 0))) };
 }
 
-/** `personaliseShapes` on an auto-rig: the transferred targets are the prior, the head's plane of symmetry mirrors the examples. */
-export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): Personalised & { paired: number } {
+/**
+ * Personalises the targets of `set` at once (see `personaliseJob`).
+ *
+ * @example
+ * const p = personaliseShapes({ names, shapes, deltas }, [{ name: 'smile', delta, weights: { mouthSmileLeft: 0.8 } }], () => sym);
+ */
+export function personaliseShapes(set: ShapeSet, examples: Example[], symmetry: (() => HeadSymmetry | null) | null, o: PersonaliseOptions = {}): Personalised {
+  const job = personaliseJob(set, examples, symmetry, o);
+  return job.finish(job.prior.length ? personaliseTargets(job.prior, job.examples, job.weights, job.options) : []);
+}
+
+/** `personaliseJob` on an auto-rig: the transferred targets are the prior, the head's plane of symmetry mirrors the examples (`paired`: the share of its vertices paired, once asked). */
+export function personaliseRigJob(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): PersonaliseJob & { paired: () => number } {
   const names = rig.template.targets.map((t) => t.name);
   const shapes = rig.template.shapes.map((s) => ({ target: names.indexOf(s.target), knot: s.knot }));
   let paired = 0;
   const sym = o.mirror === false ? null : () => { const h = headSymmetry(rig); paired = h?.paired ?? 0; return h; };
-  const p = personaliseShapes({ names, shapes, deltas: rig.deltas }, examples, sym, o);
-  return { ...p, paired };
+  return { ...personaliseJob({ names, shapes, deltas: rig.deltas }, examples, sym, o), paired: () => paired };
+}
+
+/** `personaliseShapes` on an auto-rig (see `personaliseRigJob`), solved at once. */
+export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): Personalised & { paired: number } {
+  const job = personaliseRigJob(rig, examples, o);
+  const p = job.finish(job.prior.length ? personaliseTargets(job.prior, job.examples, job.weights, job.options) : []);
+  return { ...p, paired: job.paired() };
 }

@@ -47,6 +47,7 @@ export interface EditPanelActions {
   /** Sets an example's approximate weights from text ("jawOpen 0.3, mouthSmileLeft 0.7"; empty: not known). */
   setExampleWeights(name: string, text: string): void;
   examplesFromFile(files: File[]): void;
+  /** Personalises the targets from the examples (pressed again while it runs: cancels). */
   personalise(mirror: boolean, removeExamples: boolean): void;
   clearMask(): void;
   invertMask(): void;
@@ -89,6 +90,7 @@ export class EditPanel {
   private mirrorExamples = el('input', { id: 'personalise-mirror', type: 'checkbox', checked: true });
   private removeExamples = el('input', { id: 'personalise-remove', type: 'checkbox' });
   private personaliseNote = el('p', { className: 'rig-line rig-muted', id: 'personalise-note' });
+  private personaliseGo!: HTMLButtonElement;
   private rows: EditTargetRow[] = [];
 
   constructor(container: HTMLElement, private a: EditPanelActions, private settings: SculptSettings) {
@@ -130,7 +132,7 @@ export class EditPanel {
         btn('example-unmark', 'Not an example', 'Make the selected targets ordinary targets again', () => a.markExamples(sel(), false)),
         btn('examples-open', 'Examples from file…', 'Add examples from a GLB/glTF or OBJ of this rig\'s own meshes (same vertices)', () => this.examplesFile.click()), this.examplesFile),
       row('Weights ', this.exampleWeights, btn('example-set-weights', 'Set', 'Set the selected example\'s approximate weights', need((n) => a.setExampleWeights(n, this.exampleWeights.value)))),
-      row(btn('personalise-go', 'Personalise', 'Personalise the targets from the examples (Li et al. 2010); undoable', () => a.personalise(this.mirrorExamples.checked, this.removeExamples.checked)),
+      row((this.personaliseGo = btn('personalise-go', 'Personalise', 'Personalise the targets from the examples (Li et al. 2010); undoable', () => a.personalise(this.mirrorExamples.checked, this.removeExamples.checked))),
         el('label', { title: 'On a symmetric rig, each example with weights counts again as its mirror image' }, this.mirrorExamples, ' mirror images'),
         el('label', { title: 'Delete the examples once they are used' }, this.removeExamples, ' remove examples')),
       this.personaliseNote,
@@ -212,6 +214,13 @@ export class EditPanel {
   setWeights(weight: (name: string) => number) {
     for (const r of this.rows) r.weight = weight(r.name);
     this.note();
+  }
+
+  /** While a personalisation runs, its button cancels it. */
+  setPersonalising(on: boolean) {
+    this.personaliseGo.textContent = on ? 'Cancel' : 'Personalise';
+    this.personaliseGo.title = on ? 'Stop the personalisation (the rig stays as it is)' : 'Personalise the targets from the examples (Li et al. 2010); undoable';
+    this.personaliseGo.classList.toggle('busy', on);
   }
 
   /** Says how well the rig reproduces each example, before and after personalising. */

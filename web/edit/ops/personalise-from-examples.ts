@@ -11,9 +11,9 @@
  * const r = personaliseFromExamples(model, readTargets(model), { examples: ['mix'] });
  * r.report; // [{ name: 'mix', before: 0.41, after: 0.08, weights: { mouthSmileLeft: 0.7, … } }]
  */
-import type { PersonaliseOptions } from '../../core';
+import { personaliseTargets, type PersonaliseOptions } from '../../core';
 import type { RigModel } from '../../rig/rig-model';
-import { personaliseShapes, type Example } from '../../rigging/personalise-rig';
+import { personaliseJob, type Example, type PersonaliseJob } from '../../rigging/personalise-rig';
 import type { HeadSymmetry } from '../../rigging/mirror-examples';
 import { rigMirrorMap } from '../mirror-maps';
 import { EditError, shapeDelta, targetDeltaAt, targetNamed, type EditTarget } from '../rig-targets';
@@ -35,7 +35,19 @@ export function exampleTargets(targets: EditTarget[]): EditTarget[] {
   return targets.filter((t) => t.example && !t.drivers);
 }
 
-export function personaliseFromExamples(model: RigModel, targets: EditTarget[], o: PersonaliseFromExamplesOptions = {}): { targets: EditTarget[]; report: ExampleFit[]; mirrored: boolean } {
+/** What `personaliseFromExamples` returns. */
+export interface PersonalisedRig { targets: EditTarget[]; report: ExampleFit[]; mirrored: boolean }
+
+/**
+ * The personalisation put together on the rig's targets, its solve still to run (here with
+ * `personaliseFromExamples`, or in a worker: `finish(await personaliseInWorker(plan.job))`). Throws
+ * an `EditError` saying why when there is nothing to personalise from.
+ *
+ * @example
+ * const plan = planPersonalise(model, readTargets(model));
+ * const result = plan.finish(await personaliseInWorker(plan.job, signal));
+ */
+export function planPersonalise(model: RigModel, targets: EditTarget[], o: PersonaliseFromExamplesOptions = {}): { job: PersonaliseJob; examples: string[]; finish(mine: Float32Array[]): PersonalisedRig } {
   const chosen = o.examples ? o.examples.map((n) => targetNamed(targets, n)) : exampleTargets(targets);
   if (!chosen.length) throw new EditError('no examples: pose the face, press New from mix, sculpt it into the expression it should be, and choose it as an example');
   for (const t of chosen) {
@@ -53,21 +65,33 @@ export function personaliseFromExamples(model: RigModel, targets: EditTarget[], 
   });
   const shapes = prior.flatMap((t, i) => t.shapes.map((s) => ({ target: i, knot: s.knot, shape: s })));
   const set = { names: prior.map((t) => t.name), shapes, deltas: shapes.map((s) => shapeDelta(model, s.shape)) };
-  const p = personaliseShapes(set, examples, o.mirror === false ? null : () => rigSymmetry(model), o);
+  const job = personaliseJob(set, examples, o.mirror === false ? null : () => rigSymmetry(model), o);
+  return {
+    job,
+    examples: chosen.map((t) => t.name),
+    finish: (mine) => {
+      const p = job.finish(mine);
+      // the personalised targets, each shape replaced only where it changed
+      let k = 0;
+      const next = new Map(prior.map((t) => [t, { ...t, shapes: t.shapes.map((s) => { const d = p.deltas[k], old = set.deltas[k++]; return d === old ? s : { knot: s.knot, delta: d }; }) }]));
+      const report = examples.map((e, j): ExampleFit => ({
+        name: e.name, weights: p.weights[j],
+        before: fitError(model, prior, e.delta, p.weights[j]),
+        after: fitError(model, prior.map((t) => next.get(t)!), e.delta, p.weights[j]),
+      }));
+      const out = targets.flatMap((t) => {
+        if (isExample.has(t.name)) return o.removeExamples ? [] : [{ ...t, example: p.weights[chosen.indexOf(t)] }];
+        return [next.get(t) ?? t];
+      });
+      return { targets: out, report, mirrored: p.mirrored };
+    },
+  };
+}
 
-  // the personalised targets, each shape replaced only where it changed
-  let k = 0;
-  const next = new Map(prior.map((t) => [t, { ...t, shapes: t.shapes.map((s) => { const d = p.deltas[k], old = set.deltas[k++]; return d === old ? s : { knot: s.knot, delta: d }; }) }]));
-  const report = examples.map((e, j): ExampleFit => ({
-    name: e.name, weights: p.weights[j],
-    before: fitError(model, prior, e.delta, p.weights[j]),
-    after: fitError(model, prior.map((t) => next.get(t)!), e.delta, p.weights[j]),
-  }));
-  const out = targets.flatMap((t) => {
-    if (isExample.has(t.name)) return o.removeExamples ? [] : [{ ...t, example: p.weights[chosen.indexOf(t)] }];
-    return [next.get(t) ?? t];
-  });
-  return { targets: out, report, mirrored: p.mirrored };
+/** Personalises the rig's targets from its examples at once (see the file comment and `planPersonalise`). */
+export function personaliseFromExamples(model: RigModel, targets: EditTarget[], o: PersonaliseFromExamplesOptions = {}): PersonalisedRig {
+  const plan = planPersonalise(model, targets, o);
+  return plan.finish(personaliseTargets(plan.job.prior, plan.job.examples, plan.job.weights, plan.job.options));
 }
 
 /** ‖Σ_t targets(w_t) − example‖ / ‖example‖, the rig evaluated with its in-betweens. */
