@@ -146,6 +146,34 @@ test('the avatar stripped of its targets is auto-rigged through the dialog: 52 t
   assert.deepEqual(s.errors, []);
 });
 
+test('the rigged avatar takes examples from the artist\'s own file: its visemes and extra shapes are examples (the ARKit ones and the still viseme_sil left out), their weights found, and Personalise makes the rig reproduce them better', async () => {
+  assert.equal(await rigLabel(), 'rpm-bare-rigged.glb');
+  await api(() => { document.getElementById('edit-panel').open = true; });
+  await s.page.setInputFiles('#examples-file', RPM);
+  const added = await (await s.page.waitForFunction(() => { const m = window.blendface.message(); return /Added|Examples from file:/.test(m) && m; }, null, { timeout: 60_000 })).jsonValue();
+  // the file's 14 moving visemes and its mouthOpen and mouthSmile; its 52 ARKit targets and viseme_sil (all zeros) left out
+  assert.match(added, /^Added 16 examples from "rpm_avatar_arkit52_visemes\.glb" \(mouthOpen, viseme_PP, (viseme_\w+, ){12}viseme_U, mouthSmile\); left out 53 named like this rig's targets or not moving/);
+  const n0 = (await api(() => window.blendface.names())).length;
+  await s.page.click('#personalise-go');
+  const done = await (await s.page.waitForFunction(() => { const m = window.blendface.message(); return /^Personalised|^Personalise[: ]/.test(m) && m; }, null, { timeout: 120_000 })).jsonValue();
+  assert.match(done, /^Personalised the targets from 16 examples in/);
+  const note = await s.page.locator('#personalise-note').textContent();
+  const fits = [...note.matchAll(/(\w+): the rig's error (\d+)% → (\d+)%/g)].map((m) => ({ name: m[1], before: Number(m[2]), after: Number(m[3]) }));
+  assert.equal(fits.length, 16, note);
+  // every example is reproduced at least as well as before, most clearly better
+  assert.ok(fits.every((f) => f.after <= f.before), note);
+  const mean = (k) => fits.reduce((t, f) => t + f[k], 0) / fits.length;
+  console.log(`examples from the artist's file: the rig's error ${mean('before').toFixed(1)}% → ${mean('after').toFixed(1)}% on average over ${fits.length} (${fits.map((f) => `${f.name} ${f.before}→${f.after}`).join(', ')})`);
+  assert.ok(mean('after') < 0.8 * mean('before'), `mean error ${mean('before')}% → ${mean('after')}%`);
+  // the examples stay, with the weights found; one undo each takes the rig back to the rigged file
+  const ex = await api(() => window.blendface.rig().targets.find((t) => t.name === 'viseme_aa').example);
+  assert.ok(ex.jawOpen > 0.1, `viseme_aa found at ${JSON.stringify(ex)}`);
+  assert.equal((await api(() => window.blendface.names())).length, n0);
+  await s.page.keyboard.press('Control+z');
+  await s.page.keyboard.press('Control+z');
+  assert.equal((await api(() => window.blendface.names())).length, 52);
+});
+
 test('against the artist\'s own targets the transfer beats the naive copy and the do-nothing rig; lids close, the jaw opens, smiles rise, personalisation helps', async () => {
   const page = await s.context.newPage();
   try {
