@@ -92,6 +92,16 @@ export async function personaliseSweep(bare: File, artist: File, settings: Perso
   });
 }
 
+/** The bare head and the artist's file both stretched by `k` along the face's width (the scene's x), rigged and judged the same way. */
+async function stretchedJudge(bare: File, artist: File, detect: Awaited<ReturnType<typeof detector>>, k: number): Promise<AutoRigJudge> {
+  const stretch = (scene: THREE.Object3D) => { scene.scale.set(k, 1, 1); scene.updateMatrixWorld(true); return scene; };
+  const loaded = await loadHeadFiles([bare]);
+  stretch(loaded.scene);
+  const head = headMesh(loaded.scene, headChoices(loaded.scene)[0].meshes);
+  const { rig } = await rigFile(loaded.scene, head, detect, true);
+  return judgeAutoRig(rig, artistDeltas(stretch((await loadHeadFiles([artist])).scene), head));
+}
+
 export interface AutoRigBench { lines: Line[]; judge: AutoRigJudge; personalise: PersonaliseJudge; editorRoute: ReturnType<typeof judgeEditorPersonalise>; rig: AutoRig; visemes?: { judge: AutoRigJudge; personalised: AutoRigJudge; shapes: number; used: string[]; usedTransfer: number; usedPersonalised: number } }
 
 /**
@@ -122,6 +132,9 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
   const perVertex = judgePersonalise(rig, truth, judge, { options: { mesh: undefined } });
   // the same poses as example targets in the rig editor (Personalise from examples)
   const editorRoute = judgeEditorPersonalise(rig, loaded.scene, truth, judge);
+  // the same head and artist targets stretched 1.3× across the face (another head's proportions,
+  // truth known): where the template's proportions are not the head's, the naive copy is not adapted
+  const stretched = o.timing === false ? null : await stretchedJudge(bare, artist, detect, 1.3);
   let visemes: AutoRigBench['visemes'];
   if (o.visemes) {
     const vl = await loadHeadFiles([o.visemes]);
@@ -168,6 +181,10 @@ export async function autoRigBench(bare: File, artist: File, o: { timing?: boole
       ['autorig.transfer_err_median', judge.transferMedian, `‖Δ_auto − Δ_artist‖/‖Δ_artist‖ over ${judge.faceVertices} face vertices, median of ${judge.targets.length} targets`],
       ['autorig.naive_err_median', judge.naiveMedian, 'the same for the naive baseline (nearest registered template vertex\'s delta), same rig'],
       ['autorig.transfer_vs_naive', judge.transferMedian / judge.naiveMedian, 'ratio (lower is better)'],
+      ...(stretched ? [
+        ['autorig.stretched_transfer_err_median', stretched.transferMedian, `the same head and its artist's targets stretched 1.3× across the face (naive ${stretched.naiveMedian.toFixed(4)}, do nothing 1)`] as Line,
+        ['autorig.stretched_transfer_vs_naive', stretched.transferMedian / stretched.naiveMedian, 'ratio on the stretched head (lower is better)'] as Line,
+      ] : []),
       ['autorig.transfer_err_scaled_median', judge.transferScaledMedian, 'the transfer\'s error after each target\'s best uniform scale (what is left is shape, not amplitude)'],
       ['autorig.naive_err_scaled_median', judge.naiveScaledMedian, 'the same for the naive baseline'],
       ['autorig.zero_err_median', 1, 'the do-nothing baseline (no motion: error 1 on every target)'],
