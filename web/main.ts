@@ -531,6 +531,15 @@ const editPanel = new EditPanel($('panel'), {
       return t.map((y) => (y === ex ? { ...y, example: w } : y));
     }, () => (Object.keys(w).length ? `"${name}" is the face at ${formatWeights(w)}.` : `"${name}"'s weights are not known: Personalise will find them.`), () => [name]);
   },
+  poseExample: (name) => {
+    const ex = model?.targets.find((t) => t.name === name)?.example;
+    if (!ex) { messages.error(`"${name}" is not an example: press Use as example first.`); return; }
+    if (!Object.keys(ex).length) { messages.info(`"${name}"'s weights are not known yet: Personalise finds them.`); return; }
+    const w = new Float32Array(pose.weights.length);
+    for (const [n, x] of Object.entries(ex)) { const i = pose.indexOf(n); if (i >= 0) w[i] = x; }
+    pose.setAll(w, 'api');
+    messages.info(`The rig at "${name}"'s weights (${formatWeights(ex, 4)}): its own version of the example. Set ${name} alone to 1 to see the example.`);
+  },
   examplesFromFile: async (files) => {
     if (!model) { messages.info('Open a rig first.'); return; }
     try {

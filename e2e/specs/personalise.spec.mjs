@@ -98,6 +98,15 @@ test('a sculpted pose: New from mix records its weights, a stroke makes it the f
   assert.ok(diff(await delta('browInnerUp'), brow) < 0.01 * norm(brow), 'browInnerUp did not move');
   assert.ok(diff(await delta('mouthSmileLeft'), smile) > 0.05 * norm(smile), 'the smile changed');
   assert.ok((await api(() => window.blendface.names())).includes('mix'));
+  // Pose dials in the example's weights, the example itself at 0: the rig's own version of it
+  await setWeights({ mix: 1 });
+  await s.page.selectOption('#edit-list', 'mix');
+  await s.page.click('#example-pose');
+  const posed = await api(() => window.blendface.weights());
+  assert.equal(posed.mix, 0);
+  for (const [n, x] of Object.entries(POSE)) assert.ok(Math.abs(posed[n] - x) < 1e-6, `${n} ${posed[n]}`);
+  assert.equal(Object.values(posed).filter((x) => x !== 0).length, 3);
+  assert.match(await message(), /The rig at "mix"'s weights/);
   // one undo step back to the targets as they were
   await s.page.keyboard.press('Control+z');
   assert.deepEqual(await delta('mouthSmileLeft'), smile);

@@ -46,6 +46,8 @@ export interface EditPanelActions {
   markExamples(names: string[], on: boolean): void;
   /** Sets an example's approximate weights from text ("jawOpen 0.3, mouthSmileLeft 0.7"; empty: not known). */
   setExampleWeights(name: string, text: string): void;
+  /** Dials in an example's weights (the example itself at 0): the rig's own version of it. */
+  poseExample(name: string): void;
   examplesFromFile(files: File[]): void;
   /** Personalises the targets from the examples (pressed again while it runs: cancels). */
   personalise(mirror: boolean, removeExamples: boolean): void;
@@ -131,7 +133,8 @@ export class EditPanel {
       row(btn('example-mark', 'Use as example', 'Mark the selected targets as examples (★)', () => a.markExamples(sel(), true)),
         btn('example-unmark', 'Not an example', 'Make the selected targets ordinary targets again', () => a.markExamples(sel(), false)),
         btn('examples-open', 'Examples from file…', 'Add examples from a GLB/glTF or OBJ of this rig\'s own meshes (same vertices)', () => this.examplesFile.click()), this.examplesFile),
-      row('Weights ', this.exampleWeights, btn('example-set-weights', 'Set', 'Set the selected example\'s approximate weights', need((n) => a.setExampleWeights(n, this.exampleWeights.value)))),
+      row('Weights ', this.exampleWeights, btn('example-set-weights', 'Set', 'Set the selected example\'s approximate weights', need((n) => a.setExampleWeights(n, this.exampleWeights.value))),
+        btn('example-pose', 'Pose', 'Dial in the selected example\'s weights: what the rig makes of it (the example itself at 0)', need((n) => a.poseExample(n)))),
       row((this.personaliseGo = btn('personalise-go', 'Personalise', 'Personalise the targets from the examples (Li et al. 2010); undoable', () => a.personalise(this.mirrorExamples.checked, this.removeExamples.checked))),
         el('label', { title: 'On a symmetric rig, each example with weights counts again as its mirror image' }, this.mirrorExamples, ' mirror images'),
         el('label', { title: 'Delete the examples once they are used' }, this.removeExamples, ' remove examples')),
