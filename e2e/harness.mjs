@@ -45,3 +45,13 @@ export async function openStudio({ args = [], viewport = { width: 1280, height: 
     close: () => context.close(),
   };
 }
+
+/** A mouse stroke on the view from vertex `vertex`'s screen position, `steps` moves to (dx, dy) pixels away; returns where it started. */
+export async function strokeFromVertex(page, vertex, dx, dy, steps = 10) {
+  const p = await page.evaluate((i) => window.blendface.vertexScreen(i), vertex);
+  await page.mouse.move(p.x, p.y);
+  await page.mouse.down();
+  for (let k = 1; k <= steps; k++) await page.mouse.move(p.x + (dx * k) / steps, p.y + (dy * k) / steps);
+  await page.mouse.up();
+  return p;
+}

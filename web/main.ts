@@ -45,6 +45,7 @@ import { addCombination } from './edit/ops/combination';
 import { analyseTargets, rebuildAsComponents } from './edit/ops/pca-rebuild';
 import { transferTargets } from './edit/ops/transfer-targets';
 import { planPersonalise, type ExampleFit } from './edit/ops/personalise-from-examples';
+import { markExamples, setExampleWeights } from './edit/ops/example-weights';
 import { personaliseInWorker } from './rigging/personalise-in-worker';
 import { examplesFromObj, examplesFromScene } from './edit/ops/examples-from-file';
 import { EditPanel, formatWeights, parseWeights } from './ui/edit-panel';
@@ -510,26 +511,12 @@ const editPanel = new EditPanel($('panel'), {
   },
   markExamples: (names, on) => {
     if (!names.length) { messages.info('Pick the targets to mark in the list first.'); return; }
-    edit('Example', (t) => t.map((x) => {
-      if (!names.includes(x.name)) return x;
-      if (on && x.drivers) throw new EditError(`"${x.name}" is a combination target, not an expression`);
-      return { ...x, example: on ? (x.example ?? {}) : undefined };
-    }), () => (on ? `${names.length === 1 ? `"${names[0]}" is` : `${names.length} targets are`} now an example (★): set its weights, or leave them empty to have them found.` : `${names.join(', ')}: ordinary target${names.length > 1 ? 's' : ''} again.`), () => names);
+    edit('Example', (t) => markExamples(t, names, on), () => (on ? `${names.length === 1 ? `"${names[0]}" is` : `${names.length} targets are`} now an example (★): set its weights, or leave them empty to have them found.` : `${names.join(', ')}: ordinary target${names.length > 1 ? 's' : ''} again.`), () => names);
   },
   setExampleWeights: (name, text) => {
     let w: Record<string, number>;
     try { w = parseWeights(text); } catch (e) { messages.error(`Weights of "${name}": ${(e as Error).message}. Nothing was changed.`); return; }
-    edit('Example weights', (t) => {
-      const ex = targetNamed(t, name);
-      if (!ex.example) throw new EditError(`"${name}" is not an example: press Use as example first`);
-      for (const [n, x] of Object.entries(w)) {
-        const tt = t.find((y) => y.name === n);
-        if (!tt) throw new EditError(`the rig has no target "${n}"`);
-        if (tt === ex || tt.example || tt.drivers) throw new EditError(`"${n}" is ${tt === ex ? 'the example itself' : tt.drivers ? 'a combination target' : 'an example too'}: weights go on the rig's ordinary targets`);
-        if (!Number.isFinite(x) || x < tt.lo || x > tt.hi) throw new EditError(`${n}'s weight ${x} is outside its range [${tt.lo}, ${tt.hi}]`);
-      }
-      return t.map((y) => (y === ex ? { ...y, example: w } : y));
-    }, () => (Object.keys(w).length ? `"${name}" is the face at ${formatWeights(w)}.` : `"${name}"'s weights are not known: Personalise will find them.`), () => [name]);
+    edit('Example weights', (t) => setExampleWeights(t, name, w), () => (Object.keys(w).length ? `"${name}" is the face at ${formatWeights(w)}.` : `"${name}"'s weights are not known: Personalise will find them.`), () => [name]);
   },
   poseExample: (name) => {
     const ex = model?.targets.find((t) => t.name === name)?.example;

@@ -333,12 +333,14 @@ export function judgeEditorPersonalise(rig: AutoRig, scene: THREE.Object3D, arti
     const targets = readTargets(model);
     const delta = (t: EditTarget) => shapeDelta(model, t.shapes.find((s) => s.knot === 1)!);
     const byName = new Map(targets.map((t) => [t.name, t]));
+    // the judged targets' deltas before personalising (core numbering), read once
+    const before = names.map((nm) => delta(byName.get(nm)!));
     const exampleTargets: EditTarget[] = examples.map((e, j) => {
       const d = toCore(e);
       // off the head, the rig's own motion at the given weights
       given[j].forEach((w, a) => {
         if (!w) return;
-        const td = delta(byName.get(names[a])!);
+        const td = before[a];
         for (let v = 0; v < nv; v++) if (!onHead[v]) for (let c = 0; c < 3; c++) d[v * 3 + c] += w * td[v * 3 + c];
       });
       return { name: `pose ${j + 1}`, lo: 0, hi: 1, example: Object.fromEntries(names.flatMap((nm, a) => (given[j][a] ? [[nm, given[j][a]]] : []))), shapes: [{ knot: 1, delta: d }] };
@@ -351,7 +353,7 @@ export function judgeEditorPersonalise(rig: AutoRig, scene: THREE.Object3D, arti
     const face = judged.face.map((v) => { const i = rig.head.primitives.findIndex((p) => v >= p.offset && v < p.offset + p.count); return offsets[i] + v - rig.head.primitives[i].offset; });
     const scores = names.map((nm, a) => {
       const t = toCore(truth[a]), ref = norm2(t, face);
-      return { transfer: Math.sqrt(diff2(delta(byName.get(nm)!), t, face) / ref), personalised: Math.sqrt(diff2(delta(after.get(nm)!), t, face) / ref) };
+      return { transfer: Math.sqrt(diff2(before[a], t, face) / ref), personalised: Math.sqrt(diff2(delta(after.get(nm)!), t, face) / ref) };
     });
     return { transferMedian: median(scores.map((x) => x.transfer)), personalisedMedian: median(scores.map((x) => x.personalised)), mirrored: r.mirrored, ms };
   } finally { model.dispose(); }

@@ -6,7 +6,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { openStudio, DATA, ROOT, validateGltf } from '../harness.mjs';
+import { openStudio, strokeFromVertex, DATA, ROOT, validateGltf } from '../harness.mjs';
 
 const MOUTH_CORNER_LEFT = 291; // subject's left (viewer's right)
 const CHEEK_LEFT = 425;
@@ -28,15 +28,7 @@ const select = (...n) => s.page.selectOption('#edit-list', n);
 const setWeights = (w) => api((w) => { const b = window.blendface; b.setAll(b.names().map((n) => w[n] ?? 0)); }, w);
 
 
-/** A mouse stroke from a vertex's screen position, `steps` moves to (dx, dy) pixels away. */
-async function stroke(vertex, dx, dy, steps = 10) {
-  const p = await api((i) => window.blendface.vertexScreen(i), vertex);
-  await s.page.mouse.move(p.x, p.y);
-  await s.page.mouse.down();
-  for (let k = 1; k <= steps; k++) await s.page.mouse.move(p.x + (dx * k) / steps, p.y + (dy * k) / steps);
-  await s.page.mouse.up();
-  return p;
-}
+const stroke = (vertex, dx, dy, steps) => strokeFromVertex(s.page, vertex, dx, dy, steps);
 
 async function setBrush(brush, { radius = 40, strength = 0.5, symmetric = true } = {}) {
   await s.page.selectOption('#sculpt-brush', brush);

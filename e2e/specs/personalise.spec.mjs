@@ -8,7 +8,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { readFileSync } from 'node:fs';
-import { openStudio, DATA, validateGltf } from '../harness.mjs';
+import { openStudio, strokeFromVertex, DATA, validateGltf } from '../harness.mjs';
 
 const MOUTH_CORNER_LEFT = 291; // subject's left (viewer's right)
 let s;
@@ -51,13 +51,7 @@ async function personalise() {
   return h.jsonValue();
 }
 
-async function stroke(vertex, dx, dy, steps = 10) {
-  const p = await api((i) => window.blendface.vertexScreen(i), vertex);
-  await s.page.mouse.move(p.x, p.y);
-  await s.page.mouse.down();
-  for (let k = 1; k <= steps; k++) await s.page.mouse.move(p.x + (dx * k) / steps, p.y + (dy * k) / steps);
-  await s.page.mouse.up();
-}
+const stroke = (vertex, dx, dy, steps) => strokeFromVertex(s.page, vertex, dx, dy, steps);
 
 const POSE = { mouthSmileLeft: 0.7, mouthSmileRight: 0.7, jawOpen: 0.2 };
 

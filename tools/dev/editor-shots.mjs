@@ -1,5 +1,5 @@
 // Screenshots of the rig editor for the README: node tools/dev/editor-shots.mjs (BLENDFACE_URL set to a running studio)
-import { openStudio } from '../../e2e/harness.mjs';
+import { openStudio, strokeFromVertex } from '../../e2e/harness.mjs';
 const s = await openStudio({ viewport: { width: 1280, height: 860 } });
 const { page } = s;
 const shot = async (name) => { await page.screenshot({ path: `docs/images/${name}`, type: 'jpeg', quality: 78 }); if (process.env.SHOT_PNG) await page.screenshot({ path: `${process.env.SHOT_PNG}/${name.replace(/jpg$/, 'png')}` }); };
@@ -39,11 +39,7 @@ await page.setChecked('#edit-zero', true);
 await page.click('#edit-from-mix');
 await page.locator('#sculpt-radius').fill('45');
 await page.setChecked('#sculpt-on', true);
-const c = await page.evaluate(() => window.blendface.vertexScreen(291));
-await page.mouse.move(c.x, c.y);
-await page.mouse.down();
-for (let k = 1; k <= 10; k++) await page.mouse.move(c.x + 1.4 * k, c.y - 1.6 * k);
-await page.mouse.up();
+await strokeFromVertex(page, 291, 14, -16);
 await page.setChecked('#sculpt-on', false);
 await page.click('#personalise-go');
 await page.waitForFunction(() => /^Personalised/.test(window.blendface.message()), null, { timeout: 60_000 });

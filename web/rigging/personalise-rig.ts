@@ -59,7 +59,7 @@ export interface PersonaliseJob {
  * The personalisation of the targets of `set` that have a shape at knot 1, put together (those
  * shapes are the prior; a target's other shapes follow its change scaled by their knot, targets
  * without one are left as they are). `symmetry` is asked for only when an example with weights
- * will be mirrored. `personaliseShapes` solves it at once; `personaliseInWorker` off the main thread.
+ * will be mirrored. `solvePersonalise` solves it on this thread, `personaliseInWorker` off it.
  *
  * @example
  * const job = personaliseJob({ names, shapes, deltas }, examples, () => sym);
@@ -105,29 +105,24 @@ export function personaliseJob(set: ShapeSet, examples: Example[], symmetry: (()
   };
 }
 
-/**
- * Personalises the targets of `set` at once (see `personaliseJob`).
- *
- * @example
- * const p = personaliseShapes({ names, shapes, deltas }, [{ name: 'smile', delta, weights: { mouthSmileLeft: 0.8 } }], () => sym);
- */
-export function personaliseShapes(set: ShapeSet, examples: Example[], symmetry: (() => HeadSymmetry | null) | null, o: PersonaliseOptions = {}): Personalised {
-  const job = personaliseJob(set, examples, symmetry, o);
-  return job.finish(job.prior.length ? personaliseTargets(job.prior, job.examples, job.weights, job.options) : []);
+/** Runs a job's solve here, on this thread (`personaliseInWorker` runs it off it). */
+export function solvePersonalise(job: PersonaliseJob): Float32Array[] {
+  return job.prior.length ? personaliseTargets(job.prior, job.examples, job.weights, job.options) : [];
 }
 
-/** `personaliseJob` on an auto-rig: the transferred targets are the prior, the head's plane of symmetry mirrors the examples (`paired`: the share of its vertices paired, once asked). */
-export function personaliseRigJob(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): PersonaliseJob & { paired: () => number } {
+/** `personaliseJob` on an auto-rig: the transferred targets are the prior, the head's plane of symmetry mirrors the examples (`paired`: the share of its vertices paired, 0 when it was not needed). */
+export function personaliseRigJob(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): PersonaliseJob & { paired: number } {
   const names = rig.template.targets.map((t) => t.name);
   const shapes = rig.template.shapes.map((s) => ({ target: names.indexOf(s.target), knot: s.knot }));
   let paired = 0;
+  // personaliseJob asks for the symmetry while it runs, so `paired` is known when it returns
   const sym = o.mirror === false ? null : () => { const h = headSymmetry(rig); paired = h?.paired ?? 0; return h; };
-  return { ...personaliseJob({ names, shapes, deltas: rig.deltas }, examples, sym, o), paired: () => paired };
+  const job = personaliseJob({ names, shapes, deltas: rig.deltas }, examples, sym, o);
+  return { ...job, paired };
 }
 
-/** `personaliseShapes` on an auto-rig (see `personaliseRigJob`), solved at once. */
+/** Personalises an auto-rig's targets at once (see `personaliseRigJob`). */
 export function personaliseRig(rig: AutoRig, examples: Example[], o: PersonaliseRigOptions = {}): Personalised & { paired: number } {
   const job = personaliseRigJob(rig, examples, o);
-  const p = job.finish(job.prior.length ? personaliseTargets(job.prior, job.examples, job.weights, job.options) : []);
-  return { ...p, paired: job.paired() };
+  return { ...job.finish(solvePersonalise(job)), paired: job.paired };
 }

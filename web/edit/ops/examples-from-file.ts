@@ -17,6 +17,8 @@
 import type * as THREE from 'three';
 import { parseShapeName, type RigModel } from '../../rig/rig-model';
 import { EditError, uniqueName, type EditTarget } from '../rig-targets';
+import { positionsOf } from '../write-targets';
+import { ownTargets } from '../../rigging/head-mesh';
 
 export interface FileExamples { targets: EditTarget[]; added: string[]; skipped: string[] }
 
@@ -28,25 +30,9 @@ export function examplesFromScene(model: RigModel, targets: EditTarget[], scene:
   const meshes: FileMesh[] = [];
   scene.traverse((o) => {
     const m = o as THREE.Mesh;
-    if (!m.isMesh) return;
-    const g = m.geometry, pos = g.attributes.position;
-    const base = xyz(pos);
-    const names = Object.entries(m.morphTargetDictionary ?? {}).sort((a, b) => a[1] - b[1]).map(([n]) => n);
-    const morphs = (g.morphAttributes.position ?? []).map((a, i): [string, ArrayLike<number>] => {
-      const d = xyz(a);
-      if (!g.morphTargetsRelative) for (let k = 0; k < d.length; k++) d[k] -= base[k];
-      return [names[i] ?? `target ${i}`, d];
-    });
-    meshes.push({ name: m.name, positions: base, morphs });
+    if (m.isMesh) meshes.push({ name: m.name, positions: positionsOf(m.geometry), morphs: [...ownTargets(m)] });
   });
   return examplesFrom(model, targets, meshes, label);
-}
-
-/** An attribute's x y z per vertex as a dense array (interleaved, normalised or not). */
-function xyz(a: THREE.BufferAttribute | THREE.InterleavedBufferAttribute): Float32Array {
-  const out = new Float32Array(a.count * 3);
-  for (let i = 0; i < a.count; i++) { out[i * 3] = a.getX(i); out[i * 3 + 1] = a.getY(i); out[i * 3 + 2] = a.getZ(i); }
-  return out;
 }
 
 /** Examples from an OBJ file's vertices (`v x y z` lines, in order): one example, the file's shape. */

@@ -11,9 +11,9 @@
  * const r = personaliseFromExamples(model, readTargets(model), { examples: ['mix'] });
  * r.report; // [{ name: 'mix', before: 0.41, after: 0.08, weights: { mouthSmileLeft: 0.7, … } }]
  */
-import { personaliseTargets, type PersonaliseOptions } from '../../core';
+import type { PersonaliseOptions } from '../../core';
 import type { RigModel } from '../../rig/rig-model';
-import { personaliseJob, type Example, type PersonaliseJob } from '../../rigging/personalise-rig';
+import { personaliseJob, solvePersonalise, type Example, type PersonaliseJob } from '../../rigging/personalise-rig';
 import type { HeadSymmetry } from '../../rigging/mirror-examples';
 import { rigMirrorMap } from '../mirror-maps';
 import { EditError, shapeDelta, targetDeltaAt, targetNamed, type EditTarget } from '../rig-targets';
@@ -91,7 +91,7 @@ export function planPersonalise(model: RigModel, targets: EditTarget[], o: Perso
 /** Personalises the rig's targets from its examples at once (see the file comment and `planPersonalise`). */
 export function personaliseFromExamples(model: RigModel, targets: EditTarget[], o: PersonaliseFromExamplesOptions = {}): PersonalisedRig {
   const plan = planPersonalise(model, targets, o);
-  return plan.finish(personaliseTargets(plan.job.prior, plan.job.examples, plan.job.weights, plan.job.options));
+  return plan.finish(solvePersonalise(plan.job));
 }
 
 /** ‖Σ_t targets(w_t) − example‖ / ‖example‖, the rig evaluated with its in-betweens. */
