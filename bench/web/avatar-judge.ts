@@ -55,6 +55,13 @@ export interface AvatarJudge {
   network: AvatarScore;
   networkVsMediapipe: number;
   uncalibrated: AvatarScore;
+  /**
+   * The neutral-only trackers: each tracker's uncalibrated reading of the still neutral face (its
+   * mean over the first 20 frames) held on every scored frame. Blendface after *Calibrate neutral*
+   * and MediaPipe with its neutral subtracted would hold 0 there: the all-zero tracker.
+   */
+  neutralOnly: AvatarScore;
+  mediapipeNeutralOnly: AvatarScore;
   /** After *Calibrate neutral* on the first still, neutral frames. */
   calibrated: AvatarScore;
   /**
@@ -369,6 +376,11 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     const scoredFrames = frames.filter((_, f) => scored[f]);
     const zeroHead = scoredFrames.map((fr) => new THREE.Quaternion().setFromEuler(new THREE.Euler(fr.pitch, fr.yaw, fr.roll, 'YXZ')).angleTo(new THREE.Quaternion()) / deg);
     const uncal = score(names, tScored, pick(raw.got), raw.headErr, []);
+    // a reading of the first 20 still neutral frames, held on every scored frame
+    const held = (got: Float32Array) => {
+      const base = names.map((_, k) => { let s = 0; for (let f = 0; f < 20; f++) s += got[f * names.length + k]; return s / 20; });
+      return Float32Array.from(tScored, (_, i) => base[i % names.length]);
+    };
     // each take's calibrated readings, as a take at the curves' own times, cleaned against the others
     const cleaned = Float32Array.from(cal.got), smoothed = Float32Array.from(cal.got);
     takes.forEach((_, ti) => {
@@ -402,6 +414,8 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       // MediaPipe's own readings of the neutral frames (as shipped, and its neutral subtracted): the peer's neutral max beside ours
       mediapipeNeutral: { ...score(names, tScored, pick(mp.neutralSub), mp.headErr, []), ...neutralOf(mp.neutralSub) },
       uncalibrated: uncal,
+      neutralOnly: score(names, tScored, held(raw.got), zeroHead, []),
+      mediapipeNeutralOnly: score(names, tScored, held(mp.got), zeroHead, []),
       calibrated: score(names, tScored, pick(cal.got), cal.headErr, []),
       personal: own ? score(names, tScored, pick(own.got), own.headErr, []) : null,
       steps,

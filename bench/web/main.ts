@@ -270,6 +270,7 @@ const decodeFrames = (urls: string[]) => Promise.all(urls.map(async (u) => { con
     ['quality.avatar_vs_mediapipe', r.calibrated.maeMean / r.mediapipeNeutral.maeMean, 'x (Blendface calibrated ÷ MediaPipe with its neutral subtracted; lower is better)'],
     ['quality.avatar_uncalibrated_mae_mean', r.uncalibrated.maeMean, 'weight MAE over 51 targets, no calibration'],
     ['quality.avatar_zero_mae_mean', r.zero.maeMean, 'weight MAE of the all-zero tracker on the same frames'],
+    ['quality.avatar_neutral_only_mae_mean', r.neutralOnly.maeMean, `weight MAE of the neutral-only tracker: Blendface's uncalibrated reading of the still neutral face held on every frame (headline 8: ${r.neutralOnly.headlineMean.toFixed(3)}; MediaPipe's the same way: ${r.mediapipeNeutralOnly.maeMean.toFixed(3)}, headline ${r.mediapipeNeutralOnly.headlineMean.toFixed(3)})`],
     ['quality.avatar_best_constant_mae_mean', r.bounds.bestConstant, 'each target read as its true curve\'s median on every frame (an oracle that sees nothing)'],
     ['quality.avatar_oracle_affine_mae_mean', r.bounds.affine.calibrated, `the calibrated readings through each target's best affine map fitted on these frames' truth (a bound on any per-target calibration; MediaPipe's the same way: ${r.bounds.affine.mediapipe.toFixed(3)})`],
     ['quality.avatar_zero_headline_mae_mean', r.zero.headlineMean, 'the eight headline targets, the all-zero tracker'],
