@@ -19,6 +19,7 @@ import { TakesPanel } from './ui/takes-panel';
 import { Timeline } from './ui/timeline';
 import { CameraPanel } from './ui/camera-panel';
 import { CameraError, GUIDED_EXPRESSIONS, Tracker } from './track/tracker';
+import { DEFAULT_FIELD_OF_VIEW_DEG, FIELD_OF_VIEW_RANGE } from './track/observations';
 import { DEFAULT_LANDMARK_MODEL, type LandmarkModel } from './track/landmark-client';
 import { faceBasisFromGltf } from './track/face-basis';
 import { RigModel } from './rig/rig-model';
@@ -963,11 +964,18 @@ let tracker: Tracker | null = null;
 let camera: CameraPanel | null = null;
 const MODEL_KEY = 'blendface.landmarkModel';
 const MODELS: readonly LandmarkModel[] = ['v2', 'attention', 'mesh'];
+const FOV_KEY = 'blendface.cameraFieldOfView';
+/** The stored field of view, if it is one the tracker takes. */
+function storedFieldOfView(): number {
+  const v = Number(localStorage.getItem(FOV_KEY));
+  return Number.isFinite(v) && v >= FIELD_OF_VIEW_RANGE[0] && v <= FIELD_OF_VIEW_RANGE[1] ? v : DEFAULT_FIELD_OF_VIEW_DEG;
+}
 async function setUpTracker(gltf: GLTF) {
   const procrustes = await (await fetch(`${import.meta.env.BASE_URL}generated/procrustes-basis.json`)).json();
   const basis = faceBasisFromGltf(gltf);
   const make = (model: LandmarkModel) => {
     const t = new Tracker(pose, basis, procrustes, { model });
+    t.fieldOfViewDeg = storedFieldOfView();
     t.onFrame = (f) => camera?.draw(f);
     // the models load while the studio is idle, so the first face is found quickly
     t.warmUp().catch((e) => messages.error(`The face models did not load (${(e as Error).message}). Run "npm run build".`));
@@ -1018,6 +1026,17 @@ async function setUpTracker(gltf: GLTF) {
       else messages.info(`Every step was skipped: nothing was learnt.`);
     },
     skipExpression: () => tracker!.skipExpression(),
+    setFieldOfView: (deg) => {
+      const [lo, hi] = FIELD_OF_VIEW_RANGE;
+      if (!Number.isFinite(deg) || deg < lo || deg > hi) {
+        messages.error(`The field of view is the camera's width in degrees, from ${lo} to ${hi} (a laptop webcam's is about 60–70°; a spec sheet's 78° diagonal is about 70° across). It stays at ${tracker!.fieldOfViewDeg}°.`);
+        return false;
+      }
+      tracker!.fieldOfViewDeg = deg;
+      localStorage.setItem(FOV_KEY, String(deg));
+      messages.info(`Field of view ${deg}°: perspective is now undone for a camera this wide.${tracker!.neutralCalibrated ? ' Press Calibrate neutral again for a rest pose read the same way.' : ''}`);
+      return true;
+    },
     setModel: async (model) => {
       const wasOn = tracker!.active;
       tracker!.dispose();
@@ -1034,7 +1053,7 @@ async function setUpTracker(gltf: GLTF) {
         mesh: 'Fast landmark model: no gaze, plainer lips and eyes.',
       }[model]);
     },
-  }, saved);
+  }, saved, storedFieldOfView());
   camera.setUnmatched(tracker.unmatched());
   // the character is framed in the part of the view the camera panel leaves free
   const panelEl = camera.root;

@@ -415,6 +415,7 @@ export function exposeTestApi(s: Studio) {
     trackerPersonal: () => s.tracker?.personalTargets ?? [],
     trackerShapeGains: () => Object.fromEntries(s.tracker?.shapeGains ?? []),
     trackerModel: () => s.tracker?.model ?? null,
+    trackerFieldOfView: () => s.tracker?.fieldOfViewDeg ?? null,
     trackerScores: () => ({ ...(s.tracker?.scores ?? {}) }),
     timelineInsert: (t: number) => s.timeline.insertAt(t),
     timelineDelete: () => s.timeline.deleteSelected(),

@@ -243,6 +243,56 @@ test('no request left the origin', () => {
   assert.deepEqual(s.errors, []);
 });
 
+test('the camera\'s field of view: a bad one is refused with a message, a good one is kept across a reload and undoes an off-centre face\'s perspective', async () => {
+  const st = await openStudio();
+  try {
+    const p = st.page;
+    await p.evaluate(() => window.blendface.trackerReady());
+    assert.equal(await p.inputValue('#camera-fov'), '60');
+    for (const bad of ['5', '500', '']) {
+      await p.fill('#camera-fov', bad);
+      await p.dispatchEvent('#camera-fov', 'change');
+      assert.match(await p.evaluate(() => window.blendface.message()), /from 20 to 120/, bad);
+      assert.equal(await p.inputValue('#camera-fov'), '60', 'the field goes back');
+      assert.equal(await p.evaluate(() => window.blendface.trackerFieldOfView()), 60);
+    }
+    // one frame of the clip on the left of an image twice as wide: the face is seen from about 30°
+    // off the camera's axis under 100°, 8° under 30°, and the head reads turned by the difference
+    // unless the field of view is right
+    const wide = await p.evaluate(async (src) => {
+      const img = new Image(); img.src = src; await img.decode();
+      const c = document.createElement('canvas'); c.width = img.width * 2; c.height = img.height;
+      const g = c.getContext('2d'); g.fillStyle = '#808080'; g.fillRect(0, 0, c.width, c.height); g.drawImage(img, 0, 0);
+      return { url: c.toDataURL('image/jpeg', 0.95), width: c.width };
+    }, clipFrames[0]);
+    const headAt = async (fov) => {
+      await p.fill('#camera-fov', String(fov));
+      await p.dispatchEvent('#camera-fov', 'change');
+      assert.match(await p.evaluate(() => window.blendface.message()), new RegExp(`Field of view ${fov}°`));
+      assert.equal(await p.evaluate(() => window.blendface.trackerFieldOfView()), fov);
+      let f;
+      for (let i = 0; i < 8; i++) f = await p.evaluate((u) => window.blendface.trackImage(u), wide.url);
+      assert.ok(f.found, `face found at ${fov}°`);
+      // the face's centre off the image's centre (px), and the image's half width
+      let x = 0; for (let i = 0; i < 468; i++) x += f.landmarks[i * 3] / 468;
+      return { q: await p.evaluate(() => window.blendface.headPose()), dx: Math.abs(x - wide.width / 2), half: wide.width / 2 };
+    };
+    const a = await headAt(100), b = await headAt(30);
+    const deg = (2 * Math.acos(Math.min(1, Math.abs(a.q.reduce((t, v, i) => t + v * b.q[i], 0))))) * 180 / Math.PI;
+    const ray = (h, fov) => Math.atan(h.dx / (h.half / Math.tan((fov * Math.PI) / 360))) * 180 / Math.PI;
+    const expected = ray(a, 100) - ray(b, 30);
+    console.log(`head turned ${deg.toFixed(1)}° between 100° and 30° of field of view (the rays to the face differ by ${expected.toFixed(1)}°)`);
+    assert.ok(Math.abs(deg - expected) < 0.3 * expected, `the head reads ${deg}° apart, the rays ${expected}°`);
+    await p.reload();
+    await p.waitForFunction(() => window.blendface && window.blendface.ready);
+    await p.evaluate(() => window.blendface.ready);
+    assert.equal(await p.inputValue('#camera-fov'), '30', 'kept across a reload');
+    assert.equal(await p.evaluate(() => window.blendface.trackerFieldOfView()), 30);
+  } finally {
+    await st.close();
+  }
+});
+
 test('a denied camera gets a clear message and the studio keeps working', async () => {
   const d = await openStudio({ args: ['--deny-permission-prompts'] });
   try {

@@ -12,16 +12,29 @@
  */
 import { FIT_LANDMARKS, IRIS_CENTRES } from './face-basis';
 
-/** The focal length (px) of a camera with a 60° horizontal field of view, the default when none is known. */
-const defaultFocalPx = (width: number): number => width / 2 / Math.tan(Math.PI / 6);
+/** The horizontal field of view (degrees) assumed when the camera's is not known: a laptop webcam's. */
+export const DEFAULT_FIELD_OF_VIEW_DEG = 60;
+/** The narrowest and widest horizontal fields of view a user may give (degrees). */
+export const FIELD_OF_VIEW_RANGE: readonly [number, number] = [20, 120];
+
+/**
+ * The focal length (px) of a camera `width` pixels wide with a horizontal field of view of
+ * `fovDeg` degrees (default DEFAULT_FIELD_OF_VIEW_DEG).
+ *
+ * @example
+ * focalPxFromFieldOfView(1280, 70); // 914 px
+ */
+export function focalPxFromFieldOfView(width: number, fovDeg = DEFAULT_FIELD_OF_VIEW_DEG): number {
+  return width / 2 / Math.tan((fovDeg * Math.PI) / 360);
+}
 
 /**
  * Writes the observations of `lm` (468 landmarks, or the attention model's 478 with irises, image
  * pixels of a `width`×`height` image) into `out` (FIT_LANDMARKS × 3: the mesh, then the iris
- * centres, zero without irises) and returns it. `focalPx` null: `defaultFocalPx`.
+ * centres, zero without irises) and returns it. `focalPx` null: a 60° horizontal field of view's.
  */
 export function toObservations(lm: Float32Array, width: number, height: number, focalPx: number | null, out: Float32Array): Float32Array {
-  const f = focalPx ?? defaultFocalPx(width);
+  const f = focalPx ?? focalPxFromFieldOfView(width);
   const cx = width / 2, cy = height / 2;
   const irises = lm.length >= 478 * 3;
   for (let i = 0; i < FIT_LANDMARKS; i++) {

@@ -17,7 +17,7 @@ import { FIT_LANDMARKS } from './face-basis';
 import { IRIS_TWINS, landmarkTwins } from './mirror-reading';
 import { closeCamera, eachVideoFrame, openCamera } from './camera';
 import { DEFAULT_LANDMARK_MODEL, LandmarkClient, type LandmarkModel, type LandmarkResult } from './landmark-client';
-import { toObservations } from './observations';
+import { DEFAULT_FIELD_OF_VIEW_DEG, focalPxFromFieldOfView, toObservations } from './observations';
 import { HeadFilter } from './head-filter';
 import { Calibration, type ExpressionLearning, type ExpressionResult } from './calibration';
 import { trackingFit, type TrackingFit, type TrackingFitOptions } from './tracking-fit';
@@ -84,8 +84,15 @@ export class Tracker {
   readonly video = document.createElement('video');
   /** Called with each frame's observations (3 per landmark) before they are fitted: benchmarks record them. */
   onObservation: ((obs: Float32Array) => void) | null = null;
-  /** Camera focal length in pixels (default: from a 60° horizontal field of view). */
+  /** Camera focal length in pixels (default null: from `fieldOfViewDeg` and the frame's width). */
   focalPx: number | null = null;
+  /**
+   * The camera's horizontal field of view in degrees, used when `focalPx` is null (default 60, a
+   * laptop webcam's). Perspective is undone with it, so a turned head reads truer when it is right.
+   */
+  fieldOfViewDeg = DEFAULT_FIELD_OF_VIEW_DEG;
+  /** Whether *Calibrate neutral* made the neutral in use (not the automatic one). */
+  get neutralCalibrated(): boolean { return this.cal.calibrated && !this.cal.automatic; }
   /** Counters for readouts and tests. */
   stats = { startedAt: 0, firstFaceAt: 0, firstFaceFrame: -1, frames: 0, found: 0 };
   /** The last 200 landmark-network inference times (ms), for benchmarks. */
@@ -303,10 +310,10 @@ export class Tracker {
   /**
    * Fits and applies one frame of landmarks (468, or the attention model's 478 with irises) in
    * image pixels (x right, y down, z away from the camera in x's scale, relative to the face) from
-   * a `width`×`height` image (perspective undone with `focalPx`, observations.ts); returns the fit's ms.
+   * a `width`×`height` image (perspective undone with `focalPx` or `fieldOfViewDeg`, observations.ts); returns the fit's ms.
    */
   fitLandmarks(lm: Float32Array, width: number, height: number, frameTimeMs = performance.now(), scores: Float32Array | null = null): number {
-    toObservations(lm, width, height, this.focalPx, this.obs);
+    toObservations(lm, width, height, this.focalPx ?? focalPxFromFieldOfView(width, this.fieldOfViewDeg), this.obs);
     this.onObservation?.(this.obs);
     const t0 = performance.now();
     this.cal.beforeFit(this.obs, frameTimeMs, scores);

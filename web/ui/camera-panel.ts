@@ -1,6 +1,6 @@
 /**
  * The camera panel: start/stop the webcam, pause, calibrate neutral and then expressions, the landmark model (the
- * Face Landmarker's v2, the v1 attention mesh, or the fast plain mesh without gaze), a mirrored preview with the landmarks (irises
+ * Face Landmarker's v2, the v1 attention mesh, or the fast plain mesh without gaze), the camera's field of view, a mirrored preview with the landmarks (irises
  * in blue) drawn over it, fps and latency, and the loaded rig's targets the tracker cannot drive.
  */
 import type { TrackFrame } from '../track/tracker';
@@ -17,6 +17,8 @@ export interface CameraActions {
   skipExpression(): void;
   /** Switch the landmark model (the tracker restarts if it was running). */
   setModel(m: LandmarkModel): Promise<void>;
+  /** Tell the tracker the camera's horizontal field of view (degrees); false when refused (the field goes back). */
+  setFieldOfView(deg: number): boolean;
 }
 
 export class CameraPanel {
@@ -31,10 +33,11 @@ export class CameraPanel {
   private skipBtn = document.createElement('button');
   private guided = false;
   readonly modelSel = document.createElement('select');
+  readonly fovInput = document.createElement('input');
   private on = false;
   private paused = false;
 
-  constructor(container: HTMLElement, private video: HTMLVideoElement, private a: CameraActions, model: LandmarkModel = 'v2') {
+  constructor(container: HTMLElement, private video: HTMLVideoElement, private a: CameraActions, model: LandmarkModel = 'v2', fieldOfViewDeg = 60) {
     this.root.className = 'camera-panel';
     this.root.id = 'camera-panel';
     this.preview.width = 240; this.preview.height = 180;
@@ -78,6 +81,20 @@ export class CameraPanel {
       this.modelSel.disabled = true;
       try { await a.setModel(this.modelSel.value as LandmarkModel); } finally { this.modelSel.disabled = false; }
     });
+    // the camera's field of view: perspective is undone with it (a laptop webcam's is about 60–70°)
+    const fov = document.createElement('label');
+    fov.className = 'camera-fov';
+    fov.title = 'Your camera\'s horizontal field of view, from its spec sheet (laptop webcams: about 60–70°; 78° diagonal is about 70° across). Head turns read truer when it is right.';
+    this.fovInput.id = 'camera-fov';
+    this.fovInput.type = 'number';
+    this.fovInput.min = '20'; this.fovInput.max = '120'; this.fovInput.step = '1';
+    let fovValue = String(fieldOfViewDeg);
+    this.fovInput.value = fovValue;
+    this.fovInput.addEventListener('change', () => {
+      if (a.setFieldOfView(Number(this.fovInput.value.trim() || NaN))) fovValue = this.fovInput.value;
+      else this.fovInput.value = fovValue;
+    });
+    fov.append('Field of view ', this.fovInput, '°');
     const row = document.createElement('div');
     row.className = 'camera-buttons';
     const toggle = document.createElement('button');
@@ -86,7 +103,7 @@ export class CameraPanel {
     toggle.title = 'Show or hide the camera preview';
     toggle.textContent = 'Hide';
     toggle.addEventListener('click', () => { const c = this.root.classList.toggle('collapsed'); toggle.textContent = c ? 'Show' : 'Hide'; });
-    row.append(this.startBtn, this.pauseBtn, this.calibBtn, this.exprBtn, this.skipBtn, this.modelSel, toggle);
+    row.append(this.startBtn, this.pauseBtn, this.calibBtn, this.exprBtn, this.skipBtn, this.modelSel, fov, toggle);
     this.root.append(row, this.preview, this.readout, this.unmatchedEl);
     container.append(this.root);
     this.setOn(false);
