@@ -80,6 +80,8 @@ const results: Line[] = [];
     ['quality.heldout_mp_mae_mean', overHeldout((x) => x.peer!.maeMean), `weight (MediaPipe's Face Landmarker on the same frames, as shipped; its neutral reading subtracted: ${overHeldout((x) => x.peer!.neutralMaeMean).toFixed(3)})`],
     ['quality.heldout_zero_mae_mean', overHeldout((x) => x.zero.maeMean), 'weight (do-nothing baseline on the held-out seeds)'],
     ['quality.heldout_neutral_only_mae_mean', overHeldout((x) => x.neutral.maeMean), 'weight (neutral-only baseline on the held-out seeds)'],
+    ...Object.keys(r.mae).map((k) => [`quality.heldout_mae_${k}`, overHeldout((x) => x.mae[k]), 'weight (held-out seeds)'] as Line),
+    ...Object.keys(r.mae).map((k) => [`quality.heldout_zero_mae_${k}`, overHeldout((x) => x.zero.mae[k]), 'weight (do-nothing baseline on the held-out seeds)'] as Line),
     ['quality.heldout_vs_zero', overHeldout((x) => x.maeMean) / overHeldout((x) => x.zero.maeMean), 'ratio of the held-out error to the do-nothing one (lower is better)'],
     ['quality.heldout_head_deg', overHeldout((x) => x.headDeg), 'degrees (held-out seeds)'],
     ['quality.heldout_zero_head_deg', overHeldout((x) => x.zero.headDeg), 'degrees (do-nothing baseline on the held-out seeds)'],

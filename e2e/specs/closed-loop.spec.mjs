@@ -38,6 +38,17 @@ test('the tracker recovers head pose and weights from rendered frames of a photo
     const zero = r[id.replace('quality.mae_', 'quality.zero_mae_')];
     assert.ok(r[id] <= 0.8 * zero, `${id} ${r[id]} vs doing nothing ${zero}`);
   }
+  // per target on the held-out seeds (six runs): at most 0.6× doing nothing (seen 0.20× for the
+  // jaw to 0.58× for the right smile), but for two targets this fit does not read that well here:
+  // the left smile (seen 1.02×: the attention network's landmarks move the left mouth corner
+  // when the right eye shuts, with or without the learnt layers) and the puff (0.95×: the network
+  // reports 5–24% of its motion); those two must not get worse than doing nothing by a tenth
+  const weak = new Set(['mouthSmileLeft', 'cheekPuff']);
+  for (const id of Object.keys(r).filter((k) => k.startsWith('quality.heldout_mae_') && !/mean/.test(k))) {
+    const zero = r[id.replace('quality.heldout_mae_', 'quality.heldout_zero_mae_')];
+    const bound = weak.has(id.replace('quality.heldout_mae_', '')) ? 1.1 : 0.6;
+    assert.ok(r[id] <= bound * zero, `${id} ${r[id]} vs doing nothing ${zero} (bound ${bound}×)`);
+  }
   assert.ok(r['quality.head_deg'] <= 0.5 * r['quality.zero_head_deg'] && r['quality.heldout_head_deg'] <= 0.5 * r['quality.heldout_zero_head_deg'], `head error ${r['quality.head_deg']}° / ${r['quality.heldout_head_deg']}° vs facing the camera ${r['quality.zero_head_deg']}° / ${r['quality.heldout_zero_head_deg']}°`);
   // gaze: the rig's own eyes turning, read from the irises
   assert.ok(r['quality.gaze_mae'] < 0.2, `gaze MAE ${r['quality.gaze_mae']}`);
