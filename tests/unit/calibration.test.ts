@@ -41,19 +41,33 @@ describe('Calibration', () => {
     const t = trackingFit(basis, [{ id: 1, weight: 1 }, { id: 33, weight: 1 }, { id: 263, weight: 1 }, { id: 152, weight: 1 }]);
     const relaxed = new Calibration(t, new HeadFilter(), labels);
     frame(relaxed, t, face(t), scores(0.6), 0);
-    expect(relaxed.calibrated).toBe(false);
+    // a loud first frame: a neutral from it for now
+    expect(relaxed.calibrated && relaxed.automatic).toBe(true);
+    expect(relaxed.scoreNeutral![1]).toBeCloseTo(0.6, 5);
+    // the first relaxed frame replaces it
     frame(relaxed, t, face(t), scores(0.1), 33);
     expect(relaxed.calibrated && relaxed.automatic).toBe(true);
+    expect(relaxed.scoreNeutral![1]).toBeCloseTo(0.1, 5);
 
-    // a face the network always reads as half expressed: after the window, the quietest frames
+    // a face the network always reads as half expressed: from its first frame, then from the
+    // quietest of the first frames, the last time at the end of the window
     const t2 = trackingFit(basis, [{ id: 1, weight: 1 }, { id: 33, weight: 1 }, { id: 263, weight: 1 }, { id: 152, weight: 1 }]);
     const busy = new Calibration(t2, new HeadFilter(), labels);
-    for (let f = 0; f < AUTO_NEUTRAL_WINDOW - 1; f++) frame(busy, t2, face(t2), scores(0.4 + 0.02 * f), f * 33);
-    expect(busy.calibrated).toBe(false);
-    frame(busy, t2, face(t2), scores(0.9), 500);
+    const level = (f: number) => 0.9 - 0.02 * f;
+    frame(busy, t2, face(t2), scores(level(0)), 0);
     expect(busy.calibrated && busy.automatic).toBe(true);
-    // its score neutral is the quietest frames' reading (0.40…0.48), not the loud ones'
-    expect(busy.scoreNeutral![1]).toBeCloseTo(0.4 + 0.02 * ((AUTO_NEUTRAL_QUIETEST - 1) >> 1), 5);
+    expect(busy.scoreNeutral![1]).toBeCloseTo(level(0), 5);
+    for (let f = 1; f < AUTO_NEUTRAL_WINDOW; f++) {
+      frame(busy, t2, face(t2), scores(level(f)), f * 33);
+      // the steps between keep the neutral they made: at 5 frames, the quietest two (the 4th and 5th)
+      if (f === 4) expect(busy.scoreNeutral![1]).toBeCloseTo((level(3) + level(4)) / 2, 5);
+    }
+    // at the window's end, the quietest five (the last five: 0.62…0.54), not the loud ones
+    const last = Array.from({ length: AUTO_NEUTRAL_QUIETEST }, (_, i) => level(AUTO_NEUTRAL_WINDOW - 1 - i)).sort((a, b) => a - b);
+    expect(busy.scoreNeutral![1]).toBeCloseTo(last[(AUTO_NEUTRAL_QUIETEST - 1) >> 1], 5);
+    // one more loud frame changes nothing: the window is over
+    frame(busy, t2, face(t2), scores(0.9), 600);
+    expect(busy.scoreNeutral![1]).toBeCloseTo(last[(AUTO_NEUTRAL_QUIETEST - 1) >> 1], 5);
     // no labels: no automatic neutral
     const none = new Calibration(t2, new HeadFilter(), null);
     frame(none, t2, face(t2), scores(0), 0);

@@ -34,14 +34,16 @@ export const MIN_SCORE_RISE = 0.2;
  * all read a relaxed face (each expression score, gaze aside, at most AUTO_NEUTRAL_MAX_SCORE) make a
  * provisional personal neutral, as *Calibrate neutral* makes one: from the first such frame, made
  * again from all of them at each count of AUTO_NEUTRAL_STEPS, the last being final. A face the
- * network never reads that relaxed (a resting mouth it takes for a shrug) gets one from the
- * quietest AUTO_NEUTRAL_QUIETEST of its first AUTO_NEUTRAL_WINDOW frames (by their largest
- * expression score) instead, until enough relaxed frames come.
+ * network does not read that relaxed (a resting mouth it takes for a shrug) gets one from the
+ * quietest of its first frames (by their largest expression score) until a relaxed frame comes:
+ * at each [frames seen, quietest kept] of AUTO_NEUTRAL_FALLBACK, the last being the quietest
+ * AUTO_NEUTRAL_QUIETEST of AUTO_NEUTRAL_WINDOW frames.
  */
 export const AUTO_NEUTRAL_STEPS: readonly number[] = [1, 3, 8, 20];
 export const AUTO_NEUTRAL_MAX_SCORE = 0.3;
 export const AUTO_NEUTRAL_WINDOW = 15;
 export const AUTO_NEUTRAL_QUIETEST = 5;
+export const AUTO_NEUTRAL_FALLBACK: readonly (readonly [number, number])[] = [[1, 1], [5, 2], [AUTO_NEUTRAL_WINDOW, AUTO_NEUTRAL_QUIETEST]];
 
 /** The fewest frames a neutral calibration with a time limit records (`Calibration.neutral`). */
 export const MIN_CALIBRATION_FRAMES = 8;
@@ -210,7 +212,8 @@ export class Calibration {
 
   /**
    * The automatic neutral: a relaxed frame (by its scores) is kept, and at each step's count the
-   * kept frames make the neutral; until the first, the quietest of the first frames make one.
+   * kept frames make the neutral; until the first, the quietest of the first frames make one
+   * (AUTO_NEUTRAL_FALLBACK).
    */
   private autoNeutral(obs: Float32Array, scores: Float32Array | null): void {
     const a = this.auto;
@@ -218,8 +221,9 @@ export class Calibration {
     const level = this.level(scores);
     if (!a.obs.length && a.seen.length < AUTO_NEUTRAL_WINDOW) {
       a.seen.push({ obs: obs.slice(), scores: scores.slice(), level });
-      if (a.seen.length === AUTO_NEUTRAL_WINDOW && level > AUTO_NEUTRAL_MAX_SCORE) {
-        const quiet = [...a.seen].sort((x, y) => x.level - y.level).slice(0, AUTO_NEUTRAL_QUIETEST);
+      const step = AUTO_NEUTRAL_FALLBACK.find(([seen]) => seen === a.seen.length);
+      if (step && level > AUTO_NEUTRAL_MAX_SCORE) {
+        const quiet = [...a.seen].sort((x, y) => x.level - y.level).slice(0, step[1]);
         this.makeAutoNeutral(quiet.map((q) => q.obs), quiet.map((q) => q.scores));
       }
     }
