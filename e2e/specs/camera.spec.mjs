@@ -258,12 +258,17 @@ test('the camera\'s field of view: a bad one is refused with a message, a good o
     }
     // one frame of the clip on the left of an image twice as wide: the face is seen from about 30°
     // off the camera's axis under 100°, 8° under 30°, and the head reads turned by the difference
-    // unless the field of view is right
+    // unless the field of view is right. A change of it makes the automatic neutral again, so the
+    // face is first shown centred (15 frames: the neutral's window), where the field of view
+    // hardly matters, and then off-centre. With that personal neutral the head reads about half
+    // the rays' difference apart (seen 12.5° of 22.5°; with no neutral yet, 22.5°)
     const wide = await p.evaluate(async (src) => {
       const img = new Image(); img.src = src; await img.decode();
       const c = document.createElement('canvas'); c.width = img.width * 2; c.height = img.height;
       const g = c.getContext('2d'); g.fillStyle = '#808080'; g.fillRect(0, 0, c.width, c.height); g.drawImage(img, 0, 0);
-      return { url: c.toDataURL('image/jpeg', 0.95), width: c.width };
+      const url = c.toDataURL('image/jpeg', 0.95);
+      g.fillRect(0, 0, c.width, c.height); g.drawImage(img, img.width / 2, 0);
+      return { url, centred: c.toDataURL('image/jpeg', 0.95), width: c.width };
     }, clipFrames[0]);
     const headAt = async (fov) => {
       await p.fill('#camera-fov', String(fov));
@@ -271,6 +276,7 @@ test('the camera\'s field of view: a bad one is refused with a message, a good o
       assert.match(await p.evaluate(() => window.blendface.message()), new RegExp(`Field of view ${fov}°`));
       assert.equal(await p.evaluate(() => window.blendface.trackerFieldOfView()), fov);
       let f;
+      for (let i = 0; i < 15; i++) await p.evaluate((u) => window.blendface.trackImage(u), wide.centred);
       for (let i = 0; i < 8; i++) f = await p.evaluate((u) => window.blendface.trackImage(u), wide.url);
       assert.ok(f.found, `face found at ${fov}°`);
       // the face's centre off the image's centre (px), and the image's half width
@@ -282,7 +288,7 @@ test('the camera\'s field of view: a bad one is refused with a message, a good o
     const ray = (h, fov) => Math.atan(h.dx / (h.half / Math.tan((fov * Math.PI) / 360))) * 180 / Math.PI;
     const expected = ray(a, 100) - ray(b, 30);
     console.log(`head turned ${deg.toFixed(1)}° between 100° and 30° of field of view (the rays to the face differ by ${expected.toFixed(1)}°)`);
-    assert.ok(Math.abs(deg - expected) < 0.3 * expected, `the head reads ${deg}° apart, the rays ${expected}°`);
+    assert.ok(deg > 0.4 * expected && deg < 1.3 * expected, `the head reads ${deg}° apart, the rays ${expected}°`);
     await p.reload();
     await p.waitForFunction(() => window.blendface && window.blendface.ready);
     await p.evaluate(() => window.blendface.ready);

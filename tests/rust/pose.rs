@@ -293,3 +293,34 @@ fn evidence_pulls_a_target_towards_its_value_by_its_strength_and_leaves_the_othe
     let back = settle(&mut fit);
     assert!((back[0] - 0.6).abs() < 1e-3 && (back[1] - 0.3).abs() < 1e-3, "no evidence, the landmarks alone: {back:?}");
 }
+
+#[test]
+fn a_neutral_calibrated_with_the_head_turned_keeps_the_faces_shape_not_its_turn() {
+    // the observed depth reads 0.4 of the true one (as the landmark network's does), and the pose
+    // trusts it ¼; calibrated on frames turned 25°, the fit then reads a frontal face and a turned
+    // one within 1° and 2° (seen 0.55° and 1.55°; a calibration that fitted its poses trusting the
+    // depth fully kept part of the turn in the personal neutral: 1.62° and 3.20°)
+    let mut r = Rng::new(47);
+    let (n_lm, n_t) = (90, 4);
+    let (neutral, basis) = synthetic_face(&mut r, n_lm, n_t, 0.4);
+    let opt = FitOptions { l2: 1e-6, l1: 0.0, temporal: 0.0, alternations: 4, depth_weight: 0.25, pose_depth: 0.25 };
+    let mut fit = plain_fitter(&neutral, &basis, n_lm, n_t, 30, opt);
+    let yaw = |deg: f64| { let (s, c) = (deg.to_radians().sin(), deg.to_radians().cos()); [c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c] };
+    let seen = |rr: &[f64; 9]| -> Vec<f32> {
+        let mut o = observe(&neutral, &basis, &vec![0.0; n_t], rr, 10.0, [5.0, 2.0, 300.0], || 0.0);
+        for i in 0..n_lm { o[i * 3 + 2] = 300.0 + 0.4 * (o[i * 3 + 2] - 300.0); }
+        o
+    };
+    for _ in 0..8 { fit.calibrate(&seen(&yaw(25.0))); }
+    fit.finish_calibration();
+    let angle = |a: &[f64; 9], b: &[f64; 9]| {
+        let tr: f64 = (0..3).map(|i| (0..3).map(|k| a[k * 3 + i] * b[k * 3 + i]).sum::<f64>()).sum();
+        ((tr - 1.0) / 2.0).clamp(-1.0, 1.0).acos().to_degrees()
+    };
+    for deg in [0.0, 25.0] {
+        let rr = yaw(deg);
+        for _ in 0..6 { fit.fit(&seen(&rr)); }
+        let e = angle(&fit.pose.r, &rr);
+        assert!(e < if deg == 0.0 { 1.0 } else { 2.0 }, "turned {deg}°: read {e}° off");
+    }
+}

@@ -37,7 +37,7 @@ const frame = (cal: Calibration, t: TrackingFit, obs: Float32Array, s: Float32Ar
 };
 
 describe('Calibration', () => {
-  it('makes an automatic neutral from the first relaxed frame, and from the quietest of the first frames when none reads relaxed', () => {
+  it('makes an automatic neutral from the first relaxed frame, and from the quietest of the first frames when none reads relaxed', async () => {
     const t = trackingFit(basis, [{ id: 1, weight: 1 }, { id: 33, weight: 1 }, { id: 263, weight: 1 }, { id: 152, weight: 1 }]);
     const relaxed = new Calibration(t, new HeadFilter(), labels);
     frame(relaxed, t, face(t), scores(0.6), 0);
@@ -68,6 +68,19 @@ describe('Calibration', () => {
     // one more loud frame changes nothing: the window is over
     frame(busy, t2, face(t2), scores(0.9), 600);
     expect(busy.scoreNeutral![1]).toBeCloseTo(last[(AUTO_NEUTRAL_QUIETEST - 1) >> 1], 5);
+    // made again from the next frames when asked (the field of view changed)
+    busy.restartAutomatic();
+    frame(busy, t2, face(t2), scores(0.7), 633);
+    expect(busy.automatic).toBe(true);
+    expect(busy.scoreNeutral![1]).toBeCloseTo(0.7, 5);
+    // a pressed neutral is not made again automatically
+    const pressed = busy.neutral(3, Infinity);
+    for (let f = 0; f < 3; f++) frame(busy, t2, face(t2), scores(0.2), 700 + f * 33);
+    await pressed;
+    busy.restartAutomatic();
+    frame(busy, t2, face(t2), scores(0.6), 800);
+    expect(busy.automatic).toBe(false);
+    expect(busy.scoreNeutral![1]).toBeCloseTo(0.2, 5);
     // no labels: no automatic neutral
     const none = new Calibration(t2, new HeadFilter(), null);
     frame(none, t2, face(t2), scores(0), 0);
@@ -81,6 +94,7 @@ describe('Calibration', () => {
     for (let f = 0; f < 8; f++) frame(cal, t, face(t), scores(0.05), f * 33);
     await neutral;
     expect(cal.scoreNeutral![labels().indexOf('mouthSmileLeft')]).toBeCloseTo(0.05, 5);
+
     // a smile the landmarks do not show, read by the network at 0.55 (0.5 over the neutral's 0.05)
     const smile = cal.expression(['mouthSmileLeft', 'mouthSmileRight'], 300, 'gain');
     for (let f = 0; f < 12; f++) frame(cal, t, face(t), scores(0.05, { mouthSmileLeft: 0.55, mouthSmileRight: 0.05 + MIN_SCORE_RISE / 2 }), 300 + f * 33);

@@ -118,9 +118,18 @@ export class Calibration {
    * or null: it does not run); `autoNeutral`: make the automatic neutral; `personalScores`: the
    * expression steps rescale the scores.
    */
-  constructor(private readonly t: TrackingFit, private readonly head: HeadFilter, private readonly labels: (() => readonly string[]) | null = null, autoNeutral = true, private readonly personalScores = true) {
+  constructor(private readonly t: TrackingFit, private readonly head: HeadFilter, private readonly labels: (() => readonly string[]) | null = null, private readonly makesAutomatic = true, private readonly personalScores = true) {
     this.scoreGains = new Float32Array(t.basis.names.length).fill(1);
-    if (labels && autoNeutral) this.auto = { obs: [], scores: [], seen: [] };
+    if (labels && makesAutomatic) this.auto = { obs: [], scores: [], seen: [] };
+  }
+
+  /**
+   * Makes the automatic neutral again from the next frames, as from the first (the neutral in use
+   * stays until then), when it is the one in use or none is made yet: after the way observations
+   * are made changes (the camera's field of view). A pressed *Calibrate neutral* is left alone.
+   */
+  restartAutomatic(): void {
+    if (this.labels && this.makesAutomatic && !this.neutralRec && (this.automatic || !this.made)) this.auto = { obs: [], scores: [], seen: [] };
   }
 
   /** Per basis target, the index of its score in the network's labels (−1: none); null until the labels are known. */

@@ -89,8 +89,15 @@ export class Tracker {
   /**
    * The camera's horizontal field of view in degrees, used when `focalPx` is null (default 60, a
    * laptop webcam's). Perspective is undone with it, so a turned head reads truer when it is right.
+   * Changing it makes the automatic neutral again (a pressed *Calibrate neutral* is kept).
    */
-  fieldOfViewDeg = DEFAULT_FIELD_OF_VIEW_DEG;
+  get fieldOfViewDeg(): number { return this.fov; }
+  set fieldOfViewDeg(deg: number) {
+    if (deg === this.fov) return;
+    this.fov = deg;
+    this.cal.restartAutomatic();
+  }
+  private fov = DEFAULT_FIELD_OF_VIEW_DEG;
   /** Whether *Calibrate neutral* made the neutral in use (not the automatic one). */
   get neutralCalibrated(): boolean { return this.cal.calibrated && !this.cal.automatic; }
   /** Counters for readouts and tests. */

@@ -174,24 +174,11 @@ impl LandmarkFitter {
         for _ in 0..self.opt.alternations.max(1) {
             for (j, &i) in self.pose_ids.iter().enumerate() {
                 self.model_pts[j] = self.model_point(i);
-                self.obs_pts[j] = [obs[i * 3] as f64, obs[i * 3 + 1] as f64, obs[i * 3 + 2] as f64];
             }
-            let trust = self.opt.pose_depth.clamp(0.0, 1.0);
             // the first frame starts from the observed depth; later ones from the last pose
-            if trust == 1.0 || !self.posed {
-                self.pose = weighted_similarity(&self.model_pts, &self.obs_pts, &self.pose_w);
-                self.posed = true;
-            }
-            if trust < 1.0 {
-                // the observed depth only partly: the rest from the fitted face at the last pose
-                for _ in 0..6 {
-                    for (j, &i) in self.pose_ids.iter().enumerate() {
-                        let z = self.pose.apply(self.model_pts[j])[2];
-                        self.obs_pts[j][2] = trust * obs[i * 3 + 2] as f64 + (1.0 - trust) * z;
-                    }
-                    self.pose = weighted_similarity(&self.model_pts, &self.obs_pts, &self.pose_w);
-                }
-            }
+            let start = if self.posed { Some(self.pose) } else { None };
+            self.pose = self.pose_of_model_points(obs, start);
+            self.posed = true;
             // the normal equations with the depth discounted along the view axis v (rig frame)
             let v = [self.pose.r[6], self.pose.r[7], self.pose.r[8]];
             let n = self.n_t;
@@ -252,16 +239,42 @@ impl LandmarkFitter {
         info
     }
 
+    /// The head pose of `model_pts` (the pose points of the face as modelled) in `obs`, trusting the
+    /// observed depth by `pose_depth`: from `start`, or from the fit of the observed depth when
+    /// there is none (or the depth is trusted fully), the depth not trusted taken from the
+    /// modelled face at the pose so far, six times.
+    fn pose_of_model_points(&mut self, obs: &[f32], start: Option<Similarity>) -> Similarity {
+        for (j, &i) in self.pose_ids.iter().enumerate() {
+            self.obs_pts[j] = [obs[i * 3] as f64, obs[i * 3 + 1] as f64, obs[i * 3 + 2] as f64];
+        }
+        let trust = self.opt.pose_depth.clamp(0.0, 1.0);
+        let mut pose = match start {
+            Some(p) if trust < 1.0 => p,
+            _ => weighted_similarity(&self.model_pts, &self.obs_pts, &self.pose_w),
+        };
+        if trust < 1.0 {
+            for _ in 0..6 {
+                for (j, &i) in self.pose_ids.iter().enumerate() {
+                    let z = pose.apply(self.model_pts[j])[2];
+                    self.obs_pts[j][2] = trust * obs[i * 3 + 2] as f64 + (1.0 - trust) * z;
+                }
+                pose = weighted_similarity(&self.model_pts, &self.obs_pts, &self.pose_w);
+            }
+        }
+        pose
+    }
+
     /// Adds a frame of a relaxed face to the neutral calibration (call `finish_calibration` after).
+    /// The frame's head pose is found as the fit finds it (the observed depth trusted by
+    /// `pose_depth`), so what the personal neutral keeps is the face's shape, not part of its turn.
     pub fn calibrate(&mut self, obs: &[f32]) {
         if obs.len() < self.n_lm * 3 || obs.iter().any(|v| !v.is_finite()) {
             return;
         }
         for (j, &i) in self.pose_ids.iter().enumerate() {
             self.model_pts[j] = [self.neutral[i * 3], self.neutral[i * 3 + 1], self.neutral[i * 3 + 2]];
-            self.obs_pts[j] = [obs[i * 3] as f64, obs[i * 3 + 1] as f64, obs[i * 3 + 2] as f64];
         }
-        let pose = weighted_similarity(&self.model_pts, &self.obs_pts, &self.pose_w);
+        let pose = self.pose_of_model_points(obs, None);
         let mut d = vec![0.0; self.n_lm * 3];
         for i in 0..self.n_lm {
             let q = pose.invert_point([obs[i * 3] as f64, obs[i * 3 + 1] as f64, obs[i * 3 + 2] as f64]);
