@@ -19,7 +19,7 @@ import { TakesPanel } from './ui/takes-panel';
 import { Timeline } from './ui/timeline';
 import { CameraPanel } from './ui/camera-panel';
 import { CameraError, GUIDED_EXPRESSIONS, Tracker } from './track/tracker';
-import { DEFAULT_FIELD_OF_VIEW_DEG, FIELD_OF_VIEW_RANGE } from './track/observations';
+import { DEFAULT_FIELD_OF_VIEW_DEG, FIELD_OF_VIEW_RANGE, isFieldOfView } from './track/observations';
 import { DEFAULT_LANDMARK_MODEL, type LandmarkModel } from './track/landmark-client';
 import { faceBasisFromGltf } from './track/face-basis';
 import { RigModel } from './rig/rig-model';
@@ -968,7 +968,7 @@ const FOV_KEY = 'blendface.cameraFieldOfView';
 /** The stored field of view, if it is one the tracker takes. */
 function storedFieldOfView(): number {
   const v = Number(localStorage.getItem(FOV_KEY));
-  return Number.isFinite(v) && v >= FIELD_OF_VIEW_RANGE[0] && v <= FIELD_OF_VIEW_RANGE[1] ? v : DEFAULT_FIELD_OF_VIEW_DEG;
+  return isFieldOfView(v) ? v : DEFAULT_FIELD_OF_VIEW_DEG;
 }
 async function setUpTracker(gltf: GLTF) {
   const procrustes = await (await fetch(`${import.meta.env.BASE_URL}generated/procrustes-basis.json`)).json();
@@ -1027,8 +1027,8 @@ async function setUpTracker(gltf: GLTF) {
     },
     skipExpression: () => tracker!.skipExpression(),
     setFieldOfView: (deg) => {
-      const [lo, hi] = FIELD_OF_VIEW_RANGE;
-      if (!Number.isFinite(deg) || deg < lo || deg > hi) {
+      if (!isFieldOfView(deg)) {
+        const [lo, hi] = FIELD_OF_VIEW_RANGE;
         messages.error(`The field of view is the camera's width in degrees, from ${lo} to ${hi} (a laptop webcam's is about 60–70°; a spec sheet's 78° diagonal is about 70° across). It stays at ${tracker!.fieldOfViewDeg}°.`);
         return false;
       }

@@ -335,6 +335,8 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     }
     return { got, scores, headErr, found, rel, obs, focalPx: tracker.focalPx };
   };
+  /** Per target, the mean of a pass's readings over the first 20 frames (still and neutral). */
+  const stillReading = (got: Float32Array) => names.map((_, k) => { let s = 0; for (let f = 0; f < 20; f++) s += got[f * names.length + k]; return s / 20; });
   // the peer: MediaPipe's Face Landmarker on the same frames, scored by the same code
   const peerPass = async () => {
     const peer = await faceLandmarker();
@@ -357,7 +359,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
       peer.close();
     }
     // its neutral reading (the first 20 still frames) subtracted, as a user would calibrate it
-    const base = names.map((_, k) => { let s = 0; for (let f = 0; f < 20; f++) s += got[f * names.length + k]; return s / 20; });
+    const base = stillReading(got);
     const neutralSub = Float32Array.from(got, (v, i) => Math.max(0, v - base[i % names.length]));
     return { got, neutralSub, headErr, rel };
   };
@@ -377,10 +379,7 @@ export async function avatarJudge(glb: Uint8Array, takes: { take: Take; light: L
     const zeroHead = scoredFrames.map((fr) => new THREE.Quaternion().setFromEuler(new THREE.Euler(fr.pitch, fr.yaw, fr.roll, 'YXZ')).angleTo(new THREE.Quaternion()) / deg);
     const uncal = score(names, tScored, pick(raw.got), raw.headErr, []);
     // a reading of the first 20 still neutral frames, held on every scored frame
-    const held = (got: Float32Array) => {
-      const base = names.map((_, k) => { let s = 0; for (let f = 0; f < 20; f++) s += got[f * names.length + k]; return s / 20; });
-      return Float32Array.from(tScored, (_, i) => base[i % names.length]);
-    };
+    const held = (got: Float32Array) => { const base = stillReading(got); return Float32Array.from(tScored, (_, i) => base[i % names.length]); };
     // each take's calibrated readings, as a take at the curves' own times, cleaned against the others
     const cleaned = Float32Array.from(cal.got), smoothed = Float32Array.from(cal.got);
     takes.forEach((_, ti) => {

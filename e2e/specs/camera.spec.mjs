@@ -9,6 +9,9 @@ import { join } from 'node:path';
 import { openStudio, DATA, correlation } from '../harness.mjs';
 import { CLIP, clipFrameUrls } from '../../tests/support/fixtures.mjs';
 
+/** The angle (degrees) between two unit quaternions (x y z w); `b` the identity by default. */
+const angleDeg = (a, b = [0, 0, 0, 1]) => (2 * Math.acos(Math.min(1, Math.abs(a.reduce((t, v, i) => t + v * b[i], 0))))) * 180 / Math.PI;
+
 const y4m = join(mkdtempSync(join(tmpdir(), 'blendface-cam-')), 'face.y4m');
 let s;
 before(async () => {
@@ -208,7 +211,7 @@ test('the camera drives a full-body avatar: its head bone turns, its feet stay; 
   // the tracked head turns (the characters spec checks that a head turn lands on the bone alone)
   const angles = [];
   for (let k = 0; k < 10; k++) {
-    angles.push(await s.page.evaluate(() => 2 * Math.acos(Math.min(1, Math.abs(window.blendface.headPose()[3]))) * 180 / Math.PI));
+    angles.push(angleDeg(await s.page.evaluate(() => window.blendface.headPose())));
     await s.page.waitForTimeout(100);
   }
   assert.ok(Math.max(...angles) > 1, `head turned ${Math.max(...angles).toFixed(2)}°`);
@@ -284,7 +287,7 @@ test('the camera\'s field of view: a bad one is refused with a message, a good o
       return { q: await p.evaluate(() => window.blendface.headPose()), dx: Math.abs(x - wide.width / 2), half: wide.width / 2 };
     };
     const a = await headAt(100), b = await headAt(30);
-    const deg = (2 * Math.acos(Math.min(1, Math.abs(a.q.reduce((t, v, i) => t + v * b.q[i], 0))))) * 180 / Math.PI;
+    const deg = angleDeg(a.q, b.q);
     const ray = (h, fov) => Math.atan(h.dx / (h.half / Math.tan((fov * Math.PI) / 360))) * 180 / Math.PI;
     const expected = ray(a, 100) - ray(b, 30);
     console.log(`head turned ${deg.toFixed(1)}° between 100° and 30° of field of view (the rays to the face differ by ${expected.toFixed(1)}°)`);

@@ -8,7 +8,7 @@
  * scaled-orthographic view the rigid fit assumes (exact for a pinhole camera of focal length f px).
  *
  * @example
- * toObservations(landmarks, 640, 480, null, obs); // obs: FIT_LANDMARKS × 3
+ * toObservations(landmarks, 640, 480, focalPxFromFieldOfView(640), obs); // obs: FIT_LANDMARKS × 3
  */
 import { FIT_LANDMARKS, IRIS_CENTRES } from './face-basis';
 
@@ -16,6 +16,9 @@ import { FIT_LANDMARKS, IRIS_CENTRES } from './face-basis';
 export const DEFAULT_FIELD_OF_VIEW_DEG = 60;
 /** The narrowest and widest horizontal fields of view a user may give (degrees). */
 export const FIELD_OF_VIEW_RANGE: readonly [number, number] = [20, 120];
+
+/** Whether `deg` is a field of view the tracker takes (a number within FIELD_OF_VIEW_RANGE). */
+export const isFieldOfView = (deg: number): boolean => Number.isFinite(deg) && deg >= FIELD_OF_VIEW_RANGE[0] && deg <= FIELD_OF_VIEW_RANGE[1];
 
 /**
  * The focal length (px) of a camera `width` pixels wide with a horizontal field of view of
@@ -31,10 +34,10 @@ export function focalPxFromFieldOfView(width: number, fovDeg = DEFAULT_FIELD_OF_
 /**
  * Writes the observations of `lm` (468 landmarks, or the attention model's 478 with irises, image
  * pixels of a `width`×`height` image) into `out` (FIT_LANDMARKS × 3: the mesh, then the iris
- * centres, zero without irises) and returns it. `focalPx` null: a 60° horizontal field of view's.
+ * centres, zero without irises) with perspective undone for a camera of focal length `f` px
+ * (focalPxFromFieldOfView), and returns it.
  */
-export function toObservations(lm: Float32Array, width: number, height: number, focalPx: number | null, out: Float32Array): Float32Array {
-  const f = focalPx ?? focalPxFromFieldOfView(width);
+export function toObservations(lm: Float32Array, width: number, height: number, f: number, out: Float32Array): Float32Array {
   const cx = width / 2, cy = height / 2;
   const irises = lm.length >= 478 * 3;
   for (let i = 0; i < FIT_LANDMARKS; i++) {

@@ -5,6 +5,7 @@
  */
 import type { TrackFrame } from '../track/tracker';
 import type { LandmarkModel } from '../track/landmark-client';
+import { DEFAULT_FIELD_OF_VIEW_DEG, FIELD_OF_VIEW_RANGE } from '../track/observations';
 
 export interface CameraActions {
   start(): Promise<void>;
@@ -37,7 +38,7 @@ export class CameraPanel {
   private on = false;
   private paused = false;
 
-  constructor(container: HTMLElement, private video: HTMLVideoElement, private a: CameraActions, model: LandmarkModel = 'v2', fieldOfViewDeg = 60) {
+  constructor(container: HTMLElement, private video: HTMLVideoElement, private a: CameraActions, model: LandmarkModel = 'v2', fieldOfViewDeg = DEFAULT_FIELD_OF_VIEW_DEG) {
     this.root.className = 'camera-panel';
     this.root.id = 'camera-panel';
     this.preview.width = 240; this.preview.height = 180;
@@ -87,7 +88,7 @@ export class CameraPanel {
     fov.title = 'Your camera\'s horizontal field of view, from its spec sheet (laptop webcams: about 60–70°; 78° diagonal is about 70° across). Head turns read truer when it is right.';
     this.fovInput.id = 'camera-fov';
     this.fovInput.type = 'number';
-    this.fovInput.min = '20'; this.fovInput.max = '120'; this.fovInput.step = '1';
+    this.fovInput.min = String(FIELD_OF_VIEW_RANGE[0]); this.fovInput.max = String(FIELD_OF_VIEW_RANGE[1]); this.fovInput.step = '1';
     let fovValue = String(fieldOfViewDeg);
     this.fovInput.value = fovValue;
     this.fovInput.addEventListener('change', () => {

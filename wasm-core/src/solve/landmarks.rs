@@ -176,8 +176,7 @@ impl LandmarkFitter {
                 self.model_pts[j] = self.model_point(i);
             }
             // the first frame starts from the observed depth; later ones from the last pose
-            let start = if self.posed { Some(self.pose) } else { None };
-            self.pose = self.pose_of_model_points(obs, start);
+            self.pose = self.pose_of_model_points(obs, self.posed.then_some(self.pose));
             self.posed = true;
             // the normal equations with the depth discounted along the view axis v (rig frame)
             let v = [self.pose.r[6], self.pose.r[7], self.pose.r[8]];
